@@ -1,0 +1,14 @@
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/engine/version.h @ONLY)
+
+add_library(thicket_engine STATIC
+  neighbors.cpp pairs.cpp hydro.cpp forces.cpp stress.cpp dynamics.cpp
+  solver_cholmod.cpp solver_dense.cpp
+  packing_io.cpp packing_generator.cpp
+  config.cpp validate_scene.cpp steady_state.cpp h5_writer.cpp timing.cpp
+  run.cpp run_loop.cpp threads.cpp app.cpp)
+target_include_directories(thicket_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
+target_link_libraries(thicket_engine PUBLIC thicket_kernels TBB::tbb PRIVATE CHOLMOD::CHOLMOD ${HDF5_C_LIBRARIES}
+  tomlplusplus::tomlplusplus CLI11::CLI11 Threads::Threads)
+
+add_executable(thicket main.cpp)
+target_link_libraries(thicket PRIVATE thicket_engine)

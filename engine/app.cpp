@@ -1,0 +1,106 @@
+// The command line (the doorway to CLI11): run, init, --version.
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+#include <tbb/version.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "engine/config.h"
+#include "engine/h5_writer.h"
+#include "engine/packing_generator.h"
+#include "engine/packing_io.h"
+#include "engine/run.h"
+#include "engine/solver.h"
+#include "engine/threads.h"
+#include "engine/version.h"
+
+namespace thicket {
+
+std::string versionText() {
+  return std::string("thicket ") + kVersion + " (git " + kGitRevision + ")\n" + "TBB " + TBB_VERSION_STRING +
+         "\n" + cholmodVersion() + "\n" + hdf5Version() + "\nBLAS: " +
+         (std::getenv("OPENBLAS_NUM_THREADS") ? "OpenBLAS (via libblas.so.3 alternative), threads " +
+                                                    std::string(std::getenv("OPENBLAS_NUM_THREADS"))
+                                              : "libblas.so.3") +
+         "\n";
+}
+
+int appMain(int argc, char** argv) {
+  const int threads = settleThreadEnvironment(argc, argv);
+  CLI::App app{"thicket: task-parallel LF-DEM for dense suspensions under shear"};
+  app.require_subcommand(0, 1);
+  bool version = false;
+  app.add_flag("--version", version, "version, git revision and library versions");
+
+  auto* run = app.add_subcommand("run", "one simulation from a scene file");
+  std::string scenePath, outDir;
+  std::vector<std::string> sets;
+  int threadArg = 0;
+  long seed = -1;
+  run->add_option("scene", scenePath, "scene file (TOML)")->required();
+  run->add_option("--set", sets, "override a scene key, e.g. --set contact.kn=5000")->take_all();
+  run->add_option("--out", outDir, "output directory (default: the scene file's name)");
+  run->add_option("--threads", threadArg, "threads for TBB, CHOLMOD and BLAS (default: all cores)");
+  run->add_option("--seed", seed, "seed of the generated packing (overrides system.seed)");
+
+  auto* init = app.add_subcommand("init", "write a random non-overlapping bidisperse packing");
+  PackingRequest q;
+  std::string initOut, format = "lfdem";
+  double numberFraction = -1;
+  init->add_option("--dimension,-d", q.dimension, "2 (monolayer, x-z plane) or 3")->default_val(2);
+  init->add_option("--n,-n", q.n, "number of particles")->default_val(500);
+  init->add_option("--phi", q.phi, "area (2D) or volume (3D) fraction")->default_val(0.78);
+  init->add_option("--size-ratio", q.sizeRatio, "radius ratio of large to small")->default_val(1.4);
+  init->add_option("--number-fraction", numberFraction,
+                   "number fraction of large particles (default: equal area/volume fractions)");
+  init->add_option("--seed", q.seed, "random seed")->default_val(1);
+  init->add_option("--out,-o", initOut, "output file")->required();
+  init->add_option("--format", format, "lfdem (LF_DEM text) or thicket")
+      ->check(CLI::IsMember({"lfdem", "thicket"}))->default_val("lfdem");
+  init->add_option("--threads", threadArg, "threads");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 1;
+  }
+  if (version) {
+    std::cout << versionText();
+    return 0;
+  }
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  try {
+    if (*run) {
+      if (seed >= 0) sets.push_back("system.seed=" + std::to_string(seed));
+      Scene scene = loadScene(scenePath, sets);
+      RunOptions o;
+      o.threads = threads;
+      o.version = std::string(kVersion) + " (git " + kGitRevision + ")";
+      o.outDir = outDir.empty() ? std::filesystem::path(scenePath).stem().string() : outDir;
+      return runScene(scene, o);
+    }
+    if (*init) {
+      if (numberFraction >= 0) {
+        q.numberMixing = true;
+        q.numberFractionLarge = numberFraction;
+      }
+      const Packing p = generatePacking(q);
+      if (format == "lfdem") writeLfdemPacking(p, initOut); else writeThicketPacking(p, initOut);
+      std::printf("wrote %s: %dD, N = %d (%d large), phi = %.4f, box %.4f x %.4f x %.4f\n", initOut.c_str(),
+                  p.dimension, p.size(), largeCount(q), p.fraction(), p.box.lx, p.box.ly, p.box.lz);
+      return 0;
+    }
+    std::cout << app.help();
+    return 0;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 3;
+  }
+}
+
+}  // namespace thicket

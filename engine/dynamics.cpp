@@ -1,0 +1,144 @@
+#include "engine/dynamics.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/dofs.h"
+
+namespace thicket {
+
+template <int D>
+Dynamics<D>::Dynamics(Packing packing, const Model& model, std::unique_ptr<LinearSolver> solver, double skin,
+                      Timers* timers)
+    : packing_(std::move(packing)), model_(model), solver_(std::move(solver)), timers_(timers) {
+  criterion_.rangeFactor = model_.rangeFactor();
+  criterion_.skin = skin;
+  const double amax = *std::max_element(packing_.radius.begin(), packing_.radius.end());
+  listReach_ = criterion_.cutoff(amax, amax);
+  const int n = packing_.size();
+  u_.assign(n, Vec3::Zero());
+  U_ = W_ = u_;
+  columns_.resize(n);
+  rebuildPairList();
+  Timers::Scope t(timers_, Region::kPairs);
+  updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_);  // start-up update, dt = 0
+}
+
+template <int D>
+void Dynamics<D>::rebuildPairList() {
+  PairList list;
+  {
+    Timers::Scope t(timers_, Region::kCellList);
+    list = buildPairList(packing_.box, packing_.position, packing_.radius, criterion_);
+  }
+  Timers::Scope t(timers_, Region::kPairs);
+  installPairList(pairs_, std::move(list), packing_.radius);
+  layout_ = BlockLayout<D>::build(pairs_.list, packing_.size());
+  analysed_ = false;
+  drift_.assign(packing_.size(), Vec3::Zero());
+  strainSinceRebuild_ = 0;
+  ++rebuilds_;
+}
+
+template <int D>
+bool Dynamics<D>::needsRebuild() const {
+  // A pair outside the list range can reach the cutoff only after relative non-affine motion of twice the
+  // largest drift plus affine motion strain * reach (the list's skin is the budget).
+  double drift2 = 0;
+  for (const Vec3& d : drift_) drift2 = std::max(drift2, d.squaredNorm());
+  return 2 * std::sqrt(drift2) + strainSinceRebuild_ * listReach_ >= criterion_.skin;
+}
+
+template <int D>
+void Dynamics<D>::assemble() {
+  {
+    Timers::Scope t(timers_, Region::kAssembly);
+    assembleResistance<D>(layout_, pairs_, packing_.radius, model_.drag, values_, scratch_);
+  }
+  if (!analysed_) {
+    Timers::Scope t(timers_, Region::kAnalysis);
+    solver_->analyze(layout_.pattern);
+    analysed_ = true;
+    ++analyses_;
+  }
+}
+
+template <int D>
+bool Dynamics<D>::factorize() {
+  Timers::Scope t(timers_, Region::kFactorisation);
+  return solver_->factorize(values_);
+}
+
+template <int D>
+void Dynamics<D>::solve(const std::vector<double>& rhs, std::vector<double>& x, int ncols) {
+  Timers::Scope t(timers_, Region::kSolve);
+  x.resize(rhs.size());
+  solver_->solve(rhs.data(), x.data(), ncols);
+}
+
+template <int D>
+Evaluation Dynamics<D>::evaluate(const FlowControl& flow) {
+  Evaluation ev;
+  const int n = packing_.size(), m = D * n;
+  assemble();
+  {
+    Timers::Scope t(timers_, Region::kAssembly);
+    pairWrenches(pairs_, packing_.box, packing_.position, packing_.radius, model_, contactCol_, rateCol_);
+    rhs_.resize(2 * m);
+    gatherRightHandSide<D>(pairs_, contactCol_, n, rhs_.data());
+    gatherRightHandSide<D>(pairs_, rateCol_, n, rhs_.data() + m);
+  }
+  if (!factorize()) {
+    ev.ok = false;
+    ev.failure = "factorisation failed: the resistance matrix is not positive definite";
+    return ev;
+  }
+  solve(rhs_, sol_, 2);
+  Timers::Scope t(timers_, Region::kStress);
+  for (int i = 0; i < n; ++i) {
+    Dofs<D>::get(sol_.data() + D * i, columns_.uC[i], columns_.wC[i]);
+    Dofs<D>::get(sol_.data() + m + D * i, columns_.uR[i], columns_.wR[i]);
+  }
+  ev.split = stressSplit(pairs_, packing_.box, packing_.position, packing_.radius, model_, columns_,
+                         packing_.fraction(), stressScratch_);
+  ev.shearRate = flow.stressControlled ? (flow.stress - ev.split.S0(0, 2)) / ev.split.S1(0, 2) : flow.rate;
+  ev.stress = ev.split.at(ev.shearRate);
+  const Vec3 w = unitShearVorticity();
+  double vmax2 = 0;
+  bool finite = std::isfinite(ev.shearRate);
+  for (int i = 0; i < n; ++i) {
+    u_[i] = columns_.uC[i] + ev.shearRate * columns_.uR[i];
+    U_[i] = u_[i] + ev.shearRate * unitAffineVelocity(packing_.position[i]);
+    W_[i] = columns_.wC[i] + ev.shearRate * (columns_.wR[i] + w);
+    vmax2 = std::max(vmax2, u_[i].squaredNorm());
+    finite = finite && U_[i].allFinite() && W_[i].allFinite();
+  }
+  ev.maxSpeed = std::sqrt(vmax2);
+  if (!finite || !ev.stress.allFinite()) {
+    ev.ok = false;
+    ev.failure = "non-finite velocity, shear rate or stress";
+  }
+  return ev;
+}
+
+template <int D>
+void Dynamics<D>::advance(double dt, double rate) {
+  const int n = packing_.size();
+  time_ += dt;
+  packing_.strain += rate * dt;
+  packing_.box.shear(rate * dt);
+  strainSinceRebuild_ += std::abs(rate * dt);
+  for (int i = 0; i < n; ++i) {
+    packing_.position[i] += U_[i] * dt;
+    packing_.box.wrap(packing_.position[i]);
+    drift_[i] += u_[i] * dt;
+  }
+  if (needsRebuild()) rebuildPairList();
+  Timers::Scope t(timers_, Region::kPairs);
+  updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_);
+}
+
+template class Dynamics<3>;
+template class Dynamics<6>;
+
+}  // namespace thicket

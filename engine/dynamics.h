@@ -1,0 +1,82 @@
+// The state of a run and the one velocity evaluation per Euler step (physics.md §4.5, §4.6, §4.10):
+// pair kernel -> assembly -> factorise once -> both right-hand sides solved together -> stress split ->
+// shear rate from the flow control -> velocities; then the move. D = unknowns per particle (3 or 6).
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/forces.h"
+#include "engine/hydro.h"
+#include "engine/particles.h"
+#include "engine/solver.h"
+#include "engine/stress.h"
+#include "engine/timing.h"
+
+namespace thicket {
+
+struct FlowControl {
+  bool stressControlled = true;
+  double stress = 0;  // target shear stress, internal units F0/a^2 (sigma/sigma0 / (6 pi))
+  double rate = 0;    // imposed shear rate (rate control), units of sigma0/eta0
+};
+
+struct Evaluation {
+  bool ok = true;
+  std::string failure;  // why the evaluation failed (factorisation, NaN)
+  double shearRate = 0;
+  StressSplit split;
+  Mat3 stress = Mat3::Zero();  // total at the chosen rate, internal units
+  double maxSpeed = 0;         // largest non-affine translational speed
+};
+
+template <int D>
+class Dynamics {
+ public:
+  Dynamics(Packing packing, const Model& model, std::unique_ptr<LinearSolver> solver, double skin,
+           Timers* timers = nullptr);
+
+  Evaluation evaluate(const FlowControl& flow);
+  // Moves the particles with the velocities of the last evaluation and refreshes the pairs.
+  void advance(double dt, double shearRate);
+
+  const Packing& packing() const { return packing_; }
+  const PairSet& pairs() const { return pairs_; }
+  const Model& model() const { return model_; }
+  const std::vector<Vec3>& nonAffineVelocity() const { return u_; }
+  const std::vector<Vec3>& velocity() const { return U_; }
+  const std::vector<Vec3>& angularVelocity() const { return W_; }
+  long analyses() const { return analyses_; }
+  long rebuilds() const { return rebuilds_; }
+  double time() const { return time_; }
+
+  // Lower-level pieces, exposed for tests and benchmarks.
+  const BlockLayout<D>& layout() const { return layout_; }
+  const std::vector<double>& matrixValues() const { return values_; }
+  void assemble();                       // R_FU values (and the symbolic analysis when the pattern is new)
+  bool factorize();                      // false if not positive definite
+  void solve(const std::vector<double>& rhs, std::vector<double>& x, int ncols);
+  void rebuildPairList();
+
+ private:
+  bool needsRebuild() const;
+
+  Packing packing_;
+  Model model_;
+  std::unique_ptr<LinearSolver> solver_;
+  PairCriterion criterion_;
+  Timers* timers_;
+  PairSet pairs_;
+  BlockLayout<D> layout_;
+  bool analysed_ = false;
+  AssemblyScratch<D> scratch_;
+  std::vector<double> values_, rhs_, sol_;
+  WrenchBuffer contactCol_, rateCol_;
+  ColumnVelocities columns_;
+  std::vector<StressSplit> stressScratch_;
+  std::vector<Vec3> u_, U_, W_, drift_;
+  double strainSinceRebuild_ = 0, time_ = 0, listReach_ = 0;
+  long analyses_ = 0, rebuilds_ = 0;
+};
+
+}  // namespace thicket

@@ -1,0 +1,32 @@
+// The doorway to HDF5: rheo.h5 in the H5MD layout, /observables/<name>/{step,time,value} appended record by
+// record and flushed, so a reader sees complete records and a killed run leaves a readable file.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace thicket {
+
+class ObservableWriter {
+ public:
+  // Creates (truncates) the file with /h5md, /parameters (the resolved scene) and one group per observable.
+  ObservableWriter(const std::string& path, const std::vector<std::string>& names, const std::string& resolvedScene,
+                   const std::string& creatorVersion);
+  ~ObservableWriter();
+  ObservableWriter(const ObservableWriter&) = delete;
+  ObservableWriter& operator=(const ObservableWriter&) = delete;
+
+  // One record: a value per observable, in the order of the names given at creation.
+  void append(long step, double time, const std::vector<double>& values);
+  void flush();
+  long records() const { return records_; }
+
+ private:
+  long long file_ = -1;  // hid_t
+  std::vector<long long> step_, time_, value_;
+  long records_ = 0;
+};
+
+// "HDF5 x.y.z" for --version.
+std::string hdf5Version();
+
+}  // namespace thicket

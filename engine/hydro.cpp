@@ -1,0 +1,96 @@
+#include "engine/hydro.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "engine/dofs.h"
+
+namespace thicket {
+
+template <int D>
+BlockLayout<D> BlockLayout<D>::build(const PairList& pairs, int n) {
+  BlockLayout<D> L;
+  L.pattern.n = D * n;
+  std::vector<int> partners(n, 0);
+  L.pairRank.resize(pairs.size());
+  for (int k = 0; k < pairs.size(); ++k) L.pairRank[k] = partners[pairs.first[k]]++;
+  L.pattern.colptr.assign(D * n + 1, 0);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < D; ++k) L.pattern.colptr[D * i + k + 1] = (D - k) + D * partners[i];
+  for (int c = 0; c < D * n; ++c) L.pattern.colptr[c + 1] += L.pattern.colptr[c];
+  L.pattern.rowidx.resize(L.pattern.nnz());
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < D; ++k)
+      for (int r = k; r < D; ++r) L.pattern.rowidx[L.diagEntry(i, r, k)] = D * i + r;
+  for (int p = 0; p < pairs.size(); ++p)
+    for (int k = 0; k < D; ++k)
+      for (int r = 0; r < D; ++r)
+        L.pattern.rowidx[L.pairEntry(pairs.first[p], L.pairRank[p], r, k)] = D * pairs.second[p] + r;
+  return L;
+}
+
+template <int D>
+void assembleResistance(const BlockLayout<D>& L, const PairSet& pairs, const std::vector<double>& radius,
+                        double drag, std::vector<double>& values, AssemblyScratch<D>& s) {
+  const int np = pairs.size(), n = static_cast<int>(radius.size());
+  values.resize(L.pattern.nnz());
+  s.diagFirst.resize(np);
+  s.diagSecond.resize(np);
+  tbb::parallel_for(tbb::blocked_range<int>(0, np, 256), [&](const tbb::blocked_range<int>& rg) {
+    for (int p = rg.begin(); p != rg.end(); ++p) {
+      const int i = pairs.list.first[p];
+      Block<D> off = Block<D>::Zero();
+      if (pairs.kind[p] != PairKind::kIdle) {
+        const auto& res = pairs.resistance[p];
+        const Vec3& nv = pairs.normal[p];
+        off = lub::subBlock<D>(res, nv, 1, 0);  // rows of j, columns of i
+        s.diagFirst[p] = lub::subBlock<D>(res, nv, 0, 0);
+        s.diagSecond[p] = lub::subBlock<D>(res, nv, 1, 1);
+      } else {
+        s.diagFirst[p].setZero();
+        s.diagSecond[p].setZero();
+      }
+      for (int k = 0; k < D; ++k)
+        for (int r = 0; r < D; ++r) values[L.pairEntry(i, L.pairRank[p], r, k)] = off(r, k);
+    }
+  });
+  tbb::parallel_for(tbb::blocked_range<int>(0, n, 256), [&](const tbb::blocked_range<int>& rg) {
+    for (int i = rg.begin(); i != rg.end(); ++i) {
+      Block<D> d = Block<D>::Zero();
+      for (int k = 0; k < D; ++k) d(k, k) = drag * Dofs<D>::drag(k, radius[i]);
+      for (int t = pairs.list.touchStart[i]; t < pairs.list.touchStart[i + 1]; ++t) {
+        const int p = pairs.list.touch[t];
+        d += pairs.list.first[p] == i ? s.diagFirst[p] : s.diagSecond[p];
+      }
+      for (int k = 0; k < D; ++k)
+        for (int r = k; r < D; ++r) values[L.diagEntry(i, r, k)] = d(r, k);
+    }
+  });
+}
+
+template <int D>
+Eigen::MatrixXd denseResistance(const PairSet& pairs, const std::vector<double>& radius, double drag) {
+  const int n = static_cast<int>(radius.size());
+  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(D * n, D * n);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < D; ++k) R(D * i + k, D * i + k) = drag * Dofs<D>::drag(k, radius[i]);
+  for (int p = 0; p < pairs.size(); ++p) {
+    if (pairs.kind[p] == PairKind::kIdle) continue;
+    const int ij[2] = {pairs.list.first[p], pairs.list.second[p]};
+    for (int al = 0; al < 2; ++al)
+      for (int be = 0; be < 2; ++be)
+        R.block<D, D>(D * ij[al], D * ij[be]) += lub::subBlock<D>(pairs.resistance[p], pairs.normal[p], al, be);
+  }
+  return R;
+}
+
+template struct BlockLayout<3>;
+template struct BlockLayout<6>;
+template void assembleResistance<3>(const BlockLayout<3>&, const PairSet&, const std::vector<double>&, double,
+                                    std::vector<double>&, AssemblyScratch<3>&);
+template void assembleResistance<6>(const BlockLayout<6>&, const PairSet&, const std::vector<double>&, double,
+                                    std::vector<double>&, AssemblyScratch<6>&);
+template Eigen::MatrixXd denseResistance<3>(const PairSet&, const std::vector<double>&, double);
+template Eigen::MatrixXd denseResistance<6>(const PairSet&, const std::vector<double>&, double);
+
+}  // namespace thicket

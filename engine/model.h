@@ -1,0 +1,23 @@
+// The physical model of a run as plain data: every switch of physics.md that a scene can set.
+#pragma once
+
+namespace thicket {
+
+enum class LubricationModel { kNone, kNormal, kTangential };
+
+struct Model {
+  LubricationModel lubrication = LubricationModel::kTangential;
+  double maxGap = 0.5;       // xi_max: lubrication cutoff in reduced gap (physics.md §2.1)
+  double delta = 1e-3;       // regularisation of the gap, units of abar (§2.2)
+  double drag = 1.0;         // one-body Stokes drag multiplier (sd_coeff, §2.5)
+  double kn = 2000.0;        // normal stiffness actually used, F0/a (§3.2)
+  double relaxationTime = 1e-3;  // contact dashpot t_r, t*; <= 0: lubrication value at contact (§3.6)
+  bool friction = false;     // tangential contact forces (the friction issue)
+  bool einstein = true;      // (1 + 5 phi/2) on the solvent stress (§5.3)
+  bool rotationalYH = true;  // Y^H (paper) or Y^M (LF_DEM) in the rotational stresslet (§2.7)
+
+  bool tangential() const { return lubrication == LubricationModel::kTangential; }
+  double rangeFactor() const { return 2.0 + maxGap; }
+};
+
+}  // namespace thicket

@@ -1,0 +1,27 @@
+// Configuration files: LF_DEM's text packings (interface.md) and the project's own text format.
+#pragma once
+#include <stdexcept>
+#include <string>
+
+#include "engine/particles.h"
+
+namespace thicket {
+
+// Bad input: the message names the file and the line or key, and what was expected.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Reads either format (told apart by the first line). Throws InputError naming file and line.
+Packing readPacking(const std::string& path);
+
+// LF_DEM text: "# np1 np2 vf lx ly lz vf1 vf2 disp", the values, then "x y z a" per particle.
+void writeLfdemPacking(const Packing& p, const std::string& path);
+// The project's own: "# thicket-packing 1", "# dimension n lx ly lz offset strain", the values, "x y z a" lines.
+void writeThicketPacking(const Packing& p, const std::string& path);
+
+// Largest overlap -xi over all pairs (brute force over the cell-list pairs), for import checks.
+double largestOverlap(const Packing& p);
+
+}  // namespace thicket

@@ -1,0 +1,21 @@
+// Particle arrays, one per field. Positions stay 3-vectors in 2D (y = 0, a monolayer of spheres).
+#pragma once
+#include <vector>
+
+#include "engine/box.h"
+
+namespace thicket {
+
+struct Packing {
+  int dimension = 2;
+  Box box;
+  std::vector<Vec3> position;
+  std::vector<double> radius;
+  double strain = 0;  // accumulated strain (the project's own format keeps it; LF_DEM's does not)
+
+  int size() const { return static_cast<int>(radius.size()); }
+  // area fraction (2D: pi a^2 / (lx lz)) or volume fraction (3D), physics.md §5.1
+  double fraction() const;
+};
+
+}  // namespace thicket

@@ -1,0 +1,106 @@
+#include "engine/run.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "engine/config.h"
+#include "engine/packing_generator.h"
+#include "engine/packing_io.h"
+#include "engine/run_loop.h"
+
+namespace thicket {
+namespace fs = std::filesystem;
+
+namespace {
+
+void agree(const Scene& s, const std::string& key, bool same, const std::string& fileValue) {
+  if (s.given.count(key) && !same)
+    throw InputError(s.locate(key) + ": key '" + key + "' disagrees with the configuration file (" + fileValue +
+                     "); leave it out or make it agree");
+}
+
+Packing importPacking(Scene& s) {
+  fs::path path = s.configuration;
+  if (path.is_relative() && s.source != "(defaults)") path = fs::path(s.source).parent_path() / path;
+  Packing p = readPacking(path.string());
+  const double rmin = *std::min_element(p.radius.begin(), p.radius.end());
+  const double rmax = *std::max_element(p.radius.begin(), p.radius.end());
+  agree(s, "system.dimension", s.dimension == p.dimension, "dimension " + std::to_string(p.dimension));
+  agree(s, "system.n", s.n == p.size(), "n = " + std::to_string(p.size()));
+  agree(s, "system.phi", std::abs(s.phi - p.fraction()) < 1e-4, "phi = " + std::to_string(p.fraction()));
+  agree(s, "system.size_ratio", std::abs(s.size_ratio - rmax / rmin) < 1e-6,
+        "size ratio " + std::to_string(rmax / rmin));
+  const double worst = largestOverlap(p);
+  if (worst > s.overlap_tolerance)
+    throw InputError(path.string() + ": particles overlap by " + std::to_string(worst) +
+                     " (units of the mean radius), more than system.overlap_tolerance = " +
+                     std::to_string(s.overlap_tolerance));
+  s.dimension = p.dimension;
+  s.n = p.size();
+  s.phi = p.fraction();
+  s.size_ratio = rmax / rmin;
+  s.configuration = fs::absolute(path).lexically_normal().string();
+  return p;
+}
+
+void prepareOutputDir(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir + ": cannot create the output directory (" + ec.message() + ")");
+  if (access(dir.c_str(), W_OK) != 0)
+    throw InputError(dir + ": the output directory is not writable (" + std::strerror(errno) + ")");
+}
+
+}  // namespace
+
+Packing preparePacking(Scene& s) {
+  if (!s.configuration.empty()) return importPacking(s);
+  PackingRequest q;
+  q.dimension = static_cast<int>(s.dimension);
+  q.n = static_cast<int>(s.n);
+  q.phi = s.phi;
+  q.sizeRatio = s.size_ratio;
+  q.numberMixing = s.mixing == "number";
+  q.numberFractionLarge = s.number_fraction_large;
+  q.seed = static_cast<std::uint64_t>(s.seed);
+  return generatePacking(q);
+}
+
+Model modelOf(const Scene& s) {
+  Model m;
+  m.lubrication = s.model == "tangential" ? LubricationModel::kTangential
+                  : s.model == "normal"   ? LubricationModel::kNormal
+                                          : LubricationModel::kNone;
+  m.maxGap = s.max_gap;
+  m.delta = s.regularization;
+  m.drag = s.drag;
+  m.kn = s.kn * (s.kn_scaling == "stress" ? s.stress : 1.0);
+  m.relaxationTime = s.relaxation_time;
+  m.friction = s.mu > 0;
+  m.einstein = s.einstein;
+  m.rotationalYH = s.rotational_stresslet == "YH";
+  return m;
+}
+
+int runScene(Scene s, const RunOptions& o) {
+  Packing p = preparePacking(s);
+  // The minimum image must be unique: every box length above twice the largest pair-list reach.
+  const double amax = *std::max_element(p.radius.begin(), p.radius.end());
+  const double cut = (2.0 + s.max_gap) * amax;
+  double lmin = std::min(p.box.lx, p.box.lz);
+  if (p.dimension == 3) lmin = std::min(lmin, p.box.ly);
+  if (lmin <= 2 * cut)
+    throw InputError(s.locate("system.n") + ": the box (" + std::to_string(lmin) +
+                     " a) is too small for the pair cutoff " + std::to_string(cut) + " a: use more particles");
+  s.pair_skin = std::min(s.pair_skin, 0.999 * (0.5 * lmin - cut));
+  prepareOutputDir(o.outDir);
+  return p.dimension == 2 ? runLoop<3>(s, std::move(p), modelOf(s), o) : runLoop<6>(s, std::move(p), modelOf(s), o);
+}
+
+}  // namespace thicket

@@ -1,0 +1,17 @@
+// The time loop of one run (physics.md §4.7, §4.10): evaluate, record on the output schedule, choose the
+// step, move; stop with a reason on numerical failure; summary.json and the timing table at the end.
+#pragma once
+#include "engine/model.h"
+#include "engine/particles.h"
+#include "engine/run.h"
+#include "engine/scene.h"
+
+namespace thicket {
+
+template <int D>
+int runLoop(const Scene& scene, Packing packing, const Model& model, const RunOptions& options);
+
+// The adaptive step of physics.md §4.7 (frictionless: no sliding speed), before output shortening.
+double adaptiveStep(double dispMax, double maxSpeed, double shearRate);
+
+}  // namespace thicket

@@ -1,0 +1,63 @@
+// A scene: every key of a run with its default (interface.md). Plain data; config.cpp fills it from TOML.
+#pragma once
+#include <map>
+#include <set>
+#include <string>
+
+namespace thicket {
+
+struct Scene {
+  // [system]
+  long dimension = 2;              // 2 (monolayer in the x-z plane) or 3
+  long n = 500;                    // particles (generated packing)
+  double phi = 0.78;               // area fraction (2D) or volume fraction (3D)
+  double size_ratio = 1.4;         // radii 1 and size_ratio
+  std::string configuration;       // a packing file instead of n/phi/size_ratio/dimension
+  long seed = 1;                   // seed of the generated packing
+  std::string mixing = "volume";   // "volume": equal area/volume fractions; "number": number_fraction_large
+  double number_fraction_large = 0.5;
+  double overlap_tolerance = 0.05; // largest overlap (units of abar) accepted in an imported packing
+  // [flow]
+  std::string control = "stress";  // "stress" or "rate"
+  double stress = 10.0;            // sigma/sigma0
+  double rate = 1.0;               // shear rate in sigma0/eta0 (rate control)
+  // [contact]
+  double mu = 0.0;                 // friction coefficient (0: frictionless)
+  double kn = 2000.0;              // normal stiffness, F0/a
+  std::string kn_scaling = "none"; // "none", "stress" (kn x sigma/sigma0), "adaptive"
+  double target_overlap = 0.03;    // for "adaptive"
+  double kt_ratio = 0.5;           // kt/kn
+  double relaxation_time = 1e-3;   // contact dashpot t_r in t*; <= 0: lubrication value at contact
+  // [lubrication]
+  std::string model = "tangential";  // "tangential" (squeeze+shear+pump), "normal" (squeeze only), "none"
+  double max_gap = 0.5;            // xi_max
+  double regularization = 1e-3;    // delta, units of abar
+  double drag = 1.0;               // one-body Stokes drag multiplier
+  // [model]
+  std::string preset = "paper";    // "paper" or "lfdem"
+  bool einstein = true;            // paper: true; lfdem: false
+  std::string rotational_stresslet = "YH";  // paper: "YH"; lfdem: "YM"
+  // [run]
+  double strain_end = 10.0;        // 0: evaluate the initial state and stop
+  double transient = 1.0;          // strain discarded before steady-state averages
+  std::string integrator = "euler";
+  double disp_max = 1e-3;          // largest displacement per step (units of a)
+  double dt_max = -1.0;            // <= 0: off
+  double dt_min = -1.0;            // <= 0: off; a smaller step stops the run
+  double overlap_limit = 0.2;      // an overlap beyond this (units of abar) stops the run (status 2)
+  double pair_skin = 0.5;          // pair-list skin (units of a): the matrix pattern lives until it is used up
+  // [output]
+  double interval = 0.01;          // strain between records of rheo.h5
+  double progress_seconds = 10.0;  // wall seconds between progress lines (0: off)
+
+  std::set<std::string> given;              // keys the user set (file or --set)
+  std::map<std::string, std::string> where; // key -> "file:line" for messages
+  std::string source;                       // the scene file
+
+  std::string locate(const std::string& key) const {
+    auto it = where.find(key);
+    return it != where.end() ? it->second : source;
+  }
+};
+
+}  // namespace thicket

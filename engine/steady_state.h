@@ -1,0 +1,26 @@
+// Steady-state averages with block-average error bars (analysis.md §3).
+#pragma once
+#include <string>
+#include <vector>
+
+namespace thicket {
+
+struct SteadyValue {
+  bool ok = false;
+  std::string note;  // why there is no value (window too short)
+  double value = 0, error = 0;
+  int blocks = 0;
+};
+
+// Histories sampled at the output records.
+struct History {
+  std::vector<double> strain, time, shearRate, viscosity;
+};
+
+// Relative viscosity over strain >= transient. Stress control: eta_r = (sigma/sigma0) / <rate>_t with the
+// time-averaged rate <rate> = d(strain)/d(time). Rate control: the time average of eta_r. Blocks of at least
+// minBlock strain; fewer than 4 blocks gives no value and says so.
+SteadyValue steadyViscosity(const History& h, double transient, bool stressControlled, double stress,
+                            double minBlock = 0.5);
+
+}  // namespace thicket

@@ -1,0 +1,58 @@
+#include "engine/stress.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+#include "engine/forces.h"
+#include "kernels/stresslet.h"
+
+namespace thicket {
+
+StressSplit stressSplit(const PairSet& p, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a,
+                        const Model& m, const ColumnVelocities& v, double fraction,
+                        std::vector<StressSplit>& part) {
+  part.resize(p.size());
+  const Mat3 E = unitShearStrain();
+  const Vec3 w = unitShearVorticity();
+  tbb::parallel_for(tbb::blocked_range<int>(0, p.size(), 512), [&](const tbb::blocked_range<int>& r) {
+    for (int k = r.begin(); k != r.end(); ++k) {
+      const int i = p.list.first[k], j = p.list.second[k];
+      const Vec3& n = p.normal[k];
+      StressSplit s;
+      if (p.kind[k] == PairKind::kLubrication) {
+        const auto& g = p.scalars[k];
+        const auto f = p.factors[k];
+        const bool tan = m.tangential();
+        s.S0 = stresslet::velocityStresslet(g, f, n, v.uC[i], v.wC[i], v.uC[j], v.wC[j], tan, m.rotationalYH);
+        s.S1 = stresslet::strainStresslet(g, f, n, E, tan) +
+               stresslet::velocityStresslet(g, f, n, v.uR[i], v.wR[i], v.uR[j], v.wR[j], tan, m.rotationalYH);
+      } else if (p.kind[k] == PairKind::kContact) {
+        const auto& d = p.resistance[k];
+        const double abar = 0.5 * (a[i] + a[j]);
+        const Vec3 spring = -contact::normalSpringForce(m.kn, abar, p.gap[k]) * n;
+        const Vec3 dash0 = contact::dashpotForceOnI(d, n, v.uC[i], v.wC[i], v.uC[j], v.wC[j]);
+        const Vec3 uiT = v.uR[i] + unitAffineVelocity(x[i]);
+        const Vec3 ujT = v.uR[j] + unitAffineVelocity(x[j]) + Vec3(p.zOffset[k] * box.lz, 0, 0);
+        const Vec3 dash1 = contact::dashpotForceOnI(d, n, uiT, v.wR[i] + w, ujT, v.wR[j] + w);
+        s.S0 = stresslet::contactStress(p.rij[k], spring + dash0);
+        s.S1 = stresslet::contactStress(p.rij[k], dash1);
+      }
+      part[k] = s;
+    }
+  });
+  StressSplit total;
+  for (const auto& s : part) {
+    total.S0 += s.S0;
+    total.S1 += s.S1;
+  }
+  const double V = box.volume();
+  total.S0 /= V;
+  total.S1 /= V;
+  const double einstein = m.einstein ? 1.0 + 2.5 * fraction : 1.0;
+  total.S1 += einstein * 2.0 * E / (6.0 * M_PI);  // solvent 2 eta0 E with eta0 = 1/(6 pi)
+  return total;
+}
+
+}  // namespace thicket

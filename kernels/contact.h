@@ -1,0 +1,40 @@
+// Normal contact: spring and dashpot (physics.md §3.1, §3.2, §3.6; LF_DEM Contact.cpp, ContactDashpot.cpp).
+// Friction (tangential spring, Coulomb cap, critical load) is added by the friction kernels.
+#pragma once
+#include <cmath>
+
+#include "kernels/lubrication.h"
+
+namespace thicket::contact {
+
+// Pair states (physics.md §3.4): 0 no contact, 1 frictionless contact, 2 locked, 3 sliding.
+enum State : int { kNone = 0, kFrictionless = 1, kLocked = 2, kSliding = 3 };
+
+// Repulsive normal spring magnitude F_n = -kn abar^2 xi = kn abar delta (physics.md §3.2).
+// The force on i is -F_n n, on j +F_n n.
+inline double normalSpringForce(double kn, double abar, double xi) { return -kn * abar * abar * xi; }
+
+// Dashpot coefficients (physics.md §3.6): c_n = 4 kn t_r (t_r > 0) or 1/delta (t_r <= 0, lubrication at
+// contact); c_t = ln(1/delta) with tangential lubrication or friction, else 0. kn is the raw stiffness.
+struct DashpotCoefficients {
+  double cn, ct;
+};
+inline DashpotCoefficients dashpotCoefficients(double kn, double relaxationTime, double delta,
+                                               bool tangentialLubrication, bool friction) {
+  const double cn = relaxationTime > 0 ? 4.0 * kn * relaxationTime : 1.0 / delta;
+  const double ct = (tangentialLubrication || friction) ? std::log(1.0 / delta) : 0.0;
+  return {cn, ct};
+}
+
+// Dashpot force on i for the given velocities of i and of j's image (physics.md §3.6, §5.1):
+//   F_i = -A11 U_i - A12 U_j - YB11 n x W_i - YB21 n x W_j, with A = XA P + YA Q.  F_j = -F_i.
+inline Vec3 dashpotForceOnI(const lub::ResistanceScalars& d, const Vec3& n, const Vec3& Ui, const Vec3& Wi,
+                            const Vec3& Uj, const Vec3& Wj) {
+  auto apply = [&](int k, const Vec3& v) {
+    const double vn = n.dot(v);
+    return Vec3(d.XA[k] * vn * n + d.YA[k] * (v - vn * n));
+  };
+  return -apply(0, Ui) - apply(1, Uj) - d.YB[0] * n.cross(Wi) - d.YB[2] * n.cross(Wj);
+}
+
+}  // namespace thicket::contact

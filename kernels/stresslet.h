@@ -1,0 +1,44 @@
+// Per-pair stress contributions (physics.md §2.7, §5.1; LF_DEM Lubrication.cpp addMEStresslet,
+// addGUStresslet; Stress.cpp). Traces are kept, as LF_DEM does.
+#pragma once
+#include "kernels/lubrication.h"
+
+namespace thicket::stresslet {
+
+// R_SE : E of one lubricated pair, S_i^E + S_j^E (physics.md §2.7, strain term).
+inline Mat3 strainStresslet(const lub::PairScalars& g, lub::GapFactors f, const Vec3& n, const Mat3& E,
+                            bool tangential) {
+  const Vec3 e = E * n;
+  const double enn = n.dot(e);
+  const Mat3 P = n * n.transpose();
+  const double xm = f.fX * (g.XM[0] + g.XM[1] + g.XM[2] + g.XM[3]);
+  Mat3 s = 1.5 * xm * enn * P;
+  if (tangential) {
+    const double ym = f.fY * (g.YM[0] + g.YM[1] + g.YM[2] + g.YM[3]);
+    s += 2 * ym * (symOuter(n, e) - enn * P);
+  }
+  return s;
+}
+
+// -R_SU . (U - U_inf) of one lubricated pair, S_i^U + S_j^U, from non-affine velocities (physics.md §2.7).
+// useYH picks the Jeffrey-Onishi Y^H rotational coupling (paper); false picks Y^M as LF_DEM HEAD does.
+inline Mat3 velocityStresslet(const lub::PairScalars& g, lub::GapFactors f, const Vec3& n, const Vec3& ui,
+                              const Vec3& wi, const Vec3& uj, const Vec3& wj, bool tangential, bool useYH) {
+  const Mat3 P = n * n.transpose();
+  const double nui = n.dot(ui), nuj = n.dot(uj);
+  // rows: particle whose stresslet it is (i: 11,12; j: 21,22); summed over both particles
+  const double xgi = f.fX * (g.XG[0] + g.XG[2]), xgj = f.fX * (g.XG[1] + g.XG[3]);
+  Mat3 s = -(xgi * nui + xgj * nuj) * P;
+  if (!tangential) return s;
+  const double ygi = f.fY * (g.YG[0] + g.YG[2]), ygj = f.fY * (g.YG[1] + g.YG[3]);
+  const double* K = useYH ? g.YH : g.YM;
+  const double ki = f.fY * (K[0] + K[2]), kj = f.fY * (K[1] + K[3]);
+  s -= 2 * (ygi * (symOuter(n, ui) - nui * P) + ygj * (symOuter(n, uj) - nuj * P));
+  s -= 2 * (ki * symOuter(n, wi.cross(n)) + kj * symOuter(n, wj.cross(n)));
+  return s;
+}
+
+// Contact stress of a pair, sym(r_ij (x) F_i) with r_ij = x_j - x_i and F_i the force on i (physics.md §5.1).
+inline Mat3 contactStress(const Vec3& rij, const Vec3& Fi) { return symOuter(rij, Fi); }
+
+}  // namespace thicket::stresslet
