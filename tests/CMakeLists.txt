@@ -1,1 +1,22 @@
+find_package(GTest REQUIRED)
 
+set(THICKET_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "the shared/ folder beside the clone")
+
+add_executable(thicket_tests
+  test_lubrication.cpp test_box.cpp test_oracle.cpp test_dynamics.cpp test_packing.cpp test_config.cpp
+  test_steady_state.cpp test_run.cpp)
+target_include_directories(thicket_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(thicket_tests PRIVATE thicket_engine GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES})
+target_compile_definitions(thicket_tests PRIVATE
+  THICKET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  THICKET_SHARED_DIR="${THICKET_SHARED_DIR}")
+
+include(GoogleTest)
+# CHOLMOD's OpenMP and BLAS threads are capped as the thicket program caps them (engine/threads.h).
+gtest_discover_tests(thicket_tests
+  PROPERTIES ENVIRONMENT "OMP_THREAD_LIMIT=2;OPENBLAS_NUM_THREADS=2"
+  DISCOVERY_TIMEOUT 60)
+
+add_test(NAME bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_input.sh $<TARGET_FILE:thicket>)
+add_test(NAME output_contract COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_output_contract.py
+  $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR}/examples)

@@ -1,0 +1,76 @@
+// Scene parsing: defaults, presets, overrides, and messages that name the key and line.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "engine/config.h"
+#include "engine/packing_io.h"
+
+using namespace thicket;
+
+namespace {
+
+std::string sceneFile(const std::string& text) {
+  static int k = 0;
+  const auto p = std::filesystem::temp_directory_path() / ("thicket_scene_" + std::to_string(k++) + ".toml");
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+std::string errorOf(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    loadScene(sceneFile(text), sets);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST(Config, DefaultsAndPresets) {
+  const Scene paper = loadScene(sceneFile("[system]\nn = 100\n"), {});
+  EXPECT_EQ(paper.n, 100);
+  EXPECT_TRUE(paper.einstein);
+  EXPECT_EQ(paper.rotational_stresslet, "YH");
+  const Scene lfdem = loadScene(sceneFile("[model]\npreset = \"lfdem\"\n"), {});
+  EXPECT_FALSE(lfdem.einstein);
+  EXPECT_EQ(lfdem.rotational_stresslet, "YM");
+  const Scene mixed = loadScene(sceneFile("[model]\npreset = \"lfdem\"\neinstein = true\n"), {});
+  EXPECT_TRUE(mixed.einstein);  // an explicit key wins over the preset
+}
+
+TEST(Config, OverridesAndIntegersAsNumbers) {
+  const Scene s = loadScene(sceneFile("[flow]\nstress = 3\n"), {"flow.control=rate", "flow.rate=0.5", "system.n=64"});
+  EXPECT_EQ(s.control, "rate");
+  EXPECT_DOUBLE_EQ(s.rate, 0.5);
+  EXPECT_DOUBLE_EQ(s.stress, 3.0);
+  EXPECT_EQ(s.n, 64);
+}
+
+TEST(Config, UnknownKeySuggestsTheNearest) {
+  const std::string e = errorOf("[contact]\nmuu = 0.3\n");
+  EXPECT_NE(e.find(":2: unknown key 'contact.muu' (did you mean 'contact.mu'?)"), std::string::npos) << e;
+  const std::string s = errorOf("[sytem]\nn = 3\n");
+  EXPECT_NE(s.find("unknown section '[sytem]' (did you mean '[system]'?)"), std::string::npos) << s;
+}
+
+TEST(Config, WrongTypesAndRangesNameTheKey) {
+  EXPECT_NE(errorOf("[system]\nn = \"many\"\n").find("key 'system.n' expects an integer, got a string"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[system]\ndimension = 4\n").find("'system.dimension' must be 2 or 3"), std::string::npos);
+  EXPECT_NE(errorOf("[system]\nphi = 0.9\n").find("'system.phi' must be in (0, 0.80]"), std::string::npos);
+  EXPECT_NE(errorOf("[flow]\ncontrol = \"strain\"\n").find("must be one of \"stress\", \"rate\""), std::string::npos);
+  EXPECT_NE(errorOf("[contact]\nkn = -1.0\n").find(":2: key 'contact.kn' must be > 0"), std::string::npos);
+  EXPECT_NE(errorOf("", {"run.disp_max=0"}).find("--set run.disp_max"), std::string::npos);
+  EXPECT_NE(errorOf("[run\n").find(".toml:1"), std::string::npos);
+}
+
+TEST(Config, ResolvedSceneReadsBackTheSame) {
+  const Scene s = loadScene(sceneFile("[system]\nn = 321\nphi = 0.7\n[flow]\nstress = 2.5\n"), {});
+  const Scene t = loadScene(sceneFile(resolvedToml(s)), {});
+  EXPECT_EQ(resolvedToml(s), resolvedToml(t));
+  EXPECT_EQ(t.n, 321);
+  EXPECT_DOUBLE_EQ(t.stress, 2.5);
+}

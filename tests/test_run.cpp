@@ -1,0 +1,118 @@
+// Whole runs through runScene: short frictionless runs in 2D and 3D, the strain-0 evaluation, a physics
+// stop that keeps its files, and a regression against stored numbers (tests/data/regression.csv).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "engine/config.h"
+#include "engine/run.h"
+#include "h5_read.h"
+#include "test_data.h"
+
+using namespace thicket;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string freshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("thicket_run_" + name);
+  fs::remove_all(d);
+  return d.string();
+}
+
+int run(const std::vector<std::string>& sets, const std::string& dir) {
+  RunOptions o;
+  o.outDir = dir;
+  o.threads = 2;
+  return runScene(sceneFromOverrides(sets), o);
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+double jsonNumber(const std::string& json, const std::string& key) {
+  const auto p = json.find("\"" + key + "\": ");
+  return p == std::string::npos ? NAN : std::stod(json.substr(p + key.size() + 4));
+}
+
+}  // namespace
+
+TEST(Run, ShortFrictionless2DAnd3D) {
+  for (int d : {2, 3}) {
+    const std::string dir = freshDir("short" + std::to_string(d));
+    const std::vector<std::string> sets = {"system.dimension=" + std::to_string(d), "system.n=150",
+                                           std::string("system.phi=") + (d == 2 ? "0.76" : "0.50"),
+                                           "flow.stress=5", "run.strain_end=0.3", "output.progress_seconds=0"};
+    ASSERT_EQ(run(sets, dir), 0);
+    const std::string summary = slurp(dir + "/summary.json");
+    EXPECT_NE(summary.find("\"status\": \"completed\""), std::string::npos) << summary;
+    const auto overlap = fixture::readSeries(dir + "/rheo.h5", "/observables/max_overlap/value");
+    const auto strain = fixture::readSeries(dir + "/rheo.h5", "/observables/strain/value");
+    ASSERT_GE(strain.size(), 30u);
+    EXPECT_EQ(strain.front(), 0.0);
+    EXPECT_NEAR(strain.back(), 0.3, 1e-9);
+    EXPECT_LT(*std::max_element(overlap.begin(), overlap.end()), 0.05);
+    const auto eta = fixture::readSeries(dir + "/rheo.h5", "/observables/viscosity/value");
+    for (double e : eta) EXPECT_GT(e, 1.0);
+    EXPECT_TRUE(fs::exists(dir + "/scene.resolved.toml"));
+  }
+}
+
+TEST(Run, StrainEndZeroEvaluatesTheInitialStateOnce) {
+  const std::string dir = freshDir("zero");
+  ASSERT_EQ(run({"system.n=100", "system.phi=0.7", "run.strain_end=0", "output.progress_seconds=0"}, dir), 0);
+  const auto strain = fixture::readSeries(dir + "/rheo.h5", "/observables/strain/value");
+  ASSERT_EQ(strain.size(), 1u);
+  EXPECT_EQ(strain[0], 0.0);
+  EXPECT_EQ(jsonNumber(slurp(dir + "/summary.json"), "steps"), 0);
+}
+
+TEST(Run, OverlapBeyondTheLimitStopsWithStatusTwoAndKeepsTheFiles) {
+  const std::string dir = freshDir("overlap");
+  const int code = run({"system.n=150", "system.phi=0.78", "flow.stress=50", "contact.kn=20", "run.strain_end=2",
+                        "run.overlap_limit=0.02", "output.progress_seconds=0"},
+                       dir);
+  EXPECT_EQ(code, 2);
+  const std::string summary = slurp(dir + "/summary.json");
+  EXPECT_NE(summary.find("\"status\": \"overlap\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("beyond run.overlap_limit"), std::string::npos);
+  EXPECT_GE(fixture::readSeries(dir + "/rheo.h5", "/observables/strain/value").size(), 1u);
+}
+
+// Stored numbers from this engine on fixed inputs: a change in the physics shows up here.
+// Format: name, viscosity at strain 0, relative tolerance.
+TEST(Run, RegressionAgainstStoredNumbers) {
+  if (!fixture::haveShared()) GTEST_SKIP() << "../shared is not beside this clone";
+  std::ifstream in(fixture::dataDir() + "/regression.csv");
+  ASSERT_TRUE(in);
+  std::string line;
+  int checked = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream row(line);
+    std::string name, sets, value, tol;
+    std::getline(row, name, ',');
+    std::getline(row, sets, ',');
+    std::getline(row, value, ',');
+    std::getline(row, tol, ',');
+    std::vector<std::string> overrides = {"system.configuration=" + fixture::sharedDir() +
+                                              "/data/lfdem/D3N200VF0.45Bidi1.4_0.5Cubic_1.dat",
+                                          "run.strain_end=0", "output.progress_seconds=0"};
+    std::stringstream ss(sets);
+    for (std::string kv; ss >> kv;) overrides.push_back(kv);
+    const std::string dir = freshDir("regression_" + name);
+    ASSERT_EQ(run(overrides, dir), 0) << name;
+    const auto eta = fixture::readSeries(dir + "/rheo.h5", "/observables/viscosity/value");
+    ASSERT_EQ(eta.size(), 1u);
+    EXPECT_NEAR(eta[0], std::stod(value), std::stod(tol) * std::stod(value)) << name;
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);
+}
