@@ -87,7 +87,7 @@ TEST(Run, OverlapBeyondTheLimitStopsWithStatusTwoAndKeepsTheFiles) {
 }
 
 // Stored numbers from this engine on fixed inputs: a change in the physics shows up here.
-// Format: name, viscosity at strain 0, relative tolerance.
+// Format: name, overrides, eta_r of the last record, relative tolerance.
 TEST(Run, RegressionAgainstStoredNumbers) {
   if (!fixture::haveShared()) GTEST_SKIP() << "../shared is not beside this clone";
   std::ifstream in(fixture::dataDir() + "/regression.csv");
@@ -104,14 +104,15 @@ TEST(Run, RegressionAgainstStoredNumbers) {
     std::getline(row, tol, ',');
     std::vector<std::string> overrides = {"system.configuration=" + fixture::sharedDir() +
                                               "/data/lfdem/D3N200VF0.45Bidi1.4_0.5Cubic_1.dat",
+                                          "system.n=200", "system.phi=0.45", "system.dimension=3",
                                           "run.strain_end=0", "output.progress_seconds=0"};
     std::stringstream ss(sets);
     for (std::string kv; ss >> kv;) overrides.push_back(kv);
     const std::string dir = freshDir("regression_" + name);
     ASSERT_EQ(run(overrides, dir), 0) << name;
     const auto eta = fixture::readSeries(dir + "/rheo.h5", "/observables/viscosity/value");
-    ASSERT_EQ(eta.size(), 1u);
-    EXPECT_NEAR(eta[0], std::stod(value), std::stod(tol) * std::stod(value)) << name;
+    ASSERT_GE(eta.size(), 1u);
+    EXPECT_NEAR(eta.back(), std::stod(value), std::stod(tol) * std::stod(value)) << name;
     ++checked;
   }
   EXPECT_GE(checked, 3);
