@@ -28,7 +28,8 @@ std::string versionText() {
 }
 
 int appMain(int argc, char** argv) {
-  const int threads = settleThreadEnvironment(argc, argv);
+  const ThreadBudget budget = settleThreadEnvironment(argc, argv);
+  const int threads = budget.kernels;
   CLI::App app{"thicket: task-parallel LF-DEM for dense suspensions under shear"};
   app.require_subcommand(0, 1);
   bool version = false;
@@ -42,7 +43,9 @@ int appMain(int argc, char** argv) {
   run->add_option("scene", scenePath, "scene file (TOML)")->required();
   run->add_option("--set", sets, "override a scene key, e.g. --set contact.kn=5000")->take_all();
   run->add_option("--out", outDir, "output directory (default: the scene file's name)");
-  run->add_option("--threads", threadArg, "threads for TBB, CHOLMOD and BLAS (default: all cores)");
+  int solverThreads = 1;
+  run->add_option("--threads", threadArg, "threads for the TBB kernels (default: all cores)");
+  run->add_option("--solver-threads", solverThreads, "threads for CHOLMOD's OpenMP and BLAS (default 1)");
   run->add_option("--seed", seed, "seed of the generated packing (overrides system.seed)");
 
   auto* init = app.add_subcommand("init", "write a random non-overlapping bidisperse packing");
@@ -60,6 +63,7 @@ int appMain(int argc, char** argv) {
   init->add_option("--format", format, "lfdem (LF_DEM text) or thicket")
       ->check(CLI::IsMember({"lfdem", "thicket"}))->default_val("lfdem");
   init->add_option("--threads", threadArg, "threads");
+  init->add_option("--solver-threads", solverThreads, "unused by init");
 
   try {
     app.parse(argc, argv);

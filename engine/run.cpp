@@ -98,6 +98,9 @@ int runScene(Scene s, const RunOptions& o) {
   if (lmin <= 2 * cut)
     throw InputError(s.locate("system.n") + ": the box (" + std::to_string(lmin) +
                      " a) is too small for the pair cutoff " + std::to_string(cut) + " a: use more particles");
+  // The skin keeps the matrix pattern (and its symbolic analysis) for many steps; in 3D a wide skin costs
+  // more fill-in than the saved analyses (bench/README.md), so the default is narrower there.
+  if (s.pair_skin < 0) s.pair_skin = p.dimension == 2 ? 0.5 : 0.1;
   s.pair_skin = std::min(s.pair_skin, 0.999 * (0.5 * lmin - cut));
   prepareOutputDir(o.outDir);
   return p.dimension == 2 ? runLoop<3>(s, std::move(p), modelOf(s), o) : runLoop<6>(s, std::move(p), modelOf(s), o);

@@ -45,7 +45,7 @@ struct Scene {
   double dt_max = -1.0;            // <= 0: off
   double dt_min = -1.0;            // <= 0: off; a smaller step stops the run
   double overlap_limit = 0.2;      // an overlap beyond this (units of abar) stops the run (status 2)
-  double pair_skin = 0.5;          // pair-list skin (units of a): the matrix pattern lives until it is used up
+  double pair_skin = -1.0;         // pair-list skin (units of a); < 0: 0.5 in 2D, 0.1 in 3D (bench/README.md)
   // [output]
   double interval = 0.01;          // strain between records of rheo.h5
   double progress_seconds = 10.0;  // wall seconds between progress lines (0: off)

@@ -2,29 +2,39 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 #include <thread>
 
 namespace thicket {
+namespace {
 
-int settleThreadEnvironment(int argc, char** argv) {
-  int threads = 0;
+int optionValue(int argc, char** argv, const char* name) {
+  const std::size_t len = std::strlen(name);
   for (int k = 1; k < argc; ++k) {
-    const char* a = argv[k];
-    if (std::strcmp(a, "--threads") == 0 && k + 1 < argc) threads = std::atoi(argv[k + 1]);
-    else if (std::strncmp(a, "--threads=", 10) == 0) threads = std::atoi(a + 10);
+    if (std::strcmp(argv[k], name) == 0 && k + 1 < argc) return std::atoi(argv[k + 1]);
+    if (std::strncmp(argv[k], name, len) == 0 && argv[k][len] == '=') return std::atoi(argv[k] + len + 1);
   }
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (std::getenv("THICKET_THREADS_SETTLED")) return threads;
-  const std::string t = std::to_string(threads);
+  return 0;
+}
+
+}  // namespace
+
+ThreadBudget settleThreadEnvironment(int argc, char** argv) {
+  ThreadBudget b;
+  b.kernels = optionValue(argc, argv, "--threads");
+  if (b.kernels <= 0) b.kernels = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  b.solver = std::max(1, optionValue(argc, argv, "--solver-threads"));
+  if (std::getenv("THICKET_THREADS_SETTLED")) return b;
+  const std::string t = std::to_string(b.solver);
   setenv("OMP_THREAD_LIMIT", t.c_str(), 0);
   setenv("OMP_NUM_THREADS", t.c_str(), 0);
   setenv("OPENBLAS_NUM_THREADS", t.c_str(), 0);
   setenv("THICKET_THREADS_SETTLED", "1", 1);
   execv("/proc/self/exe", argv);
-  return threads;  // exec failed: run on with what the runtime already has
+  return b;  // exec failed: run on with what the runtime already has
 }
 
 }  // namespace thicket

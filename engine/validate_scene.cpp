@@ -54,7 +54,7 @@ void validateScene(Scene& s) {
   require(s, s.disp_max > 0 && s.disp_max < 1, "run.disp_max", "must be in (0, 1)");
   require(s, s.dt_max <= 0 || s.dt_min <= 0 || s.dt_min < s.dt_max, "run.dt_min", "must be below run.dt_max");
   require(s, s.overlap_limit > 0 && s.overlap_limit < 2, "run.overlap_limit", "must be in (0, 2)");
-  require(s, s.pair_skin >= 0 && s.pair_skin <= 5, "run.pair_skin", "must be in [0, 5]");
+  require(s, s.pair_skin <= 5, "run.pair_skin", "must be at most 5 (negative: the default for the dimension)");
   require(s, s.interval > 0, "output.interval", "must be > 0");
   require(s, s.progress_seconds >= 0, "output.progress_seconds", "must be >= 0");
 }

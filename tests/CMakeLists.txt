@@ -14,7 +14,7 @@ target_compile_definitions(thicket_tests PRIVATE
 include(GoogleTest)
 # CHOLMOD's OpenMP and BLAS threads are capped as the thicket program caps them (engine/threads.h).
 gtest_discover_tests(thicket_tests
-  PROPERTIES ENVIRONMENT "OMP_THREAD_LIMIT=2;OPENBLAS_NUM_THREADS=2"
+  PROPERTIES ENVIRONMENT "OMP_THREAD_LIMIT=1;OPENBLAS_NUM_THREADS=1"
   DISCOVERY_TIMEOUT 60)
 
 add_test(NAME bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_input.sh $<TARGET_FILE:thicket>)

@@ -1,0 +1,78 @@
+// Micro benchmarks per kernel and one whole step, on S2 and S3 (bench/scenes.h). Argument: dimension.
+#include <benchmark/benchmark.h>
+
+#include "engine/dynamics.h"
+#include "engine/neighbors.h"
+#include "scenes.h"
+
+using namespace thicket;
+
+namespace {
+
+PairCriterion criterion() {
+  PairCriterion c;
+  c.rangeFactor = 2.5;
+  c.skin = 0.5;
+  return c;
+}
+
+void CellList(benchmark::State& st) {
+  const Packing& p = bench::scenePacking(static_cast<int>(st.range(0)));
+  for (auto _ : st) benchmark::DoNotOptimize(buildCells(p.box, p.position, 4.0));
+}
+
+void PairListBuild(benchmark::State& st) {
+  const Packing& p = bench::scenePacking(static_cast<int>(st.range(0)));
+  for (auto _ : st) benchmark::DoNotOptimize(buildPairList(p.box, p.position, p.radius, criterion()));
+}
+
+void PairUpdate(benchmark::State& st) {
+  const Packing& p = bench::scenePacking(static_cast<int>(st.range(0)));
+  PairSet s;
+  installPairList(s, buildPairList(p.box, p.position, p.radius, criterion()), p.radius);
+  Model m;
+  for (auto _ : st) updatePairs(s, p.box, p.position, p.radius, m);
+  st.counters["pairs"] = s.size();
+}
+
+template <int D>
+void WithDynamics(benchmark::State& st, int what) {
+  const Packing& p = bench::scenePacking(D == 3 ? 2 : 3);
+  Dynamics<D> dyn(p, Model{}, makeCholmodSolver(), 0.5);
+  dyn.assemble();
+  dyn.factorize();
+  std::vector<double> rhs(2 * D * p.size(), 1.0), x;
+  for (auto _ : st) {
+    switch (what) {
+      case 0: dyn.assemble(); break;
+      case 1: makeCholmodSolver()->analyze(dyn.layout().pattern); break;
+      case 2: dyn.factorize(); break;
+      case 3: dyn.solve(rhs, x, 2); break;
+      default: {
+        const Evaluation e = dyn.evaluate(FlowControl{true, 10.0 / (6 * M_PI), 0});
+        dyn.advance(1e-3 / std::max(e.maxSpeed, std::abs(e.shearRate)), e.shearRate);
+      }
+    }
+  }
+  st.counters["nnz"] = dyn.layout().pattern.nnz();
+}
+
+}  // namespace
+
+
+
+void Assembly(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 0) : WithDynamics<6>(st, 0); }
+void CholmodAnalyse(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 1) : WithDynamics<6>(st, 1); }
+void CholmodFactorise(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 2) : WithDynamics<6>(st, 2); }
+void CholmodSolve(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 3) : WithDynamics<6>(st, 3); }
+void WholeStep(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 4) : WithDynamics<6>(st, 4); }
+
+#define SCENES ->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)
+BENCHMARK(CellList) SCENES;
+BENCHMARK(PairListBuild) SCENES;
+BENCHMARK(PairUpdate) SCENES;
+BENCHMARK(Assembly) SCENES;
+BENCHMARK(CholmodAnalyse) SCENES;
+BENCHMARK(CholmodFactorise) SCENES;
+BENCHMARK(CholmodSolve) SCENES;
+BENCHMARK(WholeStep) SCENES;
