@@ -38,7 +38,7 @@ void PairUpdate(benchmark::State& st) {
 template <int D>
 void WithDynamics(benchmark::State& st, int what) {
   const Packing& p = bench::scenePacking(D == 3 ? 2 : 3);
-  Dynamics<D> dyn(p, Model{}, makeCholmodSolver(), 0.5);
+  Dynamics<D> dyn(p, Model{}, makeCholmodSolver(), D == 3 ? 0.5 : 0.1);  // the run defaults (run.pair_skin)
   dyn.assemble();
   dyn.factorize();
   std::vector<double> rhs(2 * D * p.size(), 1.0), x;
