@@ -7,7 +7,7 @@ add_library(thicket_engine STATIC
   config.cpp validate_scene.cpp steady_state.cpp h5_writer.cpp timing.cpp
   run.cpp run_loop.cpp threads.cpp app.cpp)
 target_include_directories(thicket_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
-target_link_libraries(thicket_engine PUBLIC thicket_kernels TBB::tbb PRIVATE CHOLMOD::CHOLMOD ${HDF5_C_LIBRARIES}
+target_link_libraries(thicket_engine PUBLIC thicket_kernels TBB::tbb ${CMAKE_DL_LIBS} PRIVATE CHOLMOD::CHOLMOD ${HDF5_C_LIBRARIES}
   tomlplusplus::tomlplusplus CLI11::CLI11 Threads::Threads)
 
 add_executable(thicket main.cpp)

@@ -3,6 +3,8 @@
 #include <tbb/global_control.h>
 #include <tbb/version.h>
 
+#include <dlfcn.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -18,13 +20,20 @@
 
 namespace thicket {
 
+// The BLAS library the process actually resolved (Debian's libblas.so.3 is an alternative), via dladdr.
+std::string blasLibrary() {
+  void* sym = dlsym(RTLD_DEFAULT, "dgemm_");
+  Dl_info info;
+  std::string name = sym && dladdr(sym, &info) && info.dli_fname ? info.dli_fname : "not resolved";
+  using Config = char* (*)();
+  if (auto cfg = reinterpret_cast<Config>(dlsym(RTLD_DEFAULT, "openblas_get_config"))) name += " (" + std::string(cfg()) + ")";
+  return name;
+}
+
 std::string versionText() {
   return std::string("thicket ") + kVersion + " (git " + kGitRevision + ")\n" + "TBB " + TBB_VERSION_STRING +
-         "\n" + cholmodVersion() + "\n" + hdf5Version() + "\nBLAS: " +
-         (std::getenv("OPENBLAS_NUM_THREADS") ? "OpenBLAS (via libblas.so.3 alternative), threads " +
-                                                    std::string(std::getenv("OPENBLAS_NUM_THREADS"))
-                                              : "libblas.so.3") +
-         "\n";
+         "\n" + cholmodVersion() + "\n" + hdf5Version() + "\nBLAS: " + blasLibrary() + ", threads " +
+         (std::getenv("OPENBLAS_NUM_THREADS") ? std::getenv("OPENBLAS_NUM_THREADS") : "unset") + "\n";
 }
 
 int appMain(int argc, char** argv) {
