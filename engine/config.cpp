@@ -35,6 +35,8 @@ const std::vector<KeyInfo>& keyTable() {
       {"flow.stress", &Scene::stress, {}},
       {"flow.rate", &Scene::rate, {}},
       {"contact.mu", &Scene::mu, {}},
+      {"contact.friction_law", &Scene::friction_law, {"critical_load", "coulomb"}},
+      {"contact.friction_cap", &Scene::friction_cap, {"mu_fn", "mu_fn_minus_f0"}},
       {"contact.kn", &Scene::kn, {}},
       {"contact.kn_scaling", &Scene::kn_scaling, {"none", "stress", "adaptive"}},
       {"contact.target_overlap", &Scene::target_overlap, {}},
@@ -182,6 +184,7 @@ void applyPreset(Scene& s) {
   const bool lfdem = s.preset == "lfdem";
   if (!s.given.count("model.einstein")) s.einstein = !lfdem;
   if (!s.given.count("model.rotational_stresslet")) s.rotational_stresslet = lfdem ? "YM" : "YH";
+  if (!s.given.count("contact.friction_cap")) s.friction_cap = lfdem ? "mu_fn_minus_f0" : "mu_fn";
 }
 
 std::string formatValue(const Scene& s, const KeyInfo& k) {

@@ -19,13 +19,18 @@ Dynamics<D>::Dynamics(Packing packing, const Model& model, std::unique_ptr<Linea
   u_.assign(n, Vec3::Zero());
   U_ = W_ = u_;
   columns_.resize(n);
-  rebuildPairList();
-  Timers::Scope t(timers_, Region::kPairs);
-  updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_);  // start-up update, dt = 0
+  rebuildPairList();  // includes the start-up update of all pairs with dt = 0
 }
 
 template <int D>
 void Dynamics<D>::rebuildPairList() {
+  relist();
+  Timers::Scope t(timers_, Region::kPairs);
+  updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_);
+}
+
+template <int D>
+void Dynamics<D>::relist() {
   PairList list;
   {
     Timers::Scope t(timers_, Region::kCellList);
@@ -114,11 +119,25 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow) {
     finite = finite && U_[i].allFinite() && W_[i].allFinite();
   }
   ev.maxSpeed = std::sqrt(vmax2);
+  if (model_.friction) ev.maxSliding = maxSlidingSpeed(ev.shearRate);
   if (!finite || !ev.stress.allFinite()) {
     ev.ok = false;
     ev.failure = "non-finite velocity, shear rate or stress";
   }
   return ev;
+}
+
+template <int D>
+double Dynamics<D>::maxSlidingSpeed(double rate) const {
+  double v = 0;
+  const auto& a = packing_.radius;
+  for (int k = 0; k < pairs_.size(); ++k) {
+    if (pairs_.kind[k] != PairKind::kContact) continue;
+    const int i = pairs_.list.first[k], j = pairs_.list.second[k];
+    const Vec3 uj = U_[j] + Vec3(pairs_.zOffset[k] * rate * packing_.box.lz, 0, 0);
+    v = std::max(v, friction::slidingVelocity(pairs_.normal[k], a[i], a[j], U_[i], W_[i], uj, W_[j]).norm());
+  }
+  return v;
 }
 
 template <int D>
@@ -133,9 +152,10 @@ void Dynamics<D>::advance(double dt, double rate) {
     packing_.box.wrap(packing_.position[i]);
     drift_[i] += u_[i] * dt;
   }
-  if (needsRebuild()) rebuildPairList();
+  if (needsRebuild()) relist();
   Timers::Scope t(timers_, Region::kPairs);
-  updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_);
+  const PairMotion motion{&U_, &W_, rate, dt, nullptr};
+  updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_, &motion);
 }
 
 template class Dynamics<3>;

@@ -28,6 +28,7 @@ struct Evaluation {
   StressSplit split;
   Mat3 stress = Mat3::Zero();  // total at the chosen rate, internal units
   double maxSpeed = 0;         // largest non-affine translational speed
+  double maxSliding = 0;       // largest tangential contact-point speed (friction on)
 };
 
 template <int D>
@@ -56,10 +57,12 @@ class Dynamics {
   void assemble();                       // R_FU values (and the symbolic analysis when the pattern is new)
   bool factorize();                      // false if not positive definite
   void solve(const std::vector<double>& rhs, std::vector<double>& x, int ncols);
-  void rebuildPairList();
+  void rebuildPairList();                // a new pair list (history carried), then a pair update with dt = 0
 
  private:
   bool needsRebuild() const;
+  void relist();  // a new pair list and matrix layout; the pairs need an update before use
+  double maxSlidingSpeed(double shearRate) const;
 
   Packing packing_;
   Model model_;

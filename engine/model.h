@@ -1,5 +1,6 @@
 // The physical model of a run as plain data: every switch of physics.md that a scene can set.
 #pragma once
+#include "kernels/friction.h"
 
 namespace thicket {
 
@@ -12,7 +13,8 @@ struct Model {
   double drag = 1.0;         // one-body Stokes drag multiplier (sd_coeff, §2.5)
   double kn = 2000.0;        // normal stiffness actually used, F0/a (§3.2)
   double relaxationTime = 1e-3;  // contact dashpot t_r, t*; <= 0: lubrication value at contact (§3.6)
-  bool friction = false;     // tangential contact forces (the friction issue)
+  bool friction = false;     // tangential contact forces (mu > 0); off: no stretch is tracked
+  friction::Parameters frictionLaw;  // law, cap, mu, kt, F0 (physics.md §3.3-§3.4)
   bool einstein = true;      // (1 + 5 phi/2) on the solvent stress (§5.3)
   bool rotationalYH = true;  // Y^H (paper) or Y^M (LF_DEM) in the rotational stresslet (§2.7)
 

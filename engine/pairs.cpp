@@ -9,13 +9,19 @@ namespace thicket {
 
 void installPairList(PairSet& p, PairList list, const std::vector<double>& a) {
   const int m = list.size();
-  std::vector<int> state(m, contact::kNone);
+  std::vector<int> state(m, contact::kNone), zoff(m, 0);
+  std::vector<Vec3> stretch(m, Vec3::Zero()), normal(m, Vec3::UnitX());
   // Both lists are sorted by (first, second): merge to carry the history across the rebuild.
   for (int k = 0, o = 0; k < m && o < p.size();) {
     const auto newKey = std::make_pair(list.first[k], list.second[k]);
     const auto oldKey = std::make_pair(p.list.first[o], p.list.second[o]);
     if (newKey == oldKey) {
-      state[k++] = p.state[o++];
+      state[k] = p.state[o];
+      stretch[k] = p.stretch[o];
+      normal[k] = p.normal[o];
+      zoff[k] = p.zOffset[o];
+      ++k;
+      ++o;
     } else if (newKey < oldKey) {
       ++k;
     } else {
@@ -24,27 +30,62 @@ void installPairList(PairSet& p, PairList list, const std::vector<double>& a) {
   }
   p.list = std::move(list);
   p.state = std::move(state);
+  p.stretch = std::move(stretch);
+  p.normal = std::move(normal);
+  p.zOffset = std::move(zoff);
   p.scalars.resize(m);
   tbb::parallel_for(tbb::blocked_range<int>(0, m, 512), [&](const tbb::blocked_range<int>& r) {
     for (int k = r.begin(); k != r.end(); ++k)
       p.scalars[k] = lub::geometricScalars(a[p.list.first[k]], a[p.list.second[k]]);
   });
   p.rij.resize(m);
-  p.normal.resize(m);
   p.gap.resize(m);
-  p.zOffset.resize(m);
   p.kind.resize(m);
   p.factors.resize(m);
   p.resistance.resize(m);
+  p.tangential.assign(m, Vec3::Zero());
 }
 
+namespace {
+
+// Tangential part of a contact (physics.md §3.3, §3.4): increment with the old geometry, then the law.
+void tangentialUpdate(PairSet& p, int k, int i, int j, const Vec3& oldNormal, int oldZOffset, bool wasContact,
+                      double abar, double fn, const Box& box, const std::vector<double>& a, const Model& m,
+                      const PairMotion* motion) {
+  const friction::Parameters& law = m.frictionLaw;
+  if (law.law == friction::Law::kCriticalLoad && fn < law.f0) {  // below F0: nothing to pay for
+    p.stretch[k].setZero();
+    p.tangential[k].setZero();
+    p.state[k] = contact::kFrictionless;
+    return;
+  }
+  Vec3 stretch = motion && motion->base ? (*motion->base)[k] : p.stretch[k];
+  if (!wasContact) {
+    stretch.setZero();  // a new contact starts unstretched (physics.md §3.1)
+  } else if (motion && motion->dt != 0.0) {
+    const auto& U = *motion->U;
+    const auto& W = *motion->W;
+    const Vec3 ujImage = U[j] + Vec3(oldZOffset * motion->shearRate * box.lz, 0, 0);
+    stretch += friction::slidingVelocity(oldNormal, a[i], a[j], U[i], W[i], ujImage, W[j]) * motion->dt;
+  }
+  const auto r = friction::frictionLaw(law, stretch, p.normal[k], abar, fn);
+  p.stretch[k] = r.stretch;
+  p.tangential[k] = r.state >= contact::kLocked ? r.force : Vec3::Zero();
+  p.state[k] = r.state;
+}
+
+}  // namespace
+
 void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a,
-                 const Model& m) {
+                 const Model& m, const PairMotion* motion) {
   const contact::DashpotCoefficients dash =
       contact::dashpotCoefficients(m.kn, m.relaxationTime, m.delta, m.tangential(), m.friction);
   tbb::parallel_for(tbb::blocked_range<int>(0, p.size(), 512), [&](const tbb::blocked_range<int>& r) {
     for (int k = r.begin(); k != r.end(); ++k) {
       const int i = p.list.first[k], j = p.list.second[k];
+      const Vec3 oldNormal = p.normal[k];
+      const int oldZOffset = p.zOffset[k];
+      const bool wasContact = p.state[k] != contact::kNone;
       const Vec3 d = box.separation(x[i], x[j], p.zOffset[k]);
       const double dist = d.norm();
       const double abar = 0.5 * (a[i] + a[j]);
@@ -54,12 +95,19 @@ void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const s
       p.gap[k] = xi;
       if (xi <= 0.0) {  // contact: the dashpot replaces lubrication (physics.md §3.1, §3.6)
         p.kind[k] = PairKind::kContact;
-        if (p.state[k] == contact::kNone) p.state[k] = contact::kFrictionless;
         p.factors[k] = {0.0, 0.0};
         p.resistance[k] = lub::scaledResistance(p.scalars[k], dash.cn, dash.ct);
         if (dash.ct == 0.0) p.resistance[k] = lub::squeezeOnly(p.resistance[k]);
+        if (m.friction) {
+          const double fn = contact::normalSpringForce(m.kn, abar, xi);
+          tangentialUpdate(p, k, i, j, oldNormal, oldZOffset, wasContact, abar, fn, box, a, m, motion);
+        } else {
+          p.state[k] = contact::kFrictionless;
+        }
       } else {
         p.state[k] = contact::kNone;
+        p.stretch[k].setZero();
+        p.tangential[k].setZero();
         if (xi < m.maxGap && m.lubrication != LubricationModel::kNone) {
           p.kind[k] = PairKind::kLubrication;
           p.factors[k] = lub::gapFactors(xi, m.delta);
@@ -76,7 +124,7 @@ void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const s
 }
 
 double maxOverlap(const PairSet& p) {
-  double m = 0.0;
+  double m = 0;
   for (int k = 0; k < p.size(); ++k)
     if (p.kind[k] == PairKind::kContact) m = std::max(m, -p.gap[k]);
   return m;

@@ -24,16 +24,29 @@ struct PairSet {
   std::vector<int> state;                 // contact state label 0..3 (physics.md §3.4)
   std::vector<lub::GapFactors> factors;   // f_X, f_Y (lubrication pairs)
   std::vector<lub::ResistanceScalars> resistance;  // scalars of the R_FU blocks (zero when idle)
+  std::vector<Vec3> stretch;              // tangential stretch xi_t (carried across steps and rebuilds)
+  std::vector<Vec3> tangential;           // tangential spring force on i (state >= 2), zero otherwise
 
   int size() const { return list.size(); }
 };
 
-// Installs a new pair list, carrying the contact state of pairs present in the old one.
+// Installs a new pair list, carrying state, stretch and previous geometry of pairs present in the old one;
+// the per-step fields are refreshed by the next updatePairs.
 void installPairList(PairSet& pairs, PairList list, const std::vector<double>& radius);
 
-// The pair kernel over all listed pairs (TBB parallel): refreshes everything from the positions.
+// The step just taken, for the tangential stretch increment of contacts that were already in contact:
+// xi_t = base + v_t dt with v_t from the total velocities and the geometry before the move (physics.md §3.3).
+struct PairMotion {
+  const std::vector<Vec3>* U = nullptr;  // total velocities at the pre-move positions
+  const std::vector<Vec3>* W = nullptr;  // total angular velocities
+  double shearRate = 0, dt = 0;
+  const std::vector<Vec3>* base = nullptr;  // stretch to increment (default: the pair set's own)
+};
+
+// The pair kernel over all listed pairs (TBB parallel): stretch increment (with a motion), then geometry,
+// contact state, springs and friction law, lubrication factors and resistance scalars, from the positions.
 void updatePairs(PairSet& pairs, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a,
-                 const Model& m);
+                 const Model& m, const PairMotion* motion = nullptr);
 
 // Largest overlap -xi over contacts (0 when none).
 double maxOverlap(const PairSet& pairs);

@@ -83,6 +83,11 @@ Model modelOf(const Scene& s) {
   m.kn = s.kn * (s.kn_scaling == "stress" ? s.stress : 1.0);
   m.relaxationTime = s.relaxation_time;
   m.friction = s.mu > 0;
+  m.frictionLaw.law = s.friction_law == "coulomb" ? friction::Law::kCoulomb : friction::Law::kCriticalLoad;
+  m.frictionLaw.cap = s.friction_cap == "mu_fn" ? friction::Cap::kMuFn : friction::Cap::kMuFnMinusF0;
+  m.frictionLaw.mu = s.mu;
+  m.frictionLaw.kt = s.kt_ratio * m.kn;
+  m.frictionLaw.f0 = 1.0;  // the critical load is the internal force unit
   m.einstein = s.einstein;
   m.rotationalYH = s.rotational_stresslet == "YH";
   return m;

@@ -50,9 +50,9 @@ std::string humanSeconds(double s) {
 
 }  // namespace
 
-double adaptiveStep(double dispMax, double maxSpeed, double rate) {
-  const double r = std::abs(rate);
-  double dt = maxSpeed > 0 ? dispMax / maxSpeed : (r > 0 ? dispMax / r : dispMax);
+double adaptiveStep(double dispMax, double maxSpeed, double maxSliding, double rate) {
+  const double r = std::abs(rate), v = std::max(maxSpeed, maxSliding);
+  double dt = v > 0 ? dispMax / v : (r > 0 ? dispMax / r : dispMax);
   if (dt * r > dispMax) dt = dispMax / r;
   return dt;
 }
@@ -128,7 +128,7 @@ int runLoop(const Scene& s, Packing packing, const Model& model, const RunOption
         break;
       }
     }
-    double dt = adaptiveStep(dispMax, ev.maxSpeed, ev.shearRate);
+    double dt = adaptiveStep(dispMax, ev.maxSpeed, ev.maxSliding, ev.shearRate);
     if (s.dt_max > 0) dt = std::min(dt, s.dt_max);
     if (s.dt_min > 0 && dt < s.dt_min) {
       status = "timestep_collapse";

@@ -11,7 +11,8 @@ namespace thicket {
 template <int D>
 int runLoop(const Scene& scene, Packing packing, const Model& model, const RunOptions& options);
 
-// The adaptive step of physics.md §4.7 (frictionless: no sliding speed), before output shortening.
-double adaptiveStep(double dispMax, double maxSpeed, double shearRate);
+// The adaptive step of physics.md §4.7, before output shortening: disp_max over the largest non-affine
+// speed or contact sliding speed, and strain per step at most disp_max.
+double adaptiveStep(double dispMax, double maxSpeed, double maxSliding, double shearRate);
 
 }  // namespace thicket

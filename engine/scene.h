@@ -22,7 +22,9 @@ struct Scene {
   double stress = 10.0;            // sigma/sigma0
   double rate = 1.0;               // shear rate in sigma0/eta0 (rate control)
   // [contact]
-  double mu = 0.0;                 // friction coefficient (0: frictionless)
+  double mu = 1.0;                 // friction coefficient (0: frictionless)
+  std::string friction_law = "critical_load";  // "critical_load" (friction only while F_n >= F0) or "coulomb"
+  std::string friction_cap = "mu_fn";  // paper: "mu_fn"; lfdem preset: "mu_fn_minus_f0" (critical load only)
   double kn = 2000.0;              // normal stiffness, F0/a
   std::string kn_scaling = "none"; // "none", "stress" (kn x sigma/sigma0), "adaptive"
   double target_overlap = 0.03;    // for "adaptive"

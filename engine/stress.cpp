@@ -31,7 +31,7 @@ StressSplit stressSplit(const PairSet& p, const Box& box, const std::vector<Vec3
       } else if (p.kind[k] == PairKind::kContact) {
         const auto& d = p.resistance[k];
         const double abar = 0.5 * (a[i] + a[j]);
-        const Vec3 spring = -contact::normalSpringForce(m.kn, abar, p.gap[k]) * n;
+        const Vec3 spring = -contact::normalSpringForce(m.kn, abar, p.gap[k]) * n + p.tangential[k];
         const Vec3 dash0 = contact::dashpotForceOnI(d, n, v.uC[i], v.wC[i], v.uC[j], v.wC[j]);
         const Vec3 uiT = v.uR[i] + unitAffineVelocity(x[i]);
         const Vec3 ujT = v.uR[j] + unitAffineVelocity(x[j]) + Vec3(p.zOffset[k] * box.lz, 0, 0);

@@ -31,8 +31,6 @@ void validateScene(Scene& s) {
   if (s.control == "stress") require(s, s.stress > 0, "flow.stress", "must be > 0");
   if (s.control == "rate") require(s, s.rate > 0, "flow.rate", "must be > 0");
   require(s, s.mu >= 0, "contact.mu", "must be >= 0");
-  require(s, s.mu == 0, "contact.mu",
-          "> 0 needs the friction model, which this version does not have yet: use contact.mu = 0");
   require(s, s.kn > 0, "contact.kn", "must be > 0");
   require(s, s.kn_scaling != "adaptive", "contact.kn_scaling",
           "= \"adaptive\" is not available yet: use \"none\" or \"stress\"");

@@ -23,7 +23,7 @@ def check(cond, what):
 with tempfile.TemporaryDirectory() as tmp:
     scene = f"{tmp}/tiny.toml"
     with open(scene, "w") as f:
-        f.write("[system]\nn = 120\nphi = 0.72\n[flow]\nstress = 2.0\n[run]\nstrain_end = 0.2\n"
+        f.write("[system]\nn = 120\nphi = 0.72\n[contact]\nmu = 0.0\n[flow]\nstress = 2.0\n[run]\nstrain_end = 0.2\n"
                 "transient = 0.0\n[output]\ninterval = 0.02\nprogress_seconds = 0\n")
     out = f"{tmp}/tiny"
     proc = subprocess.run([thicket, "run", scene, "--out", out, "--threads", "2"], capture_output=True, text=True)

@@ -49,7 +49,8 @@ TEST(Run, ShortFrictionless2DAnd3D) {
     const std::string dir = freshDir("short" + std::to_string(d));
     const std::vector<std::string> sets = {"system.dimension=" + std::to_string(d), "system.n=150",
                                            std::string("system.phi=") + (d == 2 ? "0.76" : "0.50"),
-                                           "flow.stress=5", "run.strain_end=0.3", "output.progress_seconds=0"};
+                                           "flow.stress=5", "run.strain_end=0.3", "output.progress_seconds=0",
+                                           "contact.mu=0"};
     ASSERT_EQ(run(sets, dir), 0);
     const std::string summary = slurp(dir + "/summary.json");
     EXPECT_NE(summary.find("\"status\": \"completed\""), std::string::npos) << summary;

@@ -1,0 +1,169 @@
+// Friction kernels and contact dynamics: the critical load switch, the Coulomb cap, the tangent-plane
+// stretch, rigid rotation, Newton's third law and torque balance, the overlap relaxation time, and
+// contact history across rebuilds and the sheared boundary.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "engine/dynamics.h"
+#include "kernels/friction.h"
+
+using namespace thicket;
+
+namespace {
+
+friction::Parameters law(friction::Cap cap = friction::Cap::kMuFn, double mu = 1.0) {
+  friction::Parameters p;
+  p.cap = cap;
+  p.mu = mu;
+  p.kt = 1000.0;
+  p.f0 = 1.0;
+  return p;
+}
+
+Model frictionalModel(double kn = 2000.0) {
+  Model m;
+  m.kn = kn;
+  m.friction = true;
+  m.frictionLaw = law();
+  m.frictionLaw.kt = 0.5 * kn;
+  return m;
+}
+
+Packing pair2D(const Vec3& xi, const Vec3& xj, double lx = 30.0, double lz = 30.0, double offset = 0.0) {
+  Packing p;
+  p.dimension = 2;
+  p.box = Box{lx, 0.0, lz, offset};
+  p.position = {xi, xj};
+  p.radius = {1.0, 1.0};
+  for (auto& x : p.position) p.box.wrap(x);
+  return p;
+}
+
+}  // namespace
+
+TEST(Friction, CriticalLoadSwitchesAtF0) {
+  const Vec3 n = Vec3::UnitX(), stretch(0.0, 0.0, 1e-5);
+  const auto below = friction::frictionLaw(law(), stretch, n, 1.0, 1.0 - 1e-9);
+  EXPECT_EQ(below.state, contact::kFrictionless);
+  EXPECT_EQ(below.stretch.norm(), 0.0);  // the stretch is forgotten below F0
+  const auto at = friction::frictionLaw(law(), stretch, n, 1.0, 1.0);
+  EXPECT_EQ(at.state, contact::kLocked);
+  EXPECT_NEAR(at.force.z(), 1000.0 * 1e-5, 1e-15);
+  // the LF_DEM cap is zero at F0, so any stretch slides there
+  const auto lf = friction::frictionLaw(law(friction::Cap::kMuFnMinusF0), stretch, n, 1.0, 1.0);
+  EXPECT_EQ(lf.state, contact::kSliding);
+  EXPECT_NEAR(lf.force.norm(), 0.0, 1e-15);
+}
+
+TEST(Friction, SlidingForceEqualsTheCap) {
+  const Vec3 n = Vec3(1.0, 0.0, 1.0).normalized(), stretch(-0.3, 0.0, 0.3);
+  for (double mu : {0.1, 0.5, 1.0}) {
+    const double fn = 7.0, abar = 1.2;
+    const auto paper = friction::frictionLaw(law(friction::Cap::kMuFn, mu), stretch, n, abar, fn);
+    EXPECT_EQ(paper.state, contact::kSliding);
+    EXPECT_NEAR(paper.force.norm(), mu * fn, 1e-12);
+    EXPECT_NEAR((paper.force - 1000.0 * abar * paper.stretch).norm(), 0.0, 1e-12);  // rescaled stretch
+    const auto lfdem = friction::frictionLaw(law(friction::Cap::kMuFnMinusF0, mu), stretch, n, abar, fn);
+    EXPECT_NEAR(lfdem.force.norm(), mu * (fn - 1.0), 1e-12);
+  }
+  friction::Parameters coulomb = law();
+  coulomb.law = friction::Law::kCoulomb;
+  EXPECT_EQ(friction::frictionLaw(coulomb, Vec3(0, 0, 1e-6), Vec3::UnitX(), 1.0, 0.5).state, contact::kLocked);
+}
+
+TEST(Friction, StretchStaysInTheTangentPlaneWhenThePairRotates) {
+  Vec3 stretch(0.0, 0.0, 1e-3);
+  for (int k = 1; k <= 20; ++k) {
+    const double angle = 0.05 * k;
+    const Vec3 n(std::cos(angle), 0.0, std::sin(angle));
+    const auto r = friction::frictionLaw(law(), stretch, n, 1.0, 50.0);
+    EXPECT_NEAR(r.stretch.dot(n), 0.0, 1e-15);
+    EXPECT_NEAR(r.force.dot(n), 0.0, 1e-12);
+    stretch = r.stretch;
+  }
+}
+
+TEST(Friction, RigidRotationOfAStickingPairCarriesNoSlidingVelocity) {
+  std::mt19937_64 rng(2);
+  std::normal_distribution<double> g;
+  for (int t = 0; t < 100; ++t) {
+    const double ai = 1.0, aj = 1.4, r = 2.38;  // slightly overlapping
+    const Vec3 n = Vec3(g(rng), g(rng), g(rng)).normalized();
+    const Vec3 xi(g(rng), g(rng), g(rng)), xj = xi + r * n, c(g(rng), g(rng), g(rng));
+    const Vec3 w(g(rng), g(rng), g(rng)), v0(g(rng), g(rng), g(rng));
+    const Vec3 ui = v0 + w.cross(xi - c), uj = v0 + w.cross(xj - c);
+    // rigid motion: the contact points move together only for touching spheres; the overlap leaves a
+    // tangential mismatch (r - ai - aj) w x n, which is zero at contact
+    const Vec3 vt = friction::slidingVelocity(n, ai, aj, ui, w, uj, w);
+    const Vec3 mismatch = (r - ai - aj) * w.cross(n);
+    EXPECT_LT((vt - (mismatch - mismatch.dot(n) * n)).norm(), 1e-12 * (1 + w.norm()));
+    const Vec3 vtTouching = friction::slidingVelocity(n, ai, aj, ui, w, v0 + w.cross(xi + (ai + aj) * n - c), w);
+    EXPECT_LT(vtTouching.norm(), 1e-12 * (1 + w.norm()));
+  }
+}
+
+TEST(Friction, NewtonsThirdLawAndTorqueBalance) {
+  const double ai = 1.0, aj = 1.4, r = 2.35;
+  const Vec3 n = Vec3(0.3, -0.5, 0.8).normalized(), xi(1.0, 2.0, 3.0), xj = xi + r * n;
+  const auto t = friction::frictionLaw(law(), Vec3(0.01, 0.02, -0.005), n, 1.2, 30.0);
+  Vec3 Ti, Tj;
+  friction::contactTorques(n, ai, aj, t.force, Ti, Tj);
+  const Vec3 Fi = -30.0 * n + t.force, Fj = -Fi;
+  EXPECT_NEAR((Fi + Fj).norm(), 0.0, 1e-15);
+  // forces at the contact point: angular momentum balances up to the overlap lever (ai + aj - r)
+  const Vec3 total = xi.cross(Fi) + xj.cross(Fj) + Ti + Tj;
+  EXPECT_LT((total - (ai + aj - r) * n.cross(t.force)).norm(), 1e-12);
+}
+
+// Two pressed unit spheres with no flow: the overlap relaxes with tau = t_r + 1/(2 kn) (physics.md §7);
+// an Euler step of dt multiplies it by exactly (1 - dt/tau).
+TEST(Friction, OverlapRelaxationTime) {
+  for (double tr : {1e-3, 1e-4}) {
+    Model m = frictionalModel(2000.0);
+    m.relaxationTime = tr;
+    const double tau = tr + 1.0 / (2 * m.kn), delta0 = 0.01;
+    Dynamics<3> d(pair2D(Vec3(10, 0, 15), Vec3(12 - delta0, 0, 15)), m, makeCholmodSolver(), 0.0);
+    const double dt = tau / 100;
+    double overlap = delta0;
+    for (int k = 0; k < 100; ++k) {
+      const Evaluation e = d.evaluate(FlowControl{false, 0, 0.0});
+      ASSERT_TRUE(e.ok);
+      d.advance(dt, 0.0);
+      overlap *= 1 - dt / tau;
+    }
+    EXPECT_NEAR(-d.pairs().gap[0], overlap, 1e-9);
+    EXPECT_NEAR(-d.pairs().gap[0], delta0 * std::exp(-1.0), 0.01 * delta0 * std::exp(-1.0));
+  }
+}
+
+// A frictional contact across the sheared boundary follows the same relative motion as the same pair in the
+// middle of the box: one consistent image convention, and the state and stretch survive the crossing and
+// pair-list rebuilds.
+TEST(Friction, ContactHistorySurvivesRebuildsAndTheShearedBoundary) {
+  const double lz = 30.0, rate = 2.0;
+  const Vec3 sep(1.2, 0.0, 1.55);  // |sep| = 1.96: overlapping, F_n = 80 > F0
+  auto make = [&](const Vec3& xi) { return pair2D(xi, xi + sep, 30.0, lz, 11.0); };
+  Model m = frictionalModel(2000.0);
+  Dynamics<3> across(make(Vec3(5.0, 0.0, 0.0005)), m, makeCholmodSolver(), 0.2);  // i is pushed down across z = 0
+  Dynamics<3> inside(make(Vec3(5.0, 0.0, 12.0)), m, makeCholmodSolver(), 0.2);
+  ASSERT_EQ(across.pairs().size(), 1);
+  ASSERT_EQ(inside.pairs().size(), 1);
+  ASSERT_EQ(across.pairs().zOffset[0], 0);
+  bool crossed = false;
+  for (int k = 0; k < 60; ++k) {
+    const Evaluation a = across.evaluate(FlowControl{false, 0, rate});
+    const Evaluation b = inside.evaluate(FlowControl{false, 0, rate});
+    ASSERT_TRUE(a.ok && b.ok);
+    across.advance(2e-5, rate);
+    inside.advance(2e-5, rate);
+    if (k % 20 == 0) across.rebuildPairList();
+    crossed = crossed || across.pairs().zOffset[0] != 0;
+    ASSERT_EQ(across.pairs().state[0], inside.pairs().state[0]) << "step " << k;
+    EXPECT_LT((across.pairs().stretch[0] - inside.pairs().stretch[0]).norm(), 1e-12) << "step " << k;
+    EXPECT_LT((across.pairs().rij[0] - inside.pairs().rij[0]).norm(), 1e-9) << "step " << k;
+  }
+  EXPECT_TRUE(crossed) << "the pair never crossed the boundary: the test lost its point";
+  EXPECT_GE(inside.pairs().state[0], contact::kLocked);
+  EXPECT_GT(inside.pairs().stretch[0].norm(), 0.0);
+}
