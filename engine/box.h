@@ -34,19 +34,24 @@ struct Box {
     return d;
   }
 
-  // Wraps a position into [0,lx) x [0,ly) x [0,lz), shifting x by the offset when z crosses.
-  void wrap(Vec3& x) const {
+  // Wraps a position into [0,lx) x [0,ly) x [0,lz), shifting x by the offset when z crosses. Returns +1 if
+  // it crossed the top (its image one box up is the unwrapped particle), -1 the bottom, 0 otherwise.
+  int wrap(Vec3& x) const {
+    int crossed = 0;
     if (x.z() >= lz) {
       x.z() -= lz;
       x.x() -= offset;
+      crossed = 1;
     } else if (x.z() < 0) {
       x.z() += lz;
       x.x() += offset;
+      crossed = -1;
     }
     x.x() -= lx * std::floor(x.x() / lx);
     if (!monolayer()) x.y() -= ly * std::floor(x.y() / ly);
     if (x.x() >= lx) x.x() = 0.0;  // rounding at the upper edge
     if (!monolayer() && x.y() >= ly) x.y() = 0.0;
+    return crossed;
   }
 
   // Advances the offset by a strain increment, dD = d(strain) * lz, kept in [0, lx).

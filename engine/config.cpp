@@ -184,6 +184,9 @@ void applyPreset(Scene& s) {
   const bool lfdem = s.preset == "lfdem";
   if (!s.given.count("model.einstein")) s.einstein = !lfdem;
   if (!s.given.count("model.rotational_stresslet")) s.rotational_stresslet = lfdem ? "YM" : "YH";
+  // Stiffness: overlaps of about 1 % of a radius at every stress (README, "Contact stiffness").
+  if (!s.given.count("contact.kn_scaling")) s.kn_scaling = s.control == "stress" ? "stress" : "none";
+  if (!s.given.count("contact.kn")) s.kn = s.kn_scaling == "stress" ? 200.0 : 2000.0;
   if (!s.given.count("contact.friction_cap")) s.friction_cap = lfdem ? "mu_fn_minus_f0" : "mu_fn";
 }
 

@@ -158,6 +158,55 @@ void Dynamics<D>::advance(double dt, double rate) {
   updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_, &motion);
 }
 
+template <int D>
+void Dynamics<D>::predict(double dt, double rate) {
+  const int n = packing_.size();
+  start_.x = packing_.position;
+  start_.U = U_;
+  start_.W = W_;
+  start_.u = u_;
+  start_.pairs = pairs_;
+  start_.offset = packing_.box.offset;
+  start_.crossed.assign(n, 0);
+  time_ += dt;
+  packing_.strain += rate * dt;
+  packing_.box.shear(rate * dt);
+  for (int i = 0; i < n; ++i) {
+    packing_.position[i] += U_[i] * dt;
+    start_.crossed[i] = packing_.box.wrap(packing_.position[i]);
+  }
+  Timers::Scope t(timers_, Region::kPairs);
+  const PairMotion motion{&start_.U, &start_.W, rate, dt, nullptr};
+  updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_, &motion);
+}
+
+template <int D>
+void Dynamics<D>::correct(double dt, double rateMinus, double ratePlus) {
+  const int n = packing_.size();
+  const double rate = 0.5 * (rateMinus + ratePlus);
+  // strain and offset at the average rate, from the start of the step
+  packing_.strain += (rate - rateMinus) * dt;
+  packing_.box.offset = start_.offset;
+  packing_.box.shear(rate * dt);
+  strainSinceRebuild_ += std::abs(rate * dt);
+  for (int i = 0; i < n; ++i) {
+    // U+ was evaluated at the wrapped X': in the frame of X_n a particle that crossed the top moves with
+    // its image's velocity, U+ + rate+ lz x (physics.md §4.8)
+    const Vec3 plus = U_[i] + Vec3(start_.crossed[i] * ratePlus * packing_.box.lz, 0, 0);
+    U_[i] = 0.5 * (start_.U[i] + plus);
+    W_[i] = 0.5 * (start_.W[i] + W_[i]);
+    u_[i] = 0.5 * (start_.u[i] + u_[i]);
+    packing_.position[i] = start_.x[i] + U_[i] * dt;
+    packing_.box.wrap(packing_.position[i]);
+    drift_[i] += u_[i] * dt;
+  }
+  pairs_ = std::move(start_.pairs);
+  if (needsRebuild()) relist();
+  Timers::Scope t(timers_, Region::kPairs);
+  const PairMotion motion{&U_, &W_, rate, dt, nullptr};
+  updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_, &motion);
+}
+
 template class Dynamics<3>;
 template class Dynamics<6>;
 

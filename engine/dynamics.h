@@ -38,8 +38,13 @@ class Dynamics {
            Timers* timers = nullptr);
 
   Evaluation evaluate(const FlowControl& flow);
-  // Moves the particles with the velocities of the last evaluation and refreshes the pairs.
+  // Euler: moves the particles with the velocities of the last evaluation and refreshes the pairs.
   void advance(double dt, double shearRate);
+  // Predictor-corrector (physics.md §4.6): predict() moves to X' = X_n + U- dt and updates the listed pairs;
+  // after evaluate() at X', correct() moves to X_n + (U- + U+)/2 dt and updates the pairs from their state
+  // at X_n. Strain and offset end at the average rate (LF_DEM keeps the predictor's rate there).
+  void predict(double dt, double shearRate);
+  void correct(double dt, double rateMinus, double ratePlus);
 
   const Packing& packing() const { return packing_; }
   const PairSet& pairs() const { return pairs_; }
@@ -57,7 +62,12 @@ class Dynamics {
   void assemble();                       // R_FU values (and the symbolic analysis when the pattern is new)
   bool factorize();                      // false if not positive definite
   void solve(const std::vector<double>& rhs, std::vector<double>& x, int ncols);
-  void rebuildPairList();                // a new pair list (history carried), then a pair update with dt = 0
+  void rebuildPairList();
+  // Contact stiffness during the run (adaptive stiffness); pairs pick it up at their next update.
+  void setStiffness(double kn, double kt) {
+    model_.kn = kn;
+    model_.frictionLaw.kt = kt;
+  }                // a new pair list (history carried), then a pair update with dt = 0
 
  private:
   bool needsRebuild() const;
@@ -78,6 +88,12 @@ class Dynamics {
   ColumnVelocities columns_;
   std::vector<StressSplit> stressScratch_;
   std::vector<Vec3> u_, U_, W_, drift_;
+  struct StepStart {  // the state at X_n kept by the predictor
+    std::vector<Vec3> x, U, W, u;
+    std::vector<int> crossed;
+    PairSet pairs;
+    double offset = 0;
+  } start_;
   double strainSinceRebuild_ = 0, time_ = 0, listReach_ = 0;
   long analyses_ = 0, rebuilds_ = 0;
 };

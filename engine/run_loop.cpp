@@ -15,6 +15,7 @@
 #include "engine/json.h"
 #include "engine/packing_io.h"
 #include "engine/steady_state.h"
+#include "engine/stiffness.h"
 
 namespace thicket {
 namespace {
@@ -24,7 +25,7 @@ extern "C" void onSignal(int sig) { gSignal = sig; }
 
 const std::vector<std::string> kObservables = {"strain", "shear_rate", "viscosity", "shear_stress", "dt",
                                                 "max_overlap", "contact_number", "normal_stress_difference_1",
-                                                "pressure"};
+                                                "pressure", "kn"};
 
 std::string engineNotes(const Scene& s, const Model& m, int D, const RunOptions& o) {
   char b[512];
@@ -73,8 +74,11 @@ int runLoop(const Scene& s, Packing packing, const Model& model, const RunOption
   Dynamics<D> dyn(std::move(packing), model, makeCholmodSolver(), s.pair_skin, &timers);
   ObservableWriter out(dir + "/rheo.h5", kObservables, resolved, o.version);
   const bool stressControl = s.control == "stress";
+  const bool predictorCorrector = s.integrator == "predictor-corrector";
   FlowControl flow{stressControl, s.stress / (6 * M_PI), s.rate};
   History hist;
+  StiffnessController stiffness{model.kn, s.target_overlap};
+  double lastRecordStrain = dyn.packing().strain;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
 
@@ -102,7 +106,12 @@ int runLoop(const Scene& s, Packing packing, const Model& model, const RunOption
       out.append(step, dyn.time(),
                  {strain, ev.shearRate, eta, 6 * M_PI * S(0, 2), lastDt, maxOverlap(dyn.pairs()),
                   2.0 * contacts / dyn.packing().size(), 6 * M_PI * (S(0, 0) - S(2, 2)),
-                  -6 * M_PI * S.trace() / 3});
+                  -6 * M_PI * S.trace() / 3, dyn.model().kn});
+      if (s.kn_scaling == "adaptive") {
+        const double kn = stiffness.update(maxOverlap(dyn.pairs()), strain - lastRecordStrain);
+        dyn.setStiffness(kn, s.kt_ratio * kn);
+      }
+      lastRecordStrain = strain;
       hist.strain.push_back(strain);
       hist.time.push_back(dyn.time());
       hist.shearRate.push_back(ev.shearRate);
@@ -137,7 +146,18 @@ int runLoop(const Scene& s, Packing packing, const Model& model, const RunOption
     }
     const double target = std::min(nextOut, strainEnd);
     if (ev.shearRate > 0 && strain + ev.shearRate * dt > target) dt = (target - strain) / ev.shearRate;
-    dyn.advance(dt, ev.shearRate);
+    if (predictorCorrector) {
+      dyn.predict(dt, ev.shearRate);
+      const Evaluation plus = dyn.evaluate(flow);
+      if (!plus.ok) {
+        status = plus.failure.rfind("factorisation", 0) == 0 ? "factorisation_failed" : "diverged";
+        reason = plus.failure + " in the corrector of step " + std::to_string(step);
+        break;
+      }
+      dyn.correct(dt, ev.shearRate, plus.shearRate);
+    } else {
+      dyn.advance(dt, ev.shearRate);
+    }
     lastDt = dt;
     ++step;
     const double overlap = maxOverlap(dyn.pairs());
@@ -167,6 +187,7 @@ int runLoop(const Scene& s, Packing packing, const Model& model, const RunOption
   } else {
     j.null("eta_r").null("eta_r_err").string("eta_r_note", eta.note);
   }
+  j.number("kn_final", dyn.model().kn);
   j.integer("pair_list_builds", dyn.rebuilds()).integer("symbolic_analyses", dyn.analyses());
   j.writeAtomically(dir + "/summary.json");
   const std::string table = timers.table(seconds);

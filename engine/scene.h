@@ -25,8 +25,9 @@ struct Scene {
   double mu = 1.0;                 // friction coefficient (0: frictionless)
   std::string friction_law = "critical_load";  // "critical_load" (friction only while F_n >= F0) or "coulomb"
   std::string friction_cap = "mu_fn";  // paper: "mu_fn"; lfdem preset: "mu_fn_minus_f0" (critical load only)
-  double kn = 2000.0;              // normal stiffness, F0/a
-  std::string kn_scaling = "none"; // "none", "stress" (kn x sigma/sigma0), "adaptive"
+  double kn = 2000.0;              // normal stiffness, F0/a (default 200 with kn_scaling = "stress")
+  std::string kn_scaling = "none"; // "none", "stress" (kn x sigma/sigma0), "adaptive"; default: "stress"
+                                   // under stress control, "none" under rate control
   double target_overlap = 0.03;    // for "adaptive"
   double kt_ratio = 0.5;           // kt/kn
   double relaxation_time = 1e-3;   // contact dashpot t_r in t*; <= 0: lubrication value at contact

@@ -32,8 +32,6 @@ void validateScene(Scene& s) {
   if (s.control == "rate") require(s, s.rate > 0, "flow.rate", "must be > 0");
   require(s, s.mu >= 0, "contact.mu", "must be >= 0");
   require(s, s.kn > 0, "contact.kn", "must be > 0");
-  require(s, s.kn_scaling != "adaptive", "contact.kn_scaling",
-          "= \"adaptive\" is not available yet: use \"none\" or \"stress\"");
   require(s, s.kn_scaling != "stress" || s.control == "stress", "contact.kn_scaling",
           "= \"stress\" needs flow.control = \"stress\"");
   require(s, s.target_overlap > 0 && s.target_overlap < 0.5, "contact.target_overlap", "must be in (0, 0.5)");
@@ -47,8 +45,6 @@ void validateScene(Scene& s) {
   require(s, s.drag > 0, "lubrication.drag", "must be > 0 (without drag R_FU is singular)");
   require(s, s.strain_end >= 0, "run.strain_end", "must be >= 0");
   require(s, s.transient >= 0, "run.transient", "must be >= 0");
-  require(s, s.integrator == "euler", "run.integrator",
-          "= \"predictor-corrector\" is not available yet: use \"euler\"");
   require(s, s.disp_max > 0 && s.disp_max < 1, "run.disp_max", "must be in (0, 1)");
   require(s, s.dt_max <= 0 || s.dt_min <= 0 || s.dt_min < s.dt_max, "run.dt_min", "must be below run.dt_max");
   require(s, s.overlap_limit > 0 && s.overlap_limit < 2, "run.overlap_limit", "must be in (0, 2)");

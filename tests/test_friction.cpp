@@ -6,6 +6,7 @@
 #include <random>
 
 #include "engine/dynamics.h"
+#include "engine/packing_generator.h"
 #include "kernels/friction.h"
 
 using namespace thicket;
@@ -135,6 +136,52 @@ TEST(Friction, OverlapRelaxationTime) {
     EXPECT_NEAR(-d.pairs().gap[0], overlap, 1e-9);
     EXPECT_NEAR(-d.pairs().gap[0], delta0 * std::exp(-1.0), 0.01 * delta0 * std::exp(-1.0));
   }
+}
+
+// The predictor-corrector on the same relaxation is Heun's method: each step multiplies the overlap by
+// 1 - h + h^2/2 with h = dt/tau (physics.md §4.6).
+TEST(Friction, PredictorCorrectorIsSecondOrderOnTheRelaxation) {
+  Model m = frictionalModel(2000.0);
+  const double tau = m.relaxationTime + 1.0 / (2 * m.kn), delta0 = 0.01, h = 0.05;
+  Dynamics<3> d(pair2D(Vec3(10, 0, 15), Vec3(12 - delta0, 0, 15)), m, makeCholmodSolver(), 0.0);
+  double overlap = delta0;
+  for (int k = 0; k < 20; ++k) {
+    const Evaluation minus = d.evaluate(FlowControl{false, 0, 0.0});
+    d.predict(h * tau, 0.0);
+    const Evaluation plus = d.evaluate(FlowControl{false, 0, 0.0});
+    ASSERT_TRUE(minus.ok && plus.ok);
+    d.correct(h * tau, 0.0, 0.0);
+    overlap *= 1 - h + 0.5 * h * h;
+  }
+  EXPECT_NEAR(-d.pairs().gap[0], overlap, 1e-9);
+  // second order: within 1e-3 of exp(-1) at h = 0.05, where Euler is 2.6 % off
+  EXPECT_NEAR(-d.pairs().gap[0], delta0 * std::exp(-1.0), 1e-3 * delta0 * std::exp(-1.0));
+}
+
+// Stress control with friction on: after a few steps with tangential forces, the solved shear stress is
+// still the target.
+TEST(Friction, StressControlIdentityWithFriction) {
+  PackingRequest q;
+  q.dimension = 2;
+  q.n = 100;
+  q.phi = 0.78;
+  Packing p = generatePacking(q);
+  for (auto& x : p.position) x *= 0.99;  // squeeze into contact
+  p.box.lx *= 0.99;
+  p.box.lz *= 0.99;
+  Model m = frictionalModel(200.0);
+  Dynamics<3> d(p, m, makeCholmodSolver(), 0.3);
+  const double target = 5.0 / (6 * M_PI);
+  int frictional = 0;
+  for (int k = 0; k < 30; ++k) {
+    const Evaluation e = d.evaluate(FlowControl{true, target, 0});
+    ASSERT_TRUE(e.ok);
+    EXPECT_NEAR(e.stress(0, 2), target, 1e-12 * target);
+    d.advance(1e-3 / std::max(e.maxSpeed, std::abs(e.shearRate)), e.shearRate);
+  }
+  for (int k = 0; k < d.pairs().size(); ++k)
+    frictional += d.pairs().state[k] >= contact::kLocked && d.pairs().tangential[k].norm() > 0;
+  EXPECT_GT(frictional, 5);
 }
 
 // A frictional contact across the sheared boundary follows the same relative motion as the same pair in the

@@ -78,7 +78,7 @@ TEST(Run, StrainEndZeroEvaluatesTheInitialStateOnce) {
 TEST(Run, OverlapBeyondTheLimitStopsWithStatusTwoAndKeepsTheFiles) {
   const std::string dir = freshDir("overlap");
   const int code = run({"system.n=150", "system.phi=0.78", "flow.stress=50", "contact.kn=20", "run.strain_end=2",
-                        "run.overlap_limit=0.02", "output.progress_seconds=0"},
+                        "run.overlap_limit=0.02", "output.progress_seconds=0", "contact.kn_scaling=none"},
                        dir);
   EXPECT_EQ(code, 2);
   const std::string summary = slurp(dir + "/summary.json");
