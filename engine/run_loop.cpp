@@ -28,16 +28,22 @@ const std::vector<std::string> kObservables = {"strain", "shear_rate", "viscosit
                                                 "pressure", "kn"};
 
 std::string engineNotes(const Scene& s, const Model& m, int D, const RunOptions& o) {
-  char b[512];
+  char b[1024];
   std::snprintf(b, sizeof b,
                 "\n# --- chosen by the engine (comments; not keys) ---\n"
                 "# unknowns per particle: %d\n# threads: %d (TBB), OpenMP limit %s, BLAS %s\n"
                 "# solver: CHOLMOD supernodal Cholesky, symbolic analysis reused while the pair list lasts\n"
                 "# stiffness used: kn = %.10g F0/a (kn_scaling = \"%s\")\n"
-                "# friction machinery: %s\n",
+                "# friction machinery: %s\n"
+                "# out-of-plane unknowns: %s\n",
                 D, o.threads, std::getenv("OMP_THREAD_LIMIT") ? std::getenv("OMP_THREAD_LIMIT") : "unset",
                 std::getenv("OPENBLAS_NUM_THREADS") ? std::getenv("OPENBLAS_NUM_THREADS") : "unset", m.kn,
-                s.kn_scaling.c_str(), m.friction ? "on" : "off (mu = 0: no tangential springs, all contacts state 1)");
+                s.kn_scaling.c_str(),
+                !m.friction ? "off (mu = 0: no tangential springs, all contacts state 1)"
+                : m.frictionLaw.law == friction::Law::kCriticalLoad
+                    ? "on; a contact pays for its stretch only while its spring force is at least F0"
+                    : "on (Coulomb: every contact)",
+                D == 3 ? "dropped (monolayer: u_y, omega_x, omega_z are exactly zero)" : "solved (3D)");
   return b;
 }
 

@@ -20,3 +20,8 @@ gtest_discover_tests(thicket_tests
 add_test(NAME bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_input.sh $<TARGET_FILE:thicket>)
 add_test(NAME output_contract COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_output_contract.py
   $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR}/examples)
+
+# Long physics checks: ctest -L validate (not in CI).
+add_test(NAME validate_flow_curve_2d COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/validate_flow_curve.py
+  $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
+set_tests_properties(validate_flow_curve_2d PROPERTIES LABELS validate TIMEOUT 3600)

@@ -44,7 +44,8 @@ with tempfile.TemporaryDirectory() as tmp:
         check("scene" in h["parameters"].attrs, "resolved scene stored in /parameters")
     with open(f"{out}/scene.resolved.toml", "rb") as f:
         resolved = tomllib.load(f)
-    check(resolved["system"]["n"] == 120 and resolved["contact"]["kn"] == 2000.0, "resolved scene has every key")
+    check(resolved["system"]["n"] == 120 and resolved["contact"]["kn"] == 200.0
+          and resolved["contact"]["kn_scaling"] == "stress", "resolved scene has every key, defaults included")
     with open(f"{out}/summary.json") as f:
         summary = json.load(f)
     check(summary["status"] == "completed", "summary status completed")

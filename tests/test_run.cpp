@@ -66,6 +66,32 @@ TEST(Run, ShortFrictionless2DAnd3D) {
   }
 }
 
+// Critical load model: at sigma = 100 sigma0 the suspension is much more viscous than at sigma0, overlaps stay
+// small with the default stiffness, and both runs complete (2D and 3D).
+TEST(Run, CriticalLoadThickens2DAnd3D) {
+  for (int d : {2, 3}) {
+    double eta[2];
+    for (int k = 0; k < 2; ++k) {
+      const std::string stress = k == 0 ? "1" : "100";
+      const std::string dir = freshDir("clm" + std::to_string(d) + "_" + stress);
+      const std::vector<std::string> sets = {"system.dimension=" + std::to_string(d),
+                                             d == 2 ? "system.n=150" : "system.n=120",
+                                             d == 2 ? "system.phi=0.78" : "system.phi=0.55", "contact.mu=1",
+                                             "flow.stress=" + stress, d == 2 ? "run.strain_end=0.25" : "run.strain_end=0.3",
+                                             "output.progress_seconds=0"};
+      ASSERT_EQ(run(sets, dir), 0) << d << "D stress " << stress;
+      EXPECT_NE(slurp(dir + "/summary.json").find("\"status\": \"completed\""), std::string::npos);
+      const auto overlap = fixture::readSeries(dir + "/rheo.h5", "/observables/max_overlap/value");
+      EXPECT_LT(*std::max_element(overlap.begin(), overlap.end()), 0.05);
+      const auto strain = fixture::readSeries(dir + "/rheo.h5", "/observables/strain/value");
+      const auto time = fixture::readSeries(dir + "/rheo.h5", "/observables/strain/time");
+      const std::size_t from = strain.size() / 2;  // time-averaged rate over the second half
+      eta[k] = std::stod(stress) * (time.back() - time[from]) / (strain.back() - strain[from]);
+    }
+    EXPECT_GT(eta[1], 4 * eta[0]) << d << "D: eta_r(1) = " << eta[0] << ", eta_r(100) = " << eta[1];
+  }
+}
+
 TEST(Run, StrainEndZeroEvaluatesTheInitialStateOnce) {
   const std::string dir = freshDir("zero");
   ASSERT_EQ(run({"system.n=100", "system.phi=0.7", "run.strain_end=0", "output.progress_seconds=0"}, dir), 0);
