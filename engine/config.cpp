@@ -57,6 +57,10 @@ const std::vector<KeyInfo>& keyTable() {
       {"run.dt_min", &Scene::dt_min, {}},
       {"run.overlap_limit", &Scene::overlap_limit, {}},
       {"run.pair_skin", &Scene::pair_skin, {}},
+      {"analysis.jamming_table", &Scene::jamming_table, {}},
+      {"analysis.alpha", &Scene::alpha, {}},
+      {"analysis.beta", &Scene::beta, {}},
+      {"analysis.sliding_is_locked", &Scene::sliding_is_locked, {}},
       {"output.interval", &Scene::interval, {}},
       {"output.progress_seconds", &Scene::progress_seconds, {}},
   };

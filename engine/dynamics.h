@@ -26,6 +26,7 @@ struct Evaluation {
   std::string failure;  // why the evaluation failed (factorisation, NaN)
   double shearRate = 0;
   StressSplit split;
+  StressParts parts;  // the split by origin (hydrodynamic, contact, solvent)
   Mat3 stress = Mat3::Zero();  // total at the chosen rate, internal units
   double maxSpeed = 0;         // largest non-affine translational speed
   double maxSliding = 0;       // largest tangential contact-point speed (friction on)

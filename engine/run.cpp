@@ -72,6 +72,21 @@ Packing preparePacking(Scene& s) {
   return generatePacking(q);
 }
 
+ChiWeights chiWeightsOf(const Scene& s) {
+  ChiWeights w;
+  const int d = static_cast<int>(s.dimension);
+  w.alpha = s.alpha > 0 ? s.alpha : 1.0 / (2 * d);
+  if (s.beta > 0) {
+    w.beta = s.beta;
+  } else {
+    fs::path path = s.jamming_table;
+    if (!path.empty() && path.is_relative() && s.source != "(defaults)") path = fs::path(s.source).parent_path() / path;
+    const JammingTable t = path.empty() ? JammingTable::builtIn() : JammingTable::read(path.string());
+    w.beta = 1.0 / t.contactNumber(d, s.mu);
+  }
+  return w;
+}
+
 Model modelOf(const Scene& s) {
   Model m;
   m.lubrication = s.model == "tangential" ? LubricationModel::kTangential
@@ -107,8 +122,10 @@ int runScene(Scene s, const RunOptions& o) {
   // more fill-in than the saved analyses (bench/README.md), so the default is narrower there.
   if (s.pair_skin < 0) s.pair_skin = p.dimension == 2 ? 0.5 : 0.1;
   s.pair_skin = std::min(s.pair_skin, 0.999 * (0.5 * lmin - cut));
+  const ChiWeights weights = chiWeightsOf(s);  // reads the jamming table: bad input stops here
   prepareOutputDir(o.outDir);
-  return p.dimension == 2 ? runLoop<3>(s, std::move(p), modelOf(s), o) : runLoop<6>(s, std::move(p), modelOf(s), o);
+  return p.dimension == 2 ? runLoop<3>(s, std::move(p), modelOf(s), weights, o)
+                          : runLoop<6>(s, std::move(p), modelOf(s), weights, o);
 }
 
 }  // namespace thicket

@@ -2,6 +2,7 @@
 #pragma once
 #include <string>
 
+#include "engine/analyzer.h"
 #include "engine/model.h"
 #include "engine/particles.h"
 #include "engine/scene.h"
@@ -19,6 +20,8 @@ struct RunOptions {
 Packing preparePacking(Scene& scene);
 // The physical model of a scene.
 Model modelOf(const Scene& scene);
+// alpha and beta of chi (analysis.md §2): fixed values, or 1/(2d) and 1/Z_J(mu) from the jamming table.
+ChiWeights chiWeightsOf(const Scene& scene);
 // Exit status: 0 completed, 2 the physics stopped the run. Throws InputError for bad input.
 int runScene(Scene scene, const RunOptions& options);
 

@@ -14,6 +14,7 @@
 #include "engine/h5_writer.h"
 #include "engine/json.h"
 #include "engine/packing_io.h"
+#include "engine/records.h"
 #include "engine/steady_state.h"
 #include "engine/stiffness.h"
 
@@ -23,9 +24,7 @@ namespace {
 std::atomic<int> gSignal{0};
 extern "C" void onSignal(int sig) { gSignal = sig; }
 
-const std::vector<std::string> kObservables = {"strain", "shear_rate", "viscosity", "shear_stress", "dt",
-                                                "max_overlap", "contact_number", "normal_stress_difference_1",
-                                                "pressure", "kn"};
+
 
 std::string engineNotes(const Scene& s, const Model& m, int D, const RunOptions& o) {
   char b[1024];
@@ -65,7 +64,7 @@ double adaptiveStep(double dispMax, double maxSpeed, double maxSliding, double r
 }
 
 template <int D>
-int runLoop(const Scene& s, Packing packing, const Model& model, const RunOptions& o) {
+int runLoop(const Scene& s, Packing packing, const Model& model, const ChiWeights& weights, const RunOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   auto wall = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
@@ -78,7 +77,7 @@ int runLoop(const Scene& s, Packing packing, const Model& model, const RunOption
   }
   Timers timers;
   Dynamics<D> dyn(std::move(packing), model, makeCholmodSolver(), s.pair_skin, &timers);
-  ObservableWriter out(dir + "/rheo.h5", kObservables, resolved, o.version);
+  ObservableWriter out(dir + "/rheo.h5", observableNames(), resolved, o.version);
   const bool stressControl = s.control == "stress";
   const bool predictorCorrector = s.integrator == "predictor-corrector";
   FlowControl flow{stressControl, s.stress / (6 * M_PI), s.rate};
@@ -105,14 +104,17 @@ int runLoop(const Scene& s, Packing packing, const Model& model, const RunOption
     }
     if (strain >= nextOut - eps || strain >= strainEnd - eps) {
       Timers::Scope t(&timers, Region::kOutput);
-      const Mat3& S = ev.stress;
-      int contacts = 0;
-      for (auto k : dyn.pairs().kind) contacts += k == PairKind::kContact;
-      const double eta = 6 * M_PI * S(0, 2) / ev.shearRate;
-      out.append(step, dyn.time(),
-                 {strain, ev.shearRate, eta, 6 * M_PI * S(0, 2), lastDt, maxOverlap(dyn.pairs()),
-                  2.0 * contacts / dyn.packing().size(), 6 * M_PI * (S(0, 0) - S(2, 2)),
-                  -6 * M_PI * S.trace() / 3, dyn.model().kn});
+      const ContactCensus census = contactCensus(dyn.pairs().state, dyn.packing().size(), weights,
+                                                 s.sliding_is_locked);
+      const std::vector<double> values =
+          recordValues({&ev, &dyn.pairs(), dyn.packing().size(), strain, lastDt, dyn.model().kn, census});
+      out.append(step, dyn.time(), values);
+      const double eta = values[2];
+      hist.ZL.push_back(census.ZL);
+      hist.ZNL.push_back(census.ZNL);
+      hist.chi.push_back(census.chi);
+      hist.activation.push_back(census.activation);
+      hist.sliding.push_back(census.slidingFraction);
       if (s.kn_scaling == "adaptive") {
         const double kn = stiffness.update(maxOverlap(dyn.pairs()), strain - lastRecordStrain);
         dyn.setStiffness(kn, s.kt_ratio * kn);
@@ -193,6 +195,15 @@ int runLoop(const Scene& s, Packing packing, const Model& model, const RunOption
   } else {
     j.null("eta_r").null("eta_r_err").string("eta_r_note", eta.note);
   }
+  const std::pair<const char*, const std::vector<double>*> averaged[] = {
+      {"Z_L", &hist.ZL}, {"Z_NL", &hist.ZNL}, {"chi", &hist.chi}, {"activation", &hist.activation},
+      {"sliding_fraction", &hist.sliding}};
+  for (const auto& [name, series] : averaged) {
+    const SteadyValue v = steadyAverage(hist, *series, strain0 + s.transient);
+    if (v.ok) j.number(name, v.value).number(std::string(name) + "_err", v.error);
+    else j.null(name).null(std::string(name) + "_err");
+  }
+  j.number("alpha", weights.alpha).number("beta", weights.beta);
   j.number("kn_final", dyn.model().kn);
   j.integer("pair_list_builds", dyn.rebuilds()).integer("symbolic_analyses", dyn.analyses());
   j.writeAtomically(dir + "/summary.json");
@@ -207,7 +218,7 @@ int runLoop(const Scene& s, Packing packing, const Model& model, const RunOption
   return 2;
 }
 
-template int runLoop<3>(const Scene&, Packing, const Model&, const RunOptions&);
-template int runLoop<6>(const Scene&, Packing, const Model&, const RunOptions&);
+template int runLoop<3>(const Scene&, Packing, const Model&, const ChiWeights&, const RunOptions&);
+template int runLoop<6>(const Scene&, Packing, const Model&, const ChiWeights&, const RunOptions&);
 
 }  // namespace thicket

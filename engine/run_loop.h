@@ -9,7 +9,8 @@
 namespace thicket {
 
 template <int D>
-int runLoop(const Scene& scene, Packing packing, const Model& model, const RunOptions& options);
+int runLoop(const Scene& scene, Packing packing, const Model& model, const ChiWeights& weights,
+            const RunOptions& options);
 
 // The adaptive step of physics.md §4.7, before output shortening: disp_max over the largest non-affine
 // speed or contact sliding speed, and strain per step at most disp_max.

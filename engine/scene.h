@@ -49,6 +49,12 @@ struct Scene {
   double dt_min = -1.0;            // <= 0: off; a smaller step stops the run
   double overlap_limit = 0.2;      // an overlap beyond this (units of abar) stops the run (status 2)
   double pair_skin = -1.0;         // pair-list skin (units of a); < 0: 0.5 in 2D, 0.1 in 3D (bench/README.md)
+  // [analysis]
+  std::string jamming_table;       // Z_J(mu) table for beta = 1/Z_J(mu); "" = the built-in copy of
+                                   // ../shared/data/jamming_contact_numbers.csv
+  double alpha = -1.0;             // > 0: fixed alpha; else 1/(2d)
+  double beta = -1.0;              // > 0: fixed beta; else 1/Z_J(mu) from the table
+  bool sliding_is_locked = false;  // count sliding contacts (state 3) as locked (the paper's Fig. S1B)
   // [output]
   double interval = 0.01;          // strain between records of rheo.h5
   double progress_seconds = 10.0;  // wall seconds between progress lines (0: off)

@@ -5,8 +5,11 @@
 
 namespace thicket {
 
-SteadyValue steadyViscosity(const History& h, double transient, bool stressControlled, double stress,
-                            double minBlock) {
+namespace {
+
+// Block averages over strain >= transient: `average(lo, hi)` gives the value over records lo..hi.
+template <class Average>
+SteadyValue blockAverage(const History& h, double transient, double minBlock, Average average) {
   SteadyValue out;
   const int n = static_cast<int>(h.strain.size());
   int first = 0;
@@ -28,19 +31,6 @@ SteadyValue steadyViscosity(const History& h, double transient, bool stressContr
     while (k < n - 1 && h.strain[k] < target) ++k;
     edge[b] = k;
   }
-  auto average = [&](int lo, int hi) {
-    if (stressControlled) {
-      const double rate = (h.strain[hi] - h.strain[lo]) / (h.time[hi] - h.time[lo]);
-      return stress / rate;
-    }
-    double s = 0, t = 0;  // time average of eta_r, trapezoidal
-    for (int k = lo; k < hi; ++k) {
-      const double dt = h.time[k + 1] - h.time[k];
-      s += 0.5 * (h.viscosity[k] + h.viscosity[k + 1]) * dt;
-      t += dt;
-    }
-    return s / t;
-  };
   std::vector<double> per(blocks);
   double mean = 0;
   for (int b = 0; b < blocks; ++b) {
@@ -55,6 +45,31 @@ SteadyValue steadyViscosity(const History& h, double transient, bool stressContr
   out.error = std::sqrt(var / blocks);
   out.blocks = blocks;
   return out;
+}
+
+double timeAverage(const History& h, const std::vector<double>& v, int lo, int hi) {
+  double s = 0, t = 0;
+  for (int k = lo; k < hi; ++k) {
+    const double dt = h.time[k + 1] - h.time[k];
+    s += 0.5 * (v[k] + v[k + 1]) * dt;
+    t += dt;
+  }
+  return t > 0 ? s / t : v[hi];
+}
+
+}  // namespace
+
+SteadyValue steadyViscosity(const History& h, double transient, bool stressControlled, double stress,
+                            double minBlock) {
+  if (!stressControlled) return steadyAverage(h, h.viscosity, transient, minBlock);
+  return blockAverage(h, transient, minBlock, [&](int lo, int hi) {
+    const double rate = (h.strain[hi] - h.strain[lo]) / (h.time[hi] - h.time[lo]);  // <rate>_t
+    return stress / rate;
+  });
+}
+
+SteadyValue steadyAverage(const History& h, const std::vector<double>& v, double transient, double minBlock) {
+  return blockAverage(h, transient, minBlock, [&](int lo, int hi) { return timeAverage(h, v, lo, hi); });
 }
 
 }  // namespace thicket

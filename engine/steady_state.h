@@ -15,6 +15,7 @@ struct SteadyValue {
 // Histories sampled at the output records.
 struct History {
   std::vector<double> strain, time, shearRate, viscosity;
+  std::vector<double> ZL, ZNL, chi, activation, sliding;  // the analyzer's series
 };
 
 // Relative viscosity over strain >= transient. Stress control: eta_r = (sigma/sigma0) / <rate>_t with the
@@ -22,5 +23,8 @@ struct History {
 // minBlock strain; fewer than 4 blocks gives no value and says so.
 SteadyValue steadyViscosity(const History& h, double transient, bool stressControlled, double stress,
                             double minBlock = 0.5);
+// Time average of any series sampled at the records (trapezoidal in time), same window and blocks.
+SteadyValue steadyAverage(const History& h, const std::vector<double>& series, double transient,
+                          double minBlock = 0.5);
 
 }  // namespace thicket

@@ -12,7 +12,7 @@ namespace thicket {
 
 StressSplit stressSplit(const PairSet& p, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a,
                         const Model& m, const ColumnVelocities& v, double fraction,
-                        std::vector<StressSplit>& part) {
+                        std::vector<StressSplit>& part, StressParts* parts) {
   part.resize(p.size());
   const Mat3 E = unitShearStrain();
   const Vec3 w = unitShearVorticity();
@@ -42,16 +42,23 @@ StressSplit stressSplit(const PairSet& p, const Box& box, const std::vector<Vec3
       part[k] = s;
     }
   });
-  StressSplit total;
-  for (const auto& s : part) {
-    total.S0 += s.S0;
-    total.S1 += s.S1;
+  StressSplit hydro, con;
+  for (int k = 0; k < p.size(); ++k) {
+    StressSplit& into = p.kind[k] == PairKind::kContact ? con : hydro;
+    into.S0 += part[k].S0;
+    into.S1 += part[k].S1;
   }
   const double V = box.volume();
-  total.S0 /= V;
-  total.S1 /= V;
+  for (StressSplit* s : {&hydro, &con}) {
+    s->S0 /= V;
+    s->S1 /= V;
+  }
   const double einstein = m.einstein ? 1.0 + 2.5 * fraction : 1.0;
-  total.S1 += einstein * 2.0 * E / (6.0 * M_PI);  // solvent 2 eta0 E with eta0 = 1/(6 pi)
+  const Mat3 solvent = einstein * 2.0 * E / (6.0 * M_PI);  // 2 eta0 E with eta0 = 1/(6 pi)
+  if (parts) *parts = StressParts{hydro, con, solvent};
+  StressSplit total;
+  total.S0 = hydro.S0 + con.S0;
+  total.S1 = hydro.S1 + con.S1 + solvent;
   return total;
 }
 

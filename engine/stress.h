@@ -13,6 +13,12 @@ struct StressSplit {
   Mat3 at(double rate) const { return S0 + rate * S1; }
 };
 
+// The same split by origin: lubrication stresslets, contacts (springs and dashpots), solvent.
+struct StressParts {
+  StressSplit hydro, contact;
+  Mat3 solvent1 = Mat3::Zero();  // solvent stress per unit rate
+};
+
 // Non-affine velocities of the two columns: (uC, wC) caused by the contact forces, (uR, wR) per unit rate.
 struct ColumnVelocities {
   std::vector<Vec3> uC, wC, uR, wR;
@@ -24,6 +30,6 @@ struct ColumnVelocities {
 // Per-pair contributions computed in parallel, summed in pair order (deterministic).
 StressSplit stressSplit(const PairSet& pairs, const Box& box, const std::vector<Vec3>& x,
                         const std::vector<double>& a, const Model& m, const ColumnVelocities& v, double fraction,
-                        std::vector<StressSplit>& scratch);
+                        std::vector<StressSplit>& scratch, StressParts* parts = nullptr);
 
 }  // namespace thicket

@@ -4,8 +4,9 @@
     /usr/bin/python3 tools/flow_curve.py SCENE.toml [--stresses 0.1,0.3,...] [-j 2] [--out DIR]
 
 Each stress runs as `thicket run SCENE --set flow.stress=S --out DIR/stress_S --threads 1`, at most -j at
-once; a point whose summary.json says completed is not run again. Writes DIR/flow_curve.csv and
-DIR/flow_curve.png (eta_r with its block-average error bar against sigma/sigma0, log-log)."""
+once; a point whose summary.json says completed or jammed is not run again. Writes DIR/flow_curve.csv and
+DIR/flow_curve.png (eta_r with its block-average error bar against sigma/sigma0, log-log; points that
+shear-jammed are drawn as red triangles above the curve). Exit 0 when every point completed or jammed."""
 import argparse
 import concurrent.futures as cf
 import json
@@ -22,7 +23,7 @@ def run_point(binary, scene, stress, out, extra):
     summary = os.path.join(d, "summary.json")
     if os.path.exists(summary):
         with open(summary) as f:
-            if json.load(f).get("status") == "completed":
+            if json.load(f).get("status") in ("completed", "jammed"):  # final outcomes
                 return stress, d, 0
     cmd = [binary, "run", scene, "--set", f"flow.stress={stress:g}", "--out", d, "--threads", "1"] + extra
     with open(os.path.join(out, f"stress_{stress:g}.log"), "w") as log:
@@ -61,8 +62,14 @@ def main():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     ok = [r for r in rows if r[1] is not None]
+    jammed = [r for r in rows if r[3] == "jammed"]
     fig, ax = plt.subplots(figsize=(5, 4))
-    ax.errorbar([r[0] for r in ok], [r[1] for r in ok], yerr=[r[2] for r in ok], marker="o", capsize=3)
+    ax.errorbar([r[0] for r in ok], [r[1] for r in ok], yerr=[r[2] for r in ok], marker="o", capsize=3,
+                label="steady state")
+    if jammed:  # shear jammed: no finite viscosity; drawn above the largest one
+        top = 3 * max([r[1] for r in ok] or [1.0])
+        ax.plot([r[0] for r in jammed], [top] * len(jammed), "r^", label="jammed")
+        ax.legend(loc="upper left")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(r"$\sigma/\sigma_0$")
@@ -71,7 +78,7 @@ def main():
     fig.tight_layout()
     fig.savefig(os.path.join(a.out, "flow_curve.png"), dpi=120)
     print(f"wrote {a.out}/flow_curve.csv and {a.out}/flow_curve.png")
-    return 0 if len(ok) == len(rows) else 2
+    return 0 if all(r[3] in ("completed", "jammed") for r in rows) else 2
 
 
 if __name__ == "__main__":

@@ -1,0 +1,113 @@
+#include "engine/analyzer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "engine/packing_io.h"
+
+namespace thicket {
+
+extern const char* kBuiltInJammingTable;  // generated from data/jamming_contact_numbers.csv
+
+JammingTable JammingTable::parse(const std::string& text, const std::string& source) {
+  JammingTable t;
+  t.source_ = source;
+  std::istringstream in(text);
+  std::string line;
+  int lineNo = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++lineNo;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    if (!header) {
+      if (line.rfind("d,mu,Z_J", 0) != 0)
+        throw InputError(source + ":" + std::to_string(lineNo) + ": expected the header 'd,mu,Z_J,uncertainty'");
+      header = true;
+      continue;
+    }
+    std::vector<std::string> f;
+    std::stringstream cells(line);
+    for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+    auto number = [&](std::size_t k, const char* what) {
+      if (k >= f.size()) throw InputError(source + ":" + std::to_string(lineNo) + ": missing " + what);
+      char* end = nullptr;
+      const double v = std::strtod(f[k].c_str(), &end);
+      if (end == f[k].c_str() || *end != '\0' || std::isnan(v))
+        throw InputError(source + ":" + std::to_string(lineNo) + ": " + what + " '" + f[k] + "' is not a number");
+      return v;
+    };
+    const double d = number(0, "d"), mu = number(1, "mu"), zj = number(2, "Z_J");
+    if (d != 2 && d != 3) throw InputError(source + ":" + std::to_string(lineNo) + ": d must be 2 or 3");
+    if (mu < 0 || !(zj > 0) || std::isinf(zj))
+      throw InputError(source + ":" + std::to_string(lineNo) + ": needs mu >= 0 and a positive finite Z_J");
+    t.rows_.push_back({static_cast<int>(d), mu, zj});
+  }
+  if (!header) throw InputError(source + ": no 'd,mu,Z_J,uncertainty' header: not a jamming table");
+  std::sort(t.rows_.begin(), t.rows_.end(), [](const Row& a, const Row& b) {
+    return a.d != b.d ? a.d < b.d : a.mu < b.mu;
+  });
+  for (int d : {2, 3}) {
+    const bool zero = std::any_of(t.rows_.begin(), t.rows_.end(), [&](const Row& r) { return r.d == d && r.mu == 0; });
+    const bool inf = std::any_of(t.rows_.begin(), t.rows_.end(), [&](const Row& r) { return r.d == d && std::isinf(r.mu); });
+    if (!zero || !inf)
+      throw InputError(source + ": the table must cover the whole mu range in " + std::to_string(d) +
+                       "D: rows for mu = 0 and mu = inf are needed");
+  }
+  return t;
+}
+
+JammingTable JammingTable::builtIn() { return parse(kBuiltInJammingTable, "built-in jamming_contact_numbers.csv"); }
+
+JammingTable JammingTable::read(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the jamming table");
+  std::stringstream s;
+  s << in.rdbuf();
+  return parse(s.str(), path);
+}
+
+double JammingTable::contactNumber(int d, double mu) const {
+  std::vector<Row> finite;
+  double zero = 0, inf = 0;
+  for (const Row& r : rows_) {
+    if (r.d != d) continue;
+    if (r.mu == 0) zero = r.zj;
+    else if (std::isinf(r.mu)) inf = r.zj;
+    else finite.push_back(r);
+  }
+  if (mu == 0 || finite.empty()) return std::isinf(mu) ? inf : zero;
+  if (std::isinf(mu)) return inf;
+  if (mu < finite.front().mu) return zero;
+  if (mu >= finite.back().mu) return finite.back().zj;
+  for (std::size_t k = 0; k + 1 < finite.size(); ++k)
+    if (mu < finite[k + 1].mu) {
+      const double x0 = std::log10(finite[k].mu), x1 = std::log10(finite[k + 1].mu);
+      const double w = (std::log10(mu) - x0) / (x1 - x0);
+      return finite[k].zj + w * (finite[k + 1].zj - finite[k].zj);
+    }
+  return finite.back().zj;
+}
+
+ContactCensus contactCensus(const std::vector<int>& state, int n, ChiWeights w, bool slidingIsLocked) {
+  ContactCensus c;
+  for (int s : state) {
+    c.frictionless += s == contact::kFrictionless;
+    c.locked += s == contact::kLocked;
+    c.sliding += s == contact::kSliding;
+  }
+  c.contacts = c.frictionless + c.locked + c.sliding;
+  const int L = c.locked + (slidingIsLocked ? c.sliding : 0);
+  const int NL = c.contacts - L;
+  c.Z = 2.0 * c.contacts / n;
+  c.ZL = 2.0 * L / n;
+  c.ZNL = 2.0 * NL / n;
+  c.chi = w.alpha * c.ZNL + w.beta * c.ZL;
+  c.activation = c.contacts ? static_cast<double>(L) / c.contacts : 0.0;
+  c.slidingFraction = c.contacts ? static_cast<double>(c.sliding) / c.contacts : 0.0;
+  return c;
+}
+
+}  // namespace thicket

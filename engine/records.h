@@ -1,0 +1,24 @@
+// One record of rheo.h5: the observables of an evaluation and the contact census, in a fixed order.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "engine/analyzer.h"
+#include "engine/dynamics.h"
+
+namespace thicket {
+
+const std::vector<std::string>& observableNames();
+
+struct RecordInput {
+  const Evaluation* ev;
+  const PairSet* pairs;
+  int particles;
+  double strain, dt, kn;
+  ContactCensus census;
+};
+
+// Values in the order of observableNames(); stresses in units of sigma0.
+std::vector<double> recordValues(const RecordInput& in);
+
+}  // namespace thicket
