@@ -47,7 +47,12 @@ void stringAttribute(hid_t obj, const char* name, const std::string& value) {
 ObservableWriter::ObservableWriter(const std::string& path, const std::vector<std::string>& names,
                                    const std::string& scene, const std::string& version) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  // SWMR (single writer, multiple readers) needs the latest file format; readers open the file with
+  // h5py.File(path, "r", libver="latest", swmr=True) while the run goes on.
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  H5Pclose(fapl);
   if (file_ < 0) throw std::runtime_error(path + ": cannot create the HDF5 file");
   const hid_t h5md = H5Gcreate2(file_, "h5md", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   const int ver[2] = {1, 1};
@@ -77,6 +82,7 @@ ObservableWriter::ObservableWriter(const std::string& path, const std::vector<st
     H5Gclose(g);
   }
   H5Gclose(obs);
+  if (H5Fstart_swmr_write(file_) < 0) throw std::runtime_error(path + ": cannot start SWMR writing");
   flush();
 }
 
@@ -97,6 +103,9 @@ void ObservableWriter::append(long step, double time, const std::vector<double>&
 }
 
 void ObservableWriter::flush() {
+  for (auto v : {&step_, &time_, &value_})
+    for (auto d : *v)
+      if (H5Dflush(d) < 0) throw std::runtime_error("HDF5: flush failed (disk full?)");
   if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("HDF5: flush failed (disk full?)");
 }
 

@@ -46,7 +46,7 @@ struct Scene {
   std::string integrator = "euler";
   double disp_max = 1e-3;          // largest displacement per step (units of a)
   double dt_max = -1.0;            // <= 0: off
-  double dt_min = -1.0;            // <= 0: off; a smaller step stops the run
+  double dt_min = 1e-12;           // a smaller step stops the run (timestep_collapse); <= 0: off
   double overlap_limit = 0.2;      // an overlap beyond this (units of abar) stops the run (status 2)
   double pair_skin = -1.0;         // pair-list skin (units of a); < 0: 0.5 in 2D, 0.1 in 3D (bench/README.md)
   // [analysis]

@@ -5,6 +5,7 @@ import json
 import subprocess
 import sys
 import tempfile
+import time
 import tomllib
 
 import h5py
@@ -51,6 +52,40 @@ with tempfile.TemporaryDirectory() as tmp:
     check(summary["status"] == "completed", "summary status completed")
     check(summary["steps"] > 0 and summary["wall_seconds"] > 0, "summary steps and wall time")
     check("eta_r" in summary and "eta_r_err" in summary, "summary has eta_r and its error")
+
+# A frictional run read while it goes on (SWMR): the records grow; chi = alpha Z_NL + beta Z_L record by record.
+with tempfile.TemporaryDirectory() as tmp:
+    scene = f"{tmp}/live.toml"
+    with open(scene, "w") as f:
+        f.write("[system]\nn = 200\nphi = 0.78\n[flow]\nstress = 10.0\n[run]\nstrain_end = 0.6\n"
+                "[output]\nprogress_seconds = 0\n")
+    out = f"{tmp}/live"
+    proc = subprocess.Popen([thicket, "run", scene, "--out", out, "--threads", "1"], stdout=subprocess.DEVNULL)
+    seen = []
+    for _ in range(200):
+        try:
+            h = h5py.File(f"{out}/rheo.h5", "r", libver="latest", swmr=True)
+            break
+        except OSError:
+            time.sleep(0.05)
+    d = h["observables/strain/value"]
+    while proc.poll() is None and len(seen) < 6:
+        d.refresh()
+        seen.append(d.shape[0])
+        time.sleep(0.5)
+    proc.wait()
+    h.close()
+    check(len(seen) >= 2 and seen[-1] > seen[0], f"a reader sees records grow during the run ({seen})")
+    check(proc.returncode == 0, "frictional run completes")
+    with h5py.File(f"{out}/rheo.h5", "r") as h:
+        o = h["observables"]
+        zl, znl, chi = (o[k]["value"][:] for k in ("Z_L", "Z_NL", "chi"))
+        check(np.allclose(chi, 0.25 * znl + zl / 3.1, rtol=1e-12, atol=1e-15), "chi = Z_NL/4 + Z_L/Z_J(1) per record")
+        check(zl.max() > 0, "locked contacts appear at sigma = 10 sigma0")
+        n1, n2, n3 = (o[k]["value"][:] for k in ("contacts_frictionless", "contacts_locked", "contacts_sliding"))
+        check(np.allclose(zl, 2 * n2 / 200) and np.allclose(znl, 2 * (n1 + n3) / 200), "Z_L, Z_NL from the state counts")
+        parts = o["stress_hydrodynamic/value"][:] + o["stress_contact/value"][:] + o["stress_solvent/value"][:]
+        check(np.allclose(parts, 10.0, rtol=1e-9), "hydrodynamic + contact + solvent = sigma/sigma0")
 
 print(f"output contract: {0 if failures else 1} passed, {len(failures)} failed")
 sys.exit(1 if failures else 0)
