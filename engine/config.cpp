@@ -63,6 +63,7 @@ const std::vector<KeyInfo>& keyTable() {
       {"analysis.sliding_is_locked", &Scene::sliding_is_locked, {}},
       {"output.interval", &Scene::interval, {}},
       {"output.progress_seconds", &Scene::progress_seconds, {}},
+      {"output.snapshot_interval", &Scene::snapshot_interval, {}},
   };
   return t;
 }

@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <cstdio>
 #include <stdexcept>
 
 namespace thicket {
@@ -106,6 +107,162 @@ void ObservableWriter::flush() {
   for (auto v : {&step_, &time_, &value_})
     for (auto d : *v)
       if (H5Dflush(d) < 0) throw std::runtime_error("HDF5: flush failed (disk full?)");
+  if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("HDF5: flush failed (disk full?)");
+}
+
+namespace {
+
+// An extendable time series of frames of `cols` x `inner` doubles (inner = 1: scalars) with step and time.
+struct Series {
+  hid_t step, time, value;
+};
+
+Series createSeries(hid_t parent, const char* name, hsize_t cols, hsize_t inner) {
+  const hid_t g = H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  Series s{extendable(g, "step", H5T_NATIVE_LLONG), extendable(g, "time", H5T_NATIVE_DOUBLE), -1};
+  const int rank = inner > 1 ? 3 : 2;
+  const hsize_t dims[3] = {0, cols, inner}, maxdims[3] = {H5S_UNLIMITED, cols, inner};
+  const hsize_t chunk[3] = {1, cols, inner};
+  const hid_t space = H5Screate_simple(rank, dims, maxdims);
+  const hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_chunk(plist, rank, chunk);
+  s.value = H5Dcreate2(g, "value", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, plist, H5P_DEFAULT);
+  H5Pclose(plist);
+  H5Sclose(space);
+  H5Gclose(g);
+  return s;
+}
+
+void appendFrame(const Series& s, long long step, double time, const double* data, hsize_t index) {
+  appendOne(s.step, H5T_NATIVE_LLONG, &step, index);
+  appendOne(s.time, H5T_NATIVE_DOUBLE, &time, index);
+  const hid_t space0 = H5Dget_space(s.value);
+  hsize_t dims[3] = {0, 1, 1};
+  const int rank = H5Sget_simple_extent_dims(space0, dims, nullptr);
+  H5Sclose(space0);
+  dims[0] = index + 1;
+  H5Dset_extent(s.value, dims);
+  const hid_t file = H5Dget_space(s.value);
+  hsize_t start[3] = {index, 0, 0}, count[3] = {1, dims[1], rank > 2 ? dims[2] : 1};
+  H5Sselect_hyperslab(file, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  const hid_t mem = H5Screate_simple(rank, count, nullptr);
+  const herr_t st = H5Dwrite(s.value, H5T_NATIVE_DOUBLE, mem, file, H5P_DEFAULT, data);
+  H5Sclose(mem);
+  H5Sclose(file);
+  if (st < 0) throw std::runtime_error("HDF5: trajectory write failed (disk full?)");
+}
+
+void closeSeries(const Series& s) {
+  H5Dclose(s.step);
+  H5Dclose(s.time);
+  H5Dclose(s.value);
+}
+
+template <class T>
+void fixedDataset(hid_t parent, const char* name, hid_t type, const std::vector<T>& v, hsize_t inner = 1) {
+  const hsize_t dims[2] = {v.size() / inner, inner};
+  const hid_t space = H5Screate_simple(inner > 1 ? 2 : 1, dims, nullptr);
+  const hid_t d = H5Dcreate2(parent, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (!v.empty()) H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Dclose(d);
+  H5Sclose(space);
+}
+
+void scalarAttribute(hid_t obj, const char* name, hid_t type, const void* value) {
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, type, value);
+  H5Aclose(a);
+  H5Sclose(space);
+}
+
+void h5mdHeader(hid_t file, const std::string& version) {
+  const hid_t h5md = H5Gcreate2(file, "h5md", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const int ver[2] = {1, 1};
+  const hsize_t two[1] = {2};
+  const hid_t vs = H5Screate_simple(1, two, nullptr);
+  const hid_t va = H5Acreate2(h5md, "version", H5T_NATIVE_INT, vs, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(va, H5T_NATIVE_INT, ver);
+  H5Aclose(va);
+  H5Sclose(vs);
+  for (const char* g : {"author", "creator"}) {
+    const hid_t gg = H5Gcreate2(h5md, g, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    stringAttribute(gg, "name", g[0] == 'a' ? "thicket user" : "thicket");
+    if (g[0] == 'c') stringAttribute(gg, "version", version);
+    H5Gclose(gg);
+  }
+  H5Gclose(h5md);
+}
+
+}  // namespace
+
+TrajectoryWriter::TrajectoryWriter(const std::string& path, const std::vector<double>& radius,
+                                   const std::string& version)
+    : n_(static_cast<int>(radius.size())) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (file_ < 0) throw std::runtime_error(path + ": cannot create the HDF5 file");
+  h5mdHeader(file_, version);
+  const hid_t particles = H5Gcreate2(file_, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t traj = H5Gcreate2(particles, "trajectory", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  fixedDataset(traj, "radius", H5T_NATIVE_DOUBLE, radius);
+  const hid_t box = H5Gcreate2(traj, "box", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const int three = 3;
+  scalarAttribute(box, "dimension", H5T_NATIVE_INT, &three);
+  stringAttribute(box, "boundary", "periodic periodic periodic (Lees-Edwards in z: see lees_edwards_offset)");
+  for (auto s : {createSeries(box, "edges", 3, 3), createSeries(box, "lees_edwards_offset", 1, 1),
+                 createSeries(box, "strain", 1, 1)})
+    closeSeries(s);
+  H5Gclose(box);
+  for (const char* name : {"position", "velocity", "angular_velocity"}) closeSeries(createSeries(traj, name, n_, 3));
+  H5Gclose(traj);
+  H5Gclose(particles);
+  const hid_t contacts = H5Gcreate2(file_, "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  H5Gclose(contacts);
+  H5Fflush(file_, H5F_SCOPE_GLOBAL);
+}
+
+TrajectoryWriter::~TrajectoryWriter() {
+  if (file_ >= 0) H5Fclose(file_);
+}
+
+void TrajectoryWriter::append(long step, double time, double strain, const double box[3], double offset,
+                              const std::vector<double>& x, const std::vector<double>& v,
+                              const std::vector<double>& w, const ContactSnapshot& c) {
+  auto series = [&](const char* path) {
+    const hid_t g = H5Gopen2(file_, path, H5P_DEFAULT);
+    Series s{H5Dopen2(g, "step", H5P_DEFAULT), H5Dopen2(g, "time", H5P_DEFAULT), H5Dopen2(g, "value", H5P_DEFAULT)};
+    H5Gclose(g);
+    return s;
+  };
+  const double edges[9] = {box[0], 0, 0, 0, box[1], 0, 0, 0, box[2]};
+  const std::pair<const char*, const double*> frames[] = {
+      {"particles/trajectory/box/edges", edges},
+      {"particles/trajectory/box/lees_edwards_offset", &offset},
+      {"particles/trajectory/box/strain", &strain},
+      {"particles/trajectory/position", x.data()},
+      {"particles/trajectory/velocity", v.data()},
+      {"particles/trajectory/angular_velocity", w.data()}};
+  for (const auto& [path, data] : frames) {
+    const Series s = series(path);
+    appendFrame(s, step, time, data, snapshots_);
+    closeSeries(s);
+  }
+  char name[32];
+  std::snprintf(name, sizeof name, "contacts/%06ld", snapshots_);
+  const hid_t g = H5Gcreate2(file_, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const long long st = step;
+  scalarAttribute(g, "step", H5T_NATIVE_LLONG, &st);
+  scalarAttribute(g, "time", H5T_NATIVE_DOUBLE, &time);
+  scalarAttribute(g, "strain", H5T_NATIVE_DOUBLE, &strain);
+  fixedDataset(g, "i", H5T_NATIVE_INT, c.i);
+  fixedDataset(g, "j", H5T_NATIVE_INT, c.j);
+  fixedDataset(g, "state", H5T_NATIVE_INT, c.state);
+  fixedDataset(g, "normal_force", H5T_NATIVE_DOUBLE, c.normalForce);
+  fixedDataset(g, "tangential_force", H5T_NATIVE_DOUBLE, c.tangentialForce, 3);
+  fixedDataset(g, "gap", H5T_NATIVE_DOUBLE, c.gap);
+  H5Gclose(g);
+  ++snapshots_;
   if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("HDF5: flush failed (disk full?)");
 }
 

@@ -26,6 +26,33 @@ class ObservableWriter {
   long records_ = 0;
 };
 
+// traj.h5: particle snapshots under /particles/trajectory (H5MD: position, velocity, angular_velocity as
+// step/time/value; radius; box edges with the Lees-Edwards offset and strain as custom series) and contact
+// snapshots under /contacts/<index> (i, j, state, normal_force, tangential_force, gap; step, time, strain).
+struct ContactSnapshot {
+  std::vector<int> i, j, state;
+  std::vector<double> normalForce, gap;
+  std::vector<double> tangentialForce;  // 3 per contact
+};
+
+class TrajectoryWriter {
+ public:
+  TrajectoryWriter(const std::string& path, const std::vector<double>& radius, const std::string& creatorVersion);
+  ~TrajectoryWriter();
+  TrajectoryWriter(const TrajectoryWriter&) = delete;
+  TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
+  // positions, velocities, angular velocities: 3 per particle; box edges lx, ly, lz
+  void append(long step, double time, double strain, const double box[3], double offset,
+              const std::vector<double>& position, const std::vector<double>& velocity,
+              const std::vector<double>& angularVelocity, const ContactSnapshot& contacts);
+  long snapshots() const { return snapshots_; }
+
+ private:
+  long long file_ = -1;
+  long snapshots_ = 0;
+  int n_ = 0;
+};
+
 // "HDF5 x.y.z" for --version.
 std::string hdf5Version();
 

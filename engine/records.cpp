@@ -40,4 +40,26 @@ std::vector<double> recordValues(const RecordInput& in) {
           in.kn};
 }
 
+ContactSnapshot contactSnapshot(const PairSet& p, const std::vector<double>& a, double kn) {
+  ContactSnapshot c;
+  for (int k = 0; k < p.size(); ++k) {
+    if (p.kind[k] != PairKind::kContact) continue;
+    const int i = p.list.first[k], j = p.list.second[k];
+    c.i.push_back(i);
+    c.j.push_back(j);
+    c.state.push_back(p.state[k]);
+    c.normalForce.push_back(contact::normalSpringForce(kn, 0.5 * (a[i] + a[j]), p.gap[k]));
+    c.gap.push_back(p.gap[k]);
+    for (int d = 0; d < 3; ++d) c.tangentialForce.push_back(p.tangential[k][d]);
+  }
+  return c;
+}
+
+std::vector<double> flatten(const std::vector<Vec3>& v) {
+  std::vector<double> out;
+  out.reserve(3 * v.size());
+  for (const Vec3& x : v) out.insert(out.end(), {x.x(), x.y(), x.z()});
+  return out;
+}
+
 }  // namespace thicket

@@ -5,6 +5,7 @@
 
 #include "engine/analyzer.h"
 #include "engine/dynamics.h"
+#include "engine/h5_writer.h"
 
 namespace thicket {
 
@@ -20,5 +21,10 @@ struct RecordInput {
 
 // Values in the order of observableNames(); stresses in units of sigma0.
 std::vector<double> recordValues(const RecordInput& in);
+
+// The live contacts (state >= 1) for traj.h5: pair indices, state, spring normal force, tangential force, gap.
+ContactSnapshot contactSnapshot(const PairSet& pairs, const std::vector<double>& radius, double kn);
+// Flattens 3-vectors for the trajectory writer.
+std::vector<double> flatten(const std::vector<Vec3>& v);
 
 }  // namespace thicket

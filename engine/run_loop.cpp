@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 
 #include "engine/config.h"
 #include "engine/dynamics.h"
@@ -78,6 +79,9 @@ int runLoop(const Scene& s, Packing packing, const Model& model, const ChiWeight
   Timers timers;
   Dynamics<D> dyn(std::move(packing), model, makeCholmodSolver(), s.pair_skin, &timers);
   ObservableWriter out(dir + "/rheo.h5", observableNames(), resolved, o.version);
+  std::unique_ptr<TrajectoryWriter> traj;
+  if (s.snapshot_interval > 0)
+    traj = std::make_unique<TrajectoryWriter>(dir + "/traj.h5", dyn.packing().radius, o.version);
   const bool stressControl = s.control == "stress";
   const bool predictorCorrector = s.integrator == "predictor-corrector";
   FlowControl flow{stressControl, s.stress / (6 * M_PI), s.rate};
@@ -90,6 +94,7 @@ int runLoop(const Scene& s, Packing packing, const Model& model, const ChiWeight
   const double eps = 1e-9 * std::max(1.0, s.strain_end);
   const double strain0 = dyn.packing().strain;
   const double strainEnd = strain0 + s.strain_end;
+  double nextSnapshot = strain0;
   double nextOut = strain0, dispMax = s.disp_max, lastDt = 0, lastFlush = 0, lastProgress = 0;
   long step = 0;
   std::string status = "completed", reason;
@@ -120,6 +125,14 @@ int runLoop(const Scene& s, Packing packing, const Model& model, const ChiWeight
         dyn.setStiffness(kn, s.kt_ratio * kn);
       }
       lastRecordStrain = strain;
+      if (traj && (strain >= nextSnapshot - eps || strain >= strainEnd - eps)) {
+        const Box& b = dyn.packing().box;
+        const double edges[3] = {b.lx, b.ly, b.lz};
+        traj->append(step, dyn.time(), strain, edges, b.offset, flatten(dyn.packing().position),
+                     flatten(dyn.velocity()), flatten(dyn.angularVelocity()),
+                     contactSnapshot(dyn.pairs(), dyn.packing().radius, dyn.model().kn));
+        nextSnapshot = strain0 + (std::floor((strain - strain0) / s.snapshot_interval + 1e-6) + 1) * s.snapshot_interval;
+      }
       hist.strain.push_back(strain);
       hist.time.push_back(dyn.time());
       hist.shearRate.push_back(ev.shearRate);

@@ -58,6 +58,7 @@ struct Scene {
   // [output]
   double interval = 0.01;          // strain between records of rheo.h5
   double progress_seconds = 10.0;  // wall seconds between progress lines (0: off)
+  double snapshot_interval = 0.1;  // strain between traj.h5 snapshots (taken at records; 0: none)
 
   std::set<std::string> given;              // keys the user set (file or --set)
   std::map<std::string, std::string> where; // key -> "file:line" for messages

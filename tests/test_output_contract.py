@@ -2,6 +2,7 @@
 """The files a run writes, read as outside scripts read them (interface.md): h5py on rheo.h5, tomllib on
 scene.resolved.toml, json on summary.json. Runs a tiny scene with the thicket binary."""
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -13,12 +14,12 @@ import numpy as np
 
 thicket = sys.argv[1]
 failures = []
+passed = []
 
 
 def check(cond, what):
     print(("ok   " if cond else "FAIL ") + what)
-    if not cond:
-        failures.append(what)
+    (passed if cond else failures).append(what)
 
 
 with tempfile.TemporaryDirectory() as tmp:
@@ -84,8 +85,27 @@ with tempfile.TemporaryDirectory() as tmp:
         check(zl.max() > 0, "locked contacts appear at sigma = 10 sigma0")
         n1, n2, n3 = (o[k]["value"][:] for k in ("contacts_frictionless", "contacts_locked", "contacts_sliding"))
         check(np.allclose(zl, 2 * n2 / 200) and np.allclose(znl, 2 * (n1 + n3) / 200), "Z_L, Z_NL from the state counts")
+        steps = o["Z_L/step"][:]
+        with h5py.File(f"{out}/traj.h5", "r") as t:
+            snaps = sorted(t["contacts"].keys())
+            check(len(snaps) >= 6, f"traj.h5 holds contact snapshots ({len(snaps)})")
+            matched = all(
+                round(zl[list(steps).index(t["contacts"][k].attrs["step"])] * 200 / 2) == (t["contacts"][k]["state"][:] == 2).sum()
+                for k in snaps)
+            check(matched, "Z_L equals the state-2 count of the matching /contacts snapshot")
+            check(t["particles/trajectory/position/value"].shape == (len(snaps), 200, 3), "positions per snapshot")
+        repo = sys.argv[2] + "/.."
+        for tool, target in (("contact_network.py", f"{tmp}/net.png"), ("export_xyz.py", f"{tmp}/run.xyz")):
+            code = subprocess.run(["/usr/bin/python3", f"{repo}/tools/{tool}", f"{out}/traj.h5", target],
+                                  capture_output=True).returncode
+            check(code == 0 and os.path.getsize(target) > 1000, f"tools/{tool} writes {os.path.basename(target)}")
+        with open(f"{tmp}/run.xyz") as f:
+            check(f.readline().strip() == "200" and "Lattice=" in f.readline(), "extended XYZ header")
+        code = subprocess.run(["/usr/bin/python3", f"{repo}/tools/live_plot.py", out, "--png", f"{tmp}/live.png"],
+                              capture_output=True).returncode
+        check(code == 0 and os.path.getsize(f"{tmp}/live.png") > 1000, "tools/live_plot.py draws eta_r and chi")
         parts = o["stress_hydrodynamic/value"][:] + o["stress_contact/value"][:] + o["stress_solvent/value"][:]
         check(np.allclose(parts, 10.0, rtol=1e-9), "hydrodynamic + contact + solvent = sigma/sigma0")
 
-print(f"output contract: {0 if failures else 1} passed, {len(failures)} failed")
+print(f"output contract: {len(passed)} passed, {len(failures)} failed")
 sys.exit(1 if failures else 0)
