@@ -8,8 +8,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
+#include "engine/checkpoint.h"
 #include "engine/config.h"
+#include "engine/run_loop.h"
 #include "engine/h5_writer.h"
 #include "engine/packing_generator.h"
 #include "engine/packing_io.h"
@@ -36,6 +39,28 @@ std::string versionText() {
          (std::getenv("OPENBLAS_NUM_THREADS") ? std::getenv("OPENBLAS_NUM_THREADS") : "unset") + "\n";
 }
 
+// thicket run --resume DIR: the scene is DIR/scene.resolved.toml (plus --set, e.g. a longer run.strain_end),
+// which must match the one the checkpoint was written under.
+int resumeRun(const std::string& dir, const std::vector<std::string>& sets, const std::string& outDir,
+              const std::string& scenePath, RunOptions o) {
+  if (!outDir.empty() || !scenePath.empty())
+    throw InputError("thicket run --resume DIR takes neither a scene file nor --out: it continues DIR");
+  Scene scene = loadScene(dir + "/scene.resolved.toml", sets);
+  const Checkpoint c = readCheckpoint(dir + "/checkpoint.h5");
+  const std::string key = checkpointSceneKey(scene);
+  if (key != c.scene) {
+    std::istringstream a(key), b(c.scene);
+    std::string la, lb;
+    while (std::getline(a, la) && std::getline(b, lb) && la == lb) {}
+    throw InputError(dir + "/checkpoint.h5: written under another scene (scene '" + la + "', checkpoint '" + lb + "')");
+  }
+  if (c.dyn.packing.size() != scene.n || c.dyn.packing.dimension != scene.dimension)
+    throw InputError(dir + "/checkpoint.h5: its particles do not match the scene");
+  o.outDir = dir;
+  o.resume = &c;
+  return runScene(scene, o);
+}
+
 int appMain(int argc, char** argv) {
   const ThreadBudget budget = settleThreadEnvironment(argc, argv);
   const int threads = budget.kernels;
@@ -49,7 +74,9 @@ int appMain(int argc, char** argv) {
   std::vector<std::string> sets;
   int threadArg = 0;
   long seed = -1;
-  run->add_option("scene", scenePath, "scene file (TOML)")->required();
+  std::string resumeDir;
+  run->add_option("scene", scenePath, "scene file (TOML)");
+  run->add_option("--resume", resumeDir, "continue the run in DIR from its checkpoint.h5, appending to its files");
   run->add_option("--set", sets, "override a scene key, e.g. --set contact.kn=5000")->take_all();
   run->add_option("--out", outDir, "output directory (default: the scene file's name)");
   int solverThreads = 1;
@@ -87,10 +114,12 @@ int appMain(int argc, char** argv) {
   try {
     if (*run) {
       if (seed >= 0) sets.push_back("system.seed=" + std::to_string(seed));
-      Scene scene = loadScene(scenePath, sets);
       RunOptions o;
       o.threads = threads;
       o.version = std::string(kVersion) + " (git " + kGitRevision + ")";
+      if (!resumeDir.empty()) return resumeRun(resumeDir, sets, outDir, scenePath, o);
+      if (scenePath.empty()) throw InputError("thicket run: give a scene file, or --resume DIR");
+      Scene scene = loadScene(scenePath, sets);
       o.outDir = outDir.empty() ? std::filesystem::path(scenePath).stem().string() : outDir;
       return runScene(scene, o);
     }

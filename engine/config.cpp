@@ -64,6 +64,8 @@ const std::vector<KeyInfo>& keyTable() {
       {"output.interval", &Scene::interval, {}},
       {"output.progress_seconds", &Scene::progress_seconds, {}},
       {"output.snapshot_interval", &Scene::snapshot_interval, {}},
+      {"output.checkpoint_minutes", &Scene::checkpoint_minutes, {}},
+      {"output.checkpoint_steps", &Scene::checkpoint_steps, {}},
   };
   return t;
 }

@@ -207,6 +207,44 @@ void Dynamics<D>::correct(double dt, double rateMinus, double ratePlus) {
   updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_, &motion);
 }
 
+template <int D>
+DynamicsState Dynamics<D>::saveState() const {
+  DynamicsState s;
+  s.packing = packing_;
+  s.time = time_;
+  s.strainSinceRebuild = strainSinceRebuild_;
+  s.kn = model_.kn;
+  s.kt = model_.frictionLaw.kt;
+  s.rebuilds = rebuilds_;
+  s.analyses = analyses_;
+  s.drift = drift_;
+  s.pairs = pairs_;
+  return s;
+}
+
+template <int D>
+void Dynamics<D>::restoreState(DynamicsState s) {
+  const int n = s.packing.size();
+  packing_ = std::move(s.packing);
+  time_ = s.time;
+  strainSinceRebuild_ = s.strainSinceRebuild;
+  model_.kn = s.kn;
+  model_.frictionLaw.kt = s.kt;
+  rebuilds_ = s.rebuilds;
+  analyses_ = s.analyses;
+  drift_ = std::move(s.drift);
+  pairs_ = std::move(s.pairs);
+  buildTouchLists(pairs_.list, n);
+  pairs_.scalars.resize(pairs_.size());
+  for (int k = 0; k < pairs_.size(); ++k)
+    pairs_.scalars[k] = lub::geometricScalars(packing_.radius[pairs_.list.first[k]], packing_.radius[pairs_.list.second[k]]);
+  layout_ = BlockLayout<D>::build(pairs_.list, n);
+  analysed_ = false;
+  u_.assign(n, Vec3::Zero());
+  U_ = W_ = u_;
+  columns_.resize(n);
+}
+
 template class Dynamics<3>;
 template class Dynamics<6>;
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/checkpoint.h"
 #include "engine/forces.h"
 #include "engine/hydro.h"
 #include "engine/particles.h"
@@ -64,6 +65,9 @@ class Dynamics {
   bool factorize();                      // false if not positive definite
   void solve(const std::vector<double>& rhs, std::vector<double>& x, int ncols);
   void rebuildPairList();
+  // Everything that determines the continuation (checkpoint.h5); restoreState continues bit for bit.
+  DynamicsState saveState() const;
+  void restoreState(DynamicsState state);
   // Contact stiffness during the run (adaptive stiffness); pairs pick it up at their next update.
   void setStiffness(double kn, double kt) {
     model_.kn = kn;

@@ -103,6 +103,58 @@ void ObservableWriter::append(long step, double time, const std::vector<double>&
   ++records_;
 }
 
+std::unique_ptr<ObservableWriter> ObservableWriter::resume(const std::string& path, const std::vector<std::string>& names,
+                                                           const std::string& scene, const std::string& version,
+                                                           long records) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+  const hid_t old = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
+  H5Pclose(fapl);
+  if (old < 0) throw std::runtime_error(path + ": cannot read the stream to resume");
+  std::vector<long long> steps(records);
+  std::vector<double> times(records);
+  std::vector<std::vector<double>> values(names.size(), std::vector<double>(records));
+  auto readFirst = [&](const std::string& name, hid_t type, void* out) {
+    const hid_t d = H5Dopen2(old, name.c_str(), H5P_DEFAULT);
+    const hid_t fs = d >= 0 ? H5Dget_space(d) : -1;
+    hsize_t n = 0;
+    if (fs >= 0) H5Sget_simple_extent_dims(fs, &n, nullptr);
+    if (d < 0 || static_cast<long>(n) < records) {
+      if (fs >= 0) H5Sclose(fs);
+      if (d >= 0) H5Dclose(d);
+      throw std::runtime_error(path + ": " + name + " holds fewer records than the checkpoint");
+    }
+    const hsize_t start[1] = {0}, count[1] = {static_cast<hsize_t>(records)};
+    H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, nullptr, count, nullptr);
+    const hid_t ms = H5Screate_simple(1, count, nullptr);
+    if (records > 0) H5Dread(d, type, ms, fs, H5P_DEFAULT, out);
+    H5Sclose(ms);
+    H5Sclose(fs);
+    H5Dclose(d);
+  };
+  try {
+    readFirst("/observables/" + names[0] + "/step", H5T_NATIVE_LLONG, steps.data());
+    readFirst("/observables/" + names[0] + "/time", H5T_NATIVE_DOUBLE, times.data());
+    for (std::size_t k = 0; k < names.size(); ++k)
+      readFirst("/observables/" + names[k] + "/value", H5T_NATIVE_DOUBLE, values[k].data());
+  } catch (...) {
+    H5Fclose(old);
+    throw;
+  }
+  H5Fclose(old);
+  auto w = std::make_unique<ObservableWriter>(path + ".resume", names, scene, version);
+  std::vector<double> row(names.size());
+  for (long r = 0; r < records; ++r) {
+    for (std::size_t k = 0; k < names.size(); ++k) row[k] = values[k][r];
+    w->append(static_cast<long>(steps[r]), times[r], row);
+  }
+  w->flush();
+  if (std::rename((path + ".resume").c_str(), path.c_str()) != 0)
+    throw std::runtime_error(path + ": cannot replace the stream");
+  return w;
+}
+
 void ObservableWriter::flush() {
   for (auto v : {&step_, &time_, &value_})
     for (auto d : *v)
@@ -220,6 +272,51 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const std::vector<do
   const hid_t contacts = H5Gcreate2(file_, "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   H5Gclose(contacts);
   H5Fflush(file_, H5F_SCOPE_GLOBAL);
+}
+
+std::unique_ptr<TrajectoryWriter> TrajectoryWriter::resume(const std::string& path, const std::vector<double>& radius,
+                                                           const std::string& version, long snapshots) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  bool ok = f >= 0;
+  if (ok) {
+    for (const char* p : {"particles/trajectory/box/edges", "particles/trajectory/box/lees_edwards_offset",
+                          "particles/trajectory/box/strain", "particles/trajectory/position",
+                          "particles/trajectory/velocity", "particles/trajectory/angular_velocity"}) {
+      const hid_t g = H5Gopen2(f, p, H5P_DEFAULT);
+      if (g < 0) { ok = false; break; }
+      for (const char* name : {"step", "time", "value"}) {
+        const hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
+        hsize_t dims[3] = {0, 0, 0};
+        const hid_t s = H5Dget_space(d);
+        H5Sget_simple_extent_dims(s, dims, nullptr);
+        H5Sclose(s);
+        ok = ok && d >= 0 && static_cast<long>(dims[0]) >= snapshots;
+        dims[0] = snapshots;
+        if (ok) H5Dset_extent(d, dims);
+        if (d >= 0) H5Dclose(d);
+      }
+      H5Gclose(g);
+    }
+    for (long k = snapshots; ok; ++k) {  // contact snapshots written after the checkpoint
+      char name[32];
+      std::snprintf(name, sizeof name, "contacts/%06ld", k);
+      if (H5Lexists(f, name, H5P_DEFAULT) <= 0) break;
+      H5Ldelete(f, name, H5P_DEFAULT);
+    }
+  }
+  if (!ok) {
+    if (f >= 0) H5Fclose(f);
+    std::rename(path.c_str(), (path + ".broken").c_str());
+    std::fprintf(stderr, "warning: %s could not be continued; moved to %s.broken, starting a new one\n", path.c_str(),
+                 path.c_str());
+    return std::make_unique<TrajectoryWriter>(path, radius, version);
+  }
+  std::unique_ptr<TrajectoryWriter> w(new TrajectoryWriter());
+  w->file_ = f;
+  w->n_ = static_cast<int>(radius.size());
+  w->snapshots_ = snapshots;
+  return w;
 }
 
 TrajectoryWriter::~TrajectoryWriter() {

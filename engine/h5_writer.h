@@ -1,6 +1,7 @@
 // The doorway to HDF5: rheo.h5 in the H5MD layout, /observables/<name>/{step,time,value} appended record by
 // record and flushed, so a reader sees complete records and a killed run leaves a readable file.
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,11 @@ class ObservableWriter {
   ObservableWriter(const ObservableWriter&) = delete;
   ObservableWriter& operator=(const ObservableWriter&) = delete;
 
+  // Resuming: rewrites the file with its first `records` records (read as a SWMR reader, so a file left by a
+  // killed run works too), then appends as usual.
+  static std::unique_ptr<ObservableWriter> resume(const std::string& path, const std::vector<std::string>& names,
+                                                  const std::string& resolvedScene, const std::string& creatorVersion,
+                                                  long records);
   // One record: a value per observable, in the order of the names given at creation.
   void append(long step, double time, const std::vector<double>& values);
   void flush();
@@ -38,6 +44,10 @@ struct ContactSnapshot {
 class TrajectoryWriter {
  public:
   TrajectoryWriter(const std::string& path, const std::vector<double>& radius, const std::string& creatorVersion);
+  // Resuming: reopens the file and drops snapshots after the first `snapshots` (a file that cannot be opened
+  // is moved aside to traj.h5.broken and a new one started).
+  static std::unique_ptr<TrajectoryWriter> resume(const std::string& path, const std::vector<double>& radius,
+                                                  const std::string& creatorVersion, long snapshots);
   ~TrajectoryWriter();
   TrajectoryWriter(const TrajectoryWriter&) = delete;
   TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
@@ -48,6 +58,7 @@ class TrajectoryWriter {
   long snapshots() const { return snapshots_; }
 
  private:
+  TrajectoryWriter() = default;
   long long file_ = -1;
   long snapshots_ = 0;
   int n_ = 0;

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "engine/checkpoint.h"
 #include "engine/config.h"
 #include "engine/packing_generator.h"
 #include "engine/packing_io.h"
@@ -109,7 +110,7 @@ Model modelOf(const Scene& s) {
 }
 
 int runScene(Scene s, const RunOptions& o) {
-  Packing p = preparePacking(s);
+  Packing p = o.resume ? o.resume->dyn.packing : preparePacking(s);
   // The minimum image must be unique: every box length above twice the largest pair-list reach.
   const double amax = *std::max_element(p.radius.begin(), p.radius.end());
   const double cut = (2.0 + s.max_gap) * amax;

@@ -9,10 +9,13 @@
 
 namespace thicket {
 
+struct Checkpoint;
+
 struct RunOptions {
   std::string outDir;
   int threads = 1;
   std::string version = "unknown";
+  const Checkpoint* resume = nullptr;  // continue from this checkpoint (thicket run --resume)
 };
 
 // The packing a scene asks for (generated or imported and checked). Updates the scene's system keys from

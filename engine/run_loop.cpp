@@ -4,11 +4,12 @@
 
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <sstream>
 
 #include "engine/config.h"
 #include "engine/dynamics.h"
@@ -25,13 +26,11 @@ namespace {
 std::atomic<int> gSignal{0};
 extern "C" void onSignal(int sig) { gSignal = sig; }
 
-
-
 std::string engineNotes(const Scene& s, const Model& m, int D, const RunOptions& o) {
   char b[1024];
   std::snprintf(b, sizeof b,
                 "\n# --- chosen by the engine (comments; not keys) ---\n"
-                "# unknowns per particle: %d\n# threads: %d (TBB), OpenMP limit %s, BLAS %s\n"
+                "# unknowns per particle: %d\n# threads: %d (TBB kernels); CHOLMOD OpenMP limit %s, BLAS %s (--solver-threads)\n"
                 "# solver: CHOLMOD supernodal Cholesky, symbolic analysis reused while the pair list lasts\n"
                 "# stiffness used: kn = %.10g F0/a (kn_scaling = \"%s\")\n"
                 "# friction machinery: %s\n"
@@ -55,7 +54,241 @@ std::string humanSeconds(double s) {
   return b;
 }
 
+double nextOnGrid(double strain, double origin, double interval) {
+  return origin + (std::floor((strain - origin) / interval + 1e-6) + 1) * interval;
+}
+
+template <int D>
+class RunLoop {
+ public:
+  RunLoop(const Scene& s, Packing packing, const Model& model, const ChiWeights& w, const RunOptions& o,
+          const Checkpoint* resume)
+      : s_(s), weights_(w), o_(o), t0_(Clock::now()),
+        dyn_(std::move(packing), model, makeCholmodSolver(), s.pair_skin, &timers_),
+        flow_{s.control == "stress", s.stress / (6 * M_PI), s.rate},
+        stiffness_{model.kn, s.target_overlap} {
+    const std::string resolved = resolvedToml(s) + engineNotes(s, model, D, o);
+    std::ofstream(o.outDir + "/scene.resolved.toml") << resolved;
+    if (resume) {
+      dyn_.restoreState(resume->dyn);
+      L_ = resume->loop;
+      stiffness_.kn = resume->dyn.kn;
+      stiffness_.average = L_.stiffnessAverage;
+      out_ = ObservableWriter::resume(o.outDir + "/rheo.h5", observableNames(), resolved, o.version, L_.records);
+      if (s.snapshot_interval > 0)
+        traj_ = TrajectoryWriter::resume(o.outDir + "/traj.h5", dyn_.packing().radius, o.version, L_.snapshots);
+    } else {
+      L_.strain0 = L_.nextOut = L_.nextSnapshot = L_.lastRecordStrain = dyn_.packing().strain;
+      L_.dispMax = s.disp_max;
+      out_ = std::make_unique<ObservableWriter>(o.outDir + "/rheo.h5", observableNames(), resolved, o.version);
+      if (s.snapshot_interval > 0)
+        traj_ = std::make_unique<TrajectoryWriter>(o.outDir + "/traj.h5", dyn_.packing().radius, o.version);
+    }
+    startStrain_ = dyn_.packing().strain;
+    strainEnd_ = L_.strain0 + s.strain_end;
+    eps_ = 1e-9 * std::max(1.0, strainEnd_);
+  }
+
+  int run() {
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    const long firstStep = L_.step;
+    lastCheckpointWall_ = wall();
+    while (true) {
+      periodicCheckpoint(firstStep);
+      const Evaluation ev = dyn_.evaluate(flow_);
+      if (!ev.ok) {
+        stop(ev.failure.rfind("factorisation", 0) == 0 ? "factorisation_failed" : "diverged", ev.failure);
+        break;
+      }
+      const double strain = dyn_.packing().strain;
+      const bool atEnd = strain >= strainEnd_ - eps_;
+      const bool recordedHere = L_.records > 0 && std::abs(strain - L_.lastRecordStrain) <= eps_;
+      if (strain >= L_.nextOut - eps_ || (atEnd && !recordedHere)) record(ev, strain);
+      if (atEnd) break;
+      if (gSignal) {
+        stop("interrupted", "signal " + std::to_string(gSignal.load()));
+        break;
+      }
+      if (!step(ev, strain)) break;
+      progress(firstStep);
+    }
+    return finish();
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  double wall() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+
+  void stop(const std::string& status, const std::string& why) {
+    status_ = status;
+    reason_ = why + " at step " + std::to_string(L_.step);
+  }
+
+  void record(const Evaluation& ev, double strain) {
+    Timers::Scope t(&timers_, Region::kOutput);
+    const ContactCensus c = contactCensus(dyn_.pairs().state, dyn_.packing().size(), weights_, s_.sliding_is_locked);
+    const std::vector<double> values =
+        recordValues({&ev, &dyn_.pairs(), dyn_.packing().size(), strain, L_.lastDt, dyn_.model().kn, c});
+    out_->append(L_.step, dyn_.time(), values);
+    ++L_.records;
+    History& h = L_.hist;
+    for (auto [series, v] : {std::pair{&h.strain, strain}, {&h.time, dyn_.time()}, {&h.shearRate, ev.shearRate},
+                             {&h.viscosity, values[2]}, {&h.ZL, c.ZL}, {&h.ZNL, c.ZNL}, {&h.chi, c.chi},
+                             {&h.activation, c.activation}, {&h.sliding, c.slidingFraction}})
+      series->push_back(v);
+    if (s_.kn_scaling == "adaptive") {
+      const double kn = stiffness_.update(maxOverlap(dyn_.pairs()), strain - L_.lastRecordStrain);
+      dyn_.setStiffness(kn, s_.kt_ratio * kn);
+      L_.stiffnessAverage = stiffness_.average;
+    }
+    L_.lastRecordStrain = strain;
+    if (traj_ && (strain >= L_.nextSnapshot - eps_ || strain >= strainEnd_ - eps_)) {
+      const Box& b = dyn_.packing().box;
+      const double edges[3] = {b.lx, b.ly, b.lz};
+      traj_->append(L_.step, dyn_.time(), strain, edges, b.offset, flatten(dyn_.packing().position),
+                    flatten(dyn_.velocity()), flatten(dyn_.angularVelocity()),
+                    contactSnapshot(dyn_.pairs(), dyn_.packing().radius, dyn_.model().kn));
+      L_.snapshots = traj_->snapshots();
+      L_.nextSnapshot = nextOnGrid(strain, L_.strain0, s_.snapshot_interval);
+    }
+    if (wall() - lastFlush_ > 1.0 || strain >= strainEnd_ - eps_) {
+      out_->flush();
+      lastFlush_ = wall();
+    }
+    L_.nextOut = nextOnGrid(strain, L_.strain0, s_.interval);
+  }
+
+  // One time step from the evaluation at X_n; false when the physics stops the run.
+  bool step(const Evaluation& ev, double strain) {
+    if (flow_.stressControlled && ev.shearRate <= 0) {  // LF_DEM's shear-jamming handler (physics.md §7)
+      L_.dispMax /= 1.1;
+      if (L_.dispMax < 1e-6) {
+        stop("jammed", "the shear rate stayed non-positive under stress control (disp_max fell below 1e-6)");
+        return false;
+      }
+    }
+    double dt = adaptiveStep(L_.dispMax, ev.maxSpeed, ev.maxSliding, ev.shearRate);
+    if (s_.dt_max > 0) dt = std::min(dt, s_.dt_max);
+    if (s_.dt_min > 0 && dt < s_.dt_min) {
+      stop("timestep_collapse", "the time step " + std::to_string(dt) + " fell below run.dt_min");
+      return false;
+    }
+    const double target = std::min(L_.nextOut, strainEnd_);
+    if (ev.shearRate > 0 && strain + ev.shearRate * dt > target) dt = (target - strain) / ev.shearRate;
+    if (s_.integrator == "predictor-corrector") {
+      dyn_.predict(dt, ev.shearRate);
+      const Evaluation plus = dyn_.evaluate(flow_);
+      if (!plus.ok) {
+        stop(plus.failure.rfind("factorisation", 0) == 0 ? "factorisation_failed" : "diverged",
+             plus.failure + " (corrector)");
+        return false;
+      }
+      dyn_.correct(dt, ev.shearRate, plus.shearRate);
+    } else {
+      dyn_.advance(dt, ev.shearRate);
+    }
+    L_.lastDt = dt;
+    ++L_.step;
+    const double overlap = maxOverlap(dyn_.pairs());
+    if (overlap > s_.overlap_limit) {
+      stop("overlap", "overlap " + std::to_string(overlap) + " beyond run.overlap_limit");
+      return false;
+    }
+    return true;
+  }
+
+  void periodicCheckpoint(long firstStep) {
+    const bool bySteps = s_.checkpoint_steps > 0 && L_.step > firstStep && L_.step % s_.checkpoint_steps == 0;
+    const bool byWall = s_.checkpoint_minutes > 0 && wall() - lastCheckpointWall_ > 60 * s_.checkpoint_minutes;
+    if (bySteps || byWall) checkpoint();
+  }
+
+  void checkpoint() {
+    Timers::Scope t(&timers_, Region::kOutput);
+    out_->flush();
+    writeCheckpoint(o_.outDir + "/checkpoint.h5", Checkpoint{checkpointSceneKey(s_), L_, dyn_.saveState()});
+    lastCheckpointWall_ = wall();
+  }
+
+  void progress(long firstStep) {
+    if (s_.progress_seconds <= 0 || wall() - lastProgress_ < s_.progress_seconds) return;
+    lastProgress_ = wall();
+    const double done = dyn_.packing().strain - L_.strain0;
+    const double rate = (dyn_.packing().strain - startStrain_) / wall();
+    const double left = rate > 0 ? (strainEnd_ - dyn_.packing().strain) / rate : 0;
+    const bool tty = isatty(STDERR_FILENO);
+    const auto& h = L_.hist;
+    std::fprintf(stderr, "%sstrain %.3f/%.3f  eta_r %.4g  chi %.3f  steps/s %.0f  time left %s%s", tty ? "\r" : "",
+                 done, s_.strain_end, h.viscosity.empty() ? 0.0 : h.viscosity.back(), h.chi.empty() ? 0.0 : h.chi.back(),
+                 (L_.step - firstStep) / wall(), humanSeconds(left).c_str(), tty ? "   " : "\n");
+  }
+
+  int finish() {
+    if (lastProgress_ > 0 && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
+    out_->flush();
+    // a completed or interrupted run can be continued; a failed state is not worth resuming from
+    if (status_ == "completed" || status_ == "interrupted") checkpoint();
+    const double seconds = wall();
+    writeSummary(seconds);
+    const std::string table = timers_.table(seconds);
+    std::ofstream(o_.outDir + "/timing.txt") << table;
+    std::printf("%s", table.c_str());
+    std::printf("status: %s%s%s\nsteps: %ld, strain %.4g, %.1f steps/s\noutput: %s\n", status_.c_str(),
+                reason_.empty() ? "" : " (", reason_.empty() ? "" : (reason_ + ")").c_str(), L_.step,
+                dyn_.packing().strain - L_.strain0, L_.step / std::max(seconds, 1e-9), o_.outDir.c_str());
+    if (status_ == "completed") return 0;
+    return status_ == "interrupted" ? 130 : 2;
+  }
+
+  void writeSummary(double seconds) {
+    const History& h = L_.hist;
+    const double transientEnd = L_.strain0 + s_.transient;
+    const SteadyValue eta = steadyViscosity(h, transientEnd, flow_.stressControlled, s_.stress);
+    JsonObject j;
+    j.string("status", status_).string("reason", reason_);
+    j.number("strain", dyn_.packing().strain - L_.strain0).integer("steps", L_.step).number("wall_seconds", seconds);
+    if (eta.ok) j.number("eta_r", eta.value).number("eta_r_err", eta.error).integer("eta_r_blocks", eta.blocks);
+    else j.null("eta_r").null("eta_r_err").string("eta_r_note", eta.note);
+    const std::pair<const char*, const std::vector<double>*> averaged[] = {
+        {"Z_L", &h.ZL}, {"Z_NL", &h.ZNL}, {"chi", &h.chi}, {"activation", &h.activation}, {"sliding_fraction", &h.sliding}};
+    for (const auto& [name, series] : averaged) {
+      const SteadyValue v = steadyAverage(h, *series, transientEnd);
+      if (v.ok) j.number(name, v.value).number(std::string(name) + "_err", v.error);
+      else j.null(name).null(std::string(name) + "_err");
+    }
+    j.number("alpha", weights_.alpha).number("beta", weights_.beta).number("kn_final", dyn_.model().kn);
+    j.integer("pair_list_builds", dyn_.rebuilds()).integer("symbolic_analyses", dyn_.analyses());
+    j.writeAtomically(o_.outDir + "/summary.json");
+  }
+
+  const Scene& s_;
+  ChiWeights weights_;
+  RunOptions o_;
+  Clock::time_point t0_;
+  Timers timers_;
+  Dynamics<D> dyn_;
+  FlowControl flow_;
+  StiffnessController stiffness_;
+  std::unique_ptr<ObservableWriter> out_;
+  std::unique_ptr<TrajectoryWriter> traj_;
+  LoopState L_;
+  double strainEnd_ = 0, eps_ = 0, lastFlush_ = 0, lastProgress_ = 0, lastCheckpointWall_ = 0;
+  double startStrain_ = 0;
+  std::string status_ = "completed", reason_;
+};
+
 }  // namespace
+
+std::string checkpointSceneKey(const Scene& s) {
+  std::istringstream in(resolvedToml(s));
+  std::string out, line;
+  while (std::getline(in, line))  // keys a continued run may change
+    if (line.rfind("strain_end =", 0) != 0 && line.rfind("progress_seconds =", 0) != 0 &&
+        line.rfind("checkpoint_", 0) != 0)
+      out += line + "\n";
+  return out;
+}
 
 double adaptiveStep(double dispMax, double maxSpeed, double maxSliding, double rate) {
   const double r = std::abs(rate), v = std::max(maxSpeed, maxSliding);
@@ -66,169 +299,8 @@ double adaptiveStep(double dispMax, double maxSpeed, double maxSliding, double r
 
 template <int D>
 int runLoop(const Scene& s, Packing packing, const Model& model, const ChiWeights& weights, const RunOptions& o) {
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  auto wall = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  const std::string dir = o.outDir;
-  const std::string resolved = resolvedToml(s) + engineNotes(s, model, D, o);
-  {
-    std::ofstream f(dir + "/scene.resolved.toml");
-    f << resolved;
-    if (!f) throw InputError(dir + "/scene.resolved.toml: cannot write");
-  }
-  Timers timers;
-  Dynamics<D> dyn(std::move(packing), model, makeCholmodSolver(), s.pair_skin, &timers);
-  ObservableWriter out(dir + "/rheo.h5", observableNames(), resolved, o.version);
-  std::unique_ptr<TrajectoryWriter> traj;
-  if (s.snapshot_interval > 0)
-    traj = std::make_unique<TrajectoryWriter>(dir + "/traj.h5", dyn.packing().radius, o.version);
-  const bool stressControl = s.control == "stress";
-  const bool predictorCorrector = s.integrator == "predictor-corrector";
-  FlowControl flow{stressControl, s.stress / (6 * M_PI), s.rate};
-  History hist;
-  StiffnessController stiffness{model.kn, s.target_overlap};
-  double lastRecordStrain = dyn.packing().strain;
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
-
-  const double eps = 1e-9 * std::max(1.0, s.strain_end);
-  const double strain0 = dyn.packing().strain;
-  const double strainEnd = strain0 + s.strain_end;
-  double nextSnapshot = strain0;
-  double nextOut = strain0, dispMax = s.disp_max, lastDt = 0, lastFlush = 0, lastProgress = 0;
-  long step = 0;
-  std::string status = "completed", reason;
-  const bool tty = isatty(STDERR_FILENO);
-  while (true) {
-    const Evaluation ev = dyn.evaluate(flow);
-    const double strain = dyn.packing().strain;
-    if (!ev.ok) {
-      status = ev.failure.rfind("factorisation", 0) == 0 ? "factorisation_failed" : "diverged";
-      reason = ev.failure + " at step " + std::to_string(step);
-      break;
-    }
-    if (strain >= nextOut - eps || strain >= strainEnd - eps) {
-      Timers::Scope t(&timers, Region::kOutput);
-      const ContactCensus census = contactCensus(dyn.pairs().state, dyn.packing().size(), weights,
-                                                 s.sliding_is_locked);
-      const std::vector<double> values =
-          recordValues({&ev, &dyn.pairs(), dyn.packing().size(), strain, lastDt, dyn.model().kn, census});
-      out.append(step, dyn.time(), values);
-      const double eta = values[2];
-      hist.ZL.push_back(census.ZL);
-      hist.ZNL.push_back(census.ZNL);
-      hist.chi.push_back(census.chi);
-      hist.activation.push_back(census.activation);
-      hist.sliding.push_back(census.slidingFraction);
-      if (s.kn_scaling == "adaptive") {
-        const double kn = stiffness.update(maxOverlap(dyn.pairs()), strain - lastRecordStrain);
-        dyn.setStiffness(kn, s.kt_ratio * kn);
-      }
-      lastRecordStrain = strain;
-      if (traj && (strain >= nextSnapshot - eps || strain >= strainEnd - eps)) {
-        const Box& b = dyn.packing().box;
-        const double edges[3] = {b.lx, b.ly, b.lz};
-        traj->append(step, dyn.time(), strain, edges, b.offset, flatten(dyn.packing().position),
-                     flatten(dyn.velocity()), flatten(dyn.angularVelocity()),
-                     contactSnapshot(dyn.pairs(), dyn.packing().radius, dyn.model().kn));
-        nextSnapshot = strain0 + (std::floor((strain - strain0) / s.snapshot_interval + 1e-6) + 1) * s.snapshot_interval;
-      }
-      hist.strain.push_back(strain);
-      hist.time.push_back(dyn.time());
-      hist.shearRate.push_back(ev.shearRate);
-      hist.viscosity.push_back(eta);
-      if (wall() - lastFlush > 1.0 || strain >= strainEnd - eps) {
-        out.flush();
-        lastFlush = wall();
-      }
-      nextOut = strain0 + (std::floor((strain - strain0) / s.interval + 1e-6) + 1) * s.interval;
-    }
-    if (strain >= strainEnd - eps) break;
-    if (gSignal) {
-      status = "interrupted";
-      reason = std::string("signal ") + std::to_string(gSignal.load()) + " at step " + std::to_string(step);
-      break;
-    }
-    if (stressControl && ev.shearRate <= 0) {  // LF_DEM's shear-jamming handler (physics.md §7)
-      dispMax /= 1.1;
-      if (dispMax < 1e-6) {
-        status = "jammed";
-        reason = "the shear rate stayed non-positive under stress control (disp_max fell below 1e-6) at step " +
-                 std::to_string(step);
-        break;
-      }
-    }
-    double dt = adaptiveStep(dispMax, ev.maxSpeed, ev.maxSliding, ev.shearRate);
-    if (s.dt_max > 0) dt = std::min(dt, s.dt_max);
-    if (s.dt_min > 0 && dt < s.dt_min) {
-      status = "timestep_collapse";
-      reason = "the time step " + std::to_string(dt) + " fell below run.dt_min at step " + std::to_string(step);
-      break;
-    }
-    const double target = std::min(nextOut, strainEnd);
-    if (ev.shearRate > 0 && strain + ev.shearRate * dt > target) dt = (target - strain) / ev.shearRate;
-    if (predictorCorrector) {
-      dyn.predict(dt, ev.shearRate);
-      const Evaluation plus = dyn.evaluate(flow);
-      if (!plus.ok) {
-        status = plus.failure.rfind("factorisation", 0) == 0 ? "factorisation_failed" : "diverged";
-        reason = plus.failure + " in the corrector of step " + std::to_string(step);
-        break;
-      }
-      dyn.correct(dt, ev.shearRate, plus.shearRate);
-    } else {
-      dyn.advance(dt, ev.shearRate);
-    }
-    lastDt = dt;
-    ++step;
-    const double overlap = maxOverlap(dyn.pairs());
-    if (overlap > s.overlap_limit) {
-      status = "overlap";
-      reason = "overlap " + std::to_string(overlap) + " beyond run.overlap_limit at step " + std::to_string(step);
-      break;
-    }
-    if (s.progress_seconds > 0 && wall() - lastProgress > s.progress_seconds) {
-      lastProgress = wall();
-      const double done = dyn.packing().strain - strain0;
-      const double left = done > 0 ? wall() * (s.strain_end - done) / done : 0;
-      std::fprintf(stderr, "%sstrain %.3f/%.3f  eta_r %.4g  steps/s %.0f  time left %s%s",
-                   tty ? "\r" : "", done, s.strain_end, hist.viscosity.empty() ? 0.0 : hist.viscosity.back(),
-                   step / wall(), humanSeconds(left).c_str(), tty ? "   " : "\n");
-    }
-  }
-  if (tty && s.progress_seconds > 0 && lastProgress > 0) std::fprintf(stderr, "\n");
-  out.flush();
-  const double seconds = wall();
-  const SteadyValue eta = steadyViscosity(hist, strain0 + s.transient, stressControl, s.stress);
-  JsonObject j;
-  j.string("status", status).string("reason", reason);
-  j.number("strain", dyn.packing().strain - strain0).integer("steps", step).number("wall_seconds", seconds);
-  if (eta.ok) {
-    j.number("eta_r", eta.value).number("eta_r_err", eta.error).integer("eta_r_blocks", eta.blocks);
-  } else {
-    j.null("eta_r").null("eta_r_err").string("eta_r_note", eta.note);
-  }
-  const std::pair<const char*, const std::vector<double>*> averaged[] = {
-      {"Z_L", &hist.ZL}, {"Z_NL", &hist.ZNL}, {"chi", &hist.chi}, {"activation", &hist.activation},
-      {"sliding_fraction", &hist.sliding}};
-  for (const auto& [name, series] : averaged) {
-    const SteadyValue v = steadyAverage(hist, *series, strain0 + s.transient);
-    if (v.ok) j.number(name, v.value).number(std::string(name) + "_err", v.error);
-    else j.null(name).null(std::string(name) + "_err");
-  }
-  j.number("alpha", weights.alpha).number("beta", weights.beta);
-  j.number("kn_final", dyn.model().kn);
-  j.integer("pair_list_builds", dyn.rebuilds()).integer("symbolic_analyses", dyn.analyses());
-  j.writeAtomically(dir + "/summary.json");
-  const std::string table = timers.table(seconds);
-  std::ofstream(dir + "/timing.txt") << table;
-  std::printf("%s", table.c_str());
-  std::printf("status: %s%s%s\nsteps: %ld, strain %.4g, %.1f steps/s\noutput: %s\n", status.c_str(),
-              reason.empty() ? "" : " (", reason.empty() ? "" : (reason + ")").c_str(), step,
-              dyn.packing().strain - strain0, step / std::max(seconds, 1e-9), dir.c_str());
-  if (status == "completed") return 0;
-  if (status == "interrupted") return 130;
-  return 2;
+  RunLoop<D> loop(s, std::move(packing), model, weights, o, o.resume);
+  return loop.run();
 }
 
 template int runLoop<3>(const Scene&, Packing, const Model&, const ChiWeights&, const RunOptions&);

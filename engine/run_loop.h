@@ -12,6 +12,10 @@ template <int D>
 int runLoop(const Scene& scene, Packing packing, const Model& model, const ChiWeights& weights,
             const RunOptions& options);
 
+// The resolved scene without the keys a continued run may change (strain_end, progress and checkpoint
+// intervals): a checkpoint resumes only under the same key.
+std::string checkpointSceneKey(const Scene& scene);
+
 // The adaptive step of physics.md §4.7, before output shortening: disp_max over the largest non-affine
 // speed or contact sliding speed, and strain per step at most disp_max.
 double adaptiveStep(double dispMax, double maxSpeed, double maxSliding, double shearRate);

@@ -58,6 +58,8 @@ struct Scene {
   // [output]
   double interval = 0.01;          // strain between records of rheo.h5
   double progress_seconds = 10.0;  // wall seconds between progress lines (0: off)
+  double checkpoint_minutes = 10.0;  // wall minutes between checkpoints (also at the end and on SIGINT/SIGTERM)
+  long checkpoint_steps = 0;       // > 0: also every this many steps
   double snapshot_interval = 0.1;  // strain between traj.h5 snapshots (taken at records; 0: none)
 
   std::set<std::string> given;              // keys the user set (file or --set)

@@ -51,6 +51,8 @@ void validateScene(Scene& s) {
   require(s, s.pair_skin <= 5, "run.pair_skin", "must be at most 5 (negative: the default for the dimension)");
   require(s, s.interval > 0, "output.interval", "must be > 0");
   require(s, s.progress_seconds >= 0, "output.progress_seconds", "must be >= 0");
+  require(s, s.checkpoint_minutes >= 0, "output.checkpoint_minutes", "must be >= 0 (0: only at the end)");
+  require(s, s.checkpoint_steps >= 0, "output.checkpoint_steps", "must be >= 0 (0: off)");
   require(s, s.snapshot_interval >= 0, "output.snapshot_interval", "must be >= 0 (0: no snapshots)");
 }
 

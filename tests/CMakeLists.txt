@@ -25,3 +25,5 @@ add_test(NAME output_contract COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DI
 add_test(NAME validate_flow_curve_2d COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/validate_flow_curve.py
   $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
 set_tests_properties(validate_flow_curve_2d PROPERTIES LABELS validate TIMEOUT 3600)
+
+add_test(NAME restart COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_restart.py $<TARGET_FILE:thicket>)

@@ -1,0 +1,42 @@
+// checkpoint.h5: everything needed to continue a run bit for bit (the loop's counters and schedule, the
+// particles, the pair list with every per-pair field, the analyzer histories), written atomically
+// (write to .tmp, fsync, rename). Part of the HDF5 doorway.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "engine/pairs.h"
+#include "engine/particles.h"
+#include "engine/steady_state.h"
+
+namespace thicket {
+
+constexpr int kCheckpointVersion = 1;
+
+struct LoopState {
+  long step = 0;
+  double strain0 = 0, nextOut = 0, nextSnapshot = 0, dispMax = 0, lastDt = 0, lastRecordStrain = 0;
+  double stiffnessAverage = -1;
+  long records = 0, snapshots = 0;
+  History hist;
+};
+
+struct DynamicsState {
+  Packing packing;
+  double time = 0, strainSinceRebuild = 0, kn = 0, kt = 0;
+  long rebuilds = 0, analyses = 0;
+  std::vector<Vec3> drift;
+  PairSet pairs;  // scalars and touch lists are rebuilt from the list and the radii
+};
+
+struct Checkpoint {
+  std::string scene;  // the resolved scene without run.strain_end (a resumed run may go further)
+  LoopState loop;
+  DynamicsState dyn;
+};
+
+void writeCheckpoint(const std::string& path, const Checkpoint& c);
+// Throws InputError: unreadable, truncated or corrupt file, or another format version.
+Checkpoint readCheckpoint(const std::string& path);
+
+}  // namespace thicket

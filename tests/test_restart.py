@@ -1,0 +1,115 @@
+#!/usr/bin/python3
+"""Checkpoints and --resume (issue 4): a run stopped at half its strain and resumed equals the uninterrupted
+run bit for bit (particles, contact history, streams); so does a run killed with SIGKILL in the middle and
+one stopped by SIGTERM; bad checkpoints are refused with exit 1."""
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+thicket = sys.argv[1]
+failures, passed = [], []
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what, flush=True)
+    (passed if cond else failures).append(what)
+
+
+def run(*args):
+    return subprocess.run([thicket, "run", *args, "--threads", "2"], capture_output=True, text=True)
+
+
+def same(a, b):
+    """Bit-for-bit equality of the final state and of every stream of two run directories."""
+    with h5py.File(f"{a}/checkpoint.h5") as x, h5py.File(f"{b}/checkpoint.h5") as y:
+        for k in ("dynamics/position", "dynamics/pair_stretch", "dynamics/pair_state", "dynamics/time", "loop/step"):
+            if not np.array_equal(x[k][()], y[k][()]):
+                return f"checkpoint {k} differs"
+    with h5py.File(f"{a}/rheo.h5", "r", libver="latest", swmr=True) as x, \
+            h5py.File(f"{b}/rheo.h5", "r", libver="latest", swmr=True) as y:
+        for name in x["observables"]:
+            for part in ("step", "time", "value"):
+                if not np.array_equal(x[f"observables/{name}/{part}"][:], y[f"observables/{name}/{part}"][:]):
+                    return f"rheo.h5 {name}/{part} differs"
+    with h5py.File(f"{a}/traj.h5") as x, h5py.File(f"{b}/traj.h5") as y:
+        if not np.array_equal(x["particles/trajectory/position/value"][:], y["particles/trajectory/position/value"][:]):
+            return "traj.h5 positions differ"
+        if sorted(x["contacts"]) != sorted(y["contacts"]):
+            return "traj.h5 contact snapshots differ"
+    return None
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    scene = f"{tmp}/restart.toml"
+    with open(scene, "w") as f:
+        f.write("[system]\nn = 300\nphi = 0.75\n[flow]\nstress = 5.0\n[run]\nstrain_end = 0.3\n"
+                "[output]\nprogress_seconds = 0\nsnapshot_interval = 0.05\n")
+    ref = f"{tmp}/ref"
+    check(run(scene, "--out", ref).returncode == 0, "uninterrupted run")
+
+    half = f"{tmp}/half"
+    check(run(scene, "--out", half, "--set", "run.strain_end=0.15").returncode == 0, "first half")
+    r = run("--resume", half, "--set", "run.strain_end=0.3")
+    check(r.returncode == 0, "resume for the second half")
+    diff = same(ref, half)
+    check(diff is None, f"half + resume equals the uninterrupted run bit for bit ({diff or 'identical'})")
+
+    killed = f"{tmp}/killed"
+    p = subprocess.Popen([thicket, "run", scene, "--out", killed, "--threads", "2", "--set", "output.checkpoint_steps=200"],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    while not os.path.exists(f"{killed}/checkpoint.h5") and p.poll() is None:
+        time.sleep(0.02)
+    time.sleep(0.3)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    check(not os.path.exists(f"{killed}/summary.json"), "SIGKILL landed in the middle of the run")
+    with h5py.File(f"{killed}/rheo.h5", "r", libver="latest", swmr=True) as h:
+        check(h["observables/strain/value"].shape[0] > 0, "the killed run's rheo.h5 is readable")
+    r = run("--resume", killed)
+    check(r.returncode == 0, "resume after SIGKILL")
+    diff = same(ref, killed)
+    check(diff is None, f"SIGKILL + resume equals the uninterrupted run ({diff or 'identical'})")
+
+    term = f"{tmp}/term"
+    p = subprocess.Popen([thicket, "run", scene, "--out", term, "--threads", "2"], stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL)
+    while not os.path.exists(f"{term}/rheo.h5") and p.poll() is None:
+        time.sleep(0.02)
+    time.sleep(0.5)
+    p.send_signal(signal.SIGTERM)
+    code = p.wait()
+    check(code == 130 and '"interrupted"' in open(f"{term}/summary.json").read(), "SIGTERM: status interrupted, exit 130")
+    check(run("--resume", term).returncode == 0 and same(ref, term) is None, "SIGTERM + resume equals the uninterrupted run")
+
+    bad = f"{tmp}/bad"
+    shutil.copytree(ref, bad)
+    with open(f"{ref}/checkpoint.h5", "rb") as f:
+        head = f.read(2000)
+    with open(f"{bad}/checkpoint.h5", "wb") as f:
+        f.write(head)
+    r = run("--resume", bad)
+    check(r.returncode == 1 and "not a readable checkpoint" in r.stderr, f"truncated checkpoint refused: {r.stderr.strip()}")
+    shutil.copy(f"{ref}/checkpoint.h5", f"{bad}/checkpoint.h5")
+    with h5py.File(f"{bad}/checkpoint.h5", "r+") as h:
+        h["format_version"][...] = 99
+    r = run("--resume", bad)
+    check(r.returncode == 1 and "format version 99" in r.stderr, f"another format version refused: {r.stderr.strip()}")
+    other = f"{tmp}/other"
+    check(run(scene, "--out", other, "--set", "flow.stress=4", "--set", "run.strain_end=0.02").returncode == 0, "another scene")
+    shutil.copy(f"{other}/checkpoint.h5", f"{bad}/checkpoint.h5")
+    r = run("--resume", bad)
+    check(r.returncode == 1 and "written under another scene" in r.stderr and "stress = 4" in r.stderr,
+          f"a checkpoint of another scene refused: {r.stderr.strip()}")
+    os.remove(f"{bad}/checkpoint.h5")
+    r = run("--resume", bad)
+    check(r.returncode == 1 and "no checkpoint" in r.stderr, "a missing checkpoint refused")
+
+print(f"restart: {len(passed)} passed, {len(failures)} failed")
+sys.exit(1 if failures else 0)
