@@ -17,6 +17,7 @@
 #include "engine/json.h"
 #include "engine/packing_io.h"
 #include "engine/records.h"
+#include "engine/schedule.h"
 #include "engine/steady_state.h"
 #include "engine/stiffness.h"
 
@@ -54,10 +55,6 @@ std::string humanSeconds(double s) {
   return b;
 }
 
-double nextOnGrid(double strain, double origin, double interval) {
-  return origin + (std::floor((strain - origin) / interval + 1e-6) + 1) * interval;
-}
-
 template <int D>
 class RunLoop {
  public:
@@ -79,12 +76,16 @@ class RunLoop {
         traj_ = TrajectoryWriter::resume(o.outDir + "/traj.h5", dyn_.packing().radius, o.version, L_.snapshots);
     } else {
       L_.strain0 = L_.nextOut = L_.nextSnapshot = L_.lastRecordStrain = dyn_.packing().strain;
+      L_.nextOut = L_.nextSnapshot = -1;  // strain 0 always writes
       L_.dispMax = s.disp_max;
       out_ = std::make_unique<ObservableWriter>(o.outDir + "/rheo.h5", observableNames(), resolved, o.version);
       if (s.snapshot_interval > 0)
         traj_ = std::make_unique<TrajectoryWriter>(o.outDir + "/traj.h5", dyn_.packing().radius, o.version);
     }
     startStrain_ = dyn_.packing().strain;
+    records_ = Schedule{Schedule::kindOf(s.schedule), s.interval, s.step_interval, s.per_decade};
+    snapshots_ = Schedule{Schedule::kindOf(s.snapshot_schedule), s.snapshot_interval, s.snapshot_step_interval,
+                          s.snapshot_per_decade};
     strainEnd_ = L_.strain0 + s.strain_end;
     eps_ = 1e-9 * std::max(1.0, strainEnd_);
   }
@@ -104,7 +105,8 @@ class RunLoop {
       const double strain = dyn_.packing().strain;
       const bool atEnd = strain >= strainEnd_ - eps_;
       const bool recordedHere = L_.records > 0 && std::abs(strain - L_.lastRecordStrain) <= eps_;
-      if (strain >= L_.nextOut - eps_ || (atEnd && !recordedHere)) record(ev, strain);
+      if (L_.nextOut < 0 || records_.due(L_.nextOut, strain, L_.step, eps_) || (atEnd && !recordedHere))
+        record(ev, strain);
       if (atEnd) break;
       if (gSignal) {
         stop("interrupted", "signal " + std::to_string(gSignal.load()));
@@ -143,20 +145,23 @@ class RunLoop {
       L_.stiffnessAverage = stiffness_.average;
     }
     L_.lastRecordStrain = strain;
-    if (traj_ && (strain >= L_.nextSnapshot - eps_ || strain >= strainEnd_ - eps_)) {
+    if (traj_ && (L_.nextSnapshot < 0 || snapshots_.due(L_.nextSnapshot, strain, L_.step, eps_) ||
+                  strain >= strainEnd_ - eps_)) {
       const Box& b = dyn_.packing().box;
       const double edges[3] = {b.lx, b.ly, b.lz};
       traj_->append(L_.step, dyn_.time(), strain, edges, b.offset, flatten(dyn_.packing().position),
                     flatten(dyn_.velocity()), flatten(dyn_.angularVelocity()),
                     contactSnapshot(dyn_.pairs(), dyn_.packing().radius, dyn_.model().kn));
       L_.snapshots = traj_->snapshots();
-      L_.nextSnapshot = nextOnGrid(strain, L_.strain0, s_.snapshot_interval);
+      L_.nextSnapshot = L_.nextSnapshot < 0 ? snapshots_.first(L_.strain0, L_.step)
+                                            : snapshots_.after(L_.nextSnapshot, L_.strain0, strain, L_.step);
     }
     if (wall() - lastFlush_ > 1.0 || strain >= strainEnd_ - eps_) {
       out_->flush();
       lastFlush_ = wall();
     }
-    L_.nextOut = nextOnGrid(strain, L_.strain0, s_.interval);
+    L_.nextOut = L_.nextOut < 0 ? records_.first(L_.strain0, L_.step)
+                                : records_.after(L_.nextOut, L_.strain0, strain, L_.step);
   }
 
   // One time step from the evaluation at X_n; false when the physics stops the run.
@@ -174,7 +179,7 @@ class RunLoop {
       stop("timestep_collapse", "the time step " + std::to_string(dt) + " fell below run.dt_min");
       return false;
     }
-    const double target = std::min(L_.nextOut, strainEnd_);
+    const double target = std::min(records_.landing(L_.nextOut), strainEnd_);
     if (ev.shearRate > 0 && strain + ev.shearRate * dt > target) dt = (target - strain) / ev.shearRate;
     if (s_.integrator == "predictor-corrector") {
       dyn_.predict(dt, ev.shearRate);
@@ -273,6 +278,7 @@ class RunLoop {
   std::unique_ptr<ObservableWriter> out_;
   std::unique_ptr<TrajectoryWriter> traj_;
   LoopState L_;
+  Schedule records_, snapshots_;
   double strainEnd_ = 0, eps_ = 0, lastFlush_ = 0, lastProgress_ = 0, lastCheckpointWall_ = 0;
   double startStrain_ = 0;
   std::string status_ = "completed", reason_;

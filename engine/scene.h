@@ -56,11 +56,17 @@ struct Scene {
   double beta = -1.0;              // > 0: fixed beta; else 1/Z_J(mu) from the table
   bool sliding_is_locked = false;  // count sliding contacts (state 3) as locked (the paper's Fig. S1B)
   // [output]
-  double interval = 0.01;          // strain between records of rheo.h5
+  std::string schedule = "strain";  // rheo.h5 records: "strain" (every interval), "steps", "log"
+  double interval = 0.01;          // strain between records of rheo.h5 (log: the first point after 0)
+  long step_interval = 100;        // steps between records ("steps")
+  double per_decade = 10.0;        // records per decade of strain ("log")
   double progress_seconds = 10.0;  // wall seconds between progress lines (0: off)
   double checkpoint_minutes = 10.0;  // wall minutes between checkpoints (also at the end and on SIGINT/SIGTERM)
   long checkpoint_steps = 0;       // > 0: also every this many steps
-  double snapshot_interval = 0.1;  // strain between traj.h5 snapshots (taken at records; 0: none)
+  std::string snapshot_schedule = "strain";  // traj.h5 snapshots: "strain", "steps", "log" (taken at records)
+  double snapshot_interval = 0.1;  // strain between traj.h5 snapshots (0: no traj.h5)
+  long snapshot_step_interval = 1000;
+  double snapshot_per_decade = 5.0;
 
   std::set<std::string> given;              // keys the user set (file or --set)
   std::map<std::string, std::string> where; // key -> "file:line" for messages

@@ -49,7 +49,11 @@ void validateScene(Scene& s) {
   require(s, s.dt_max <= 0 || s.dt_min <= 0 || s.dt_min < s.dt_max, "run.dt_min", "must be below run.dt_max");
   require(s, s.overlap_limit > 0 && s.overlap_limit < 2, "run.overlap_limit", "must be in (0, 2)");
   require(s, s.pair_skin <= 5, "run.pair_skin", "must be at most 5 (negative: the default for the dimension)");
-  require(s, s.interval > 0, "output.interval", "must be > 0");
+  require(s, s.interval > 0, "output.interval", "must be > 0 (a schedule that never fires)");
+  require(s, s.step_interval > 0, "output.step_interval", "must be > 0 (a schedule that never fires)");
+  require(s, s.per_decade > 0, "output.per_decade", "must be > 0 (a schedule that never fires)");
+  require(s, s.snapshot_step_interval > 0, "output.snapshot_step_interval", "must be > 0");
+  require(s, s.snapshot_per_decade > 0, "output.snapshot_per_decade", "must be > 0");
   require(s, s.progress_seconds >= 0, "output.progress_seconds", "must be >= 0");
   require(s, s.checkpoint_minutes >= 0, "output.checkpoint_minutes", "must be >= 0 (0: only at the end)");
   require(s, s.checkpoint_steps >= 0, "output.checkpoint_steps", "must be >= 0 (0: off)");
