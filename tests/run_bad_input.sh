@@ -11,7 +11,7 @@ while IFS='|' read -r name args status words; do
   [[ -z "$name" || "$name" == \#* ]] && continue
   out="$work/$name"
   extra=(--out "$out")
-  [[ "$args" == *--out* ]] && extra=()
+  [[ "$args" == *--out* || "$args" == *--resume* ]] && extra=()
   # shellcheck disable=SC2086
   (cd "$dir" && "$bin" run $args "${extra[@]}" >"$work/$name.stdout" 2>"$work/$name.stderr")
   got=$?

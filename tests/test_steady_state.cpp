@@ -57,3 +57,33 @@ TEST(SteadyState, ShortWindowSaysSo) {
   EXPECT_FALSE(v.ok);
   EXPECT_NE(v.note.find("window too short"), std::string::npos);
 }
+
+// A correlated (AR(1)) series: the block error bar must include the correlation, i.e. match
+// sigma * sqrt((1 + rho) / ((1 - rho) n)) rather than the naive sigma / sqrt(n).
+TEST(SteadyState, ErrorBarOfACorrelatedSeries) {
+  const double rho = 0.99, sigma = 4.0;  // correlation length about 100 samples = 0.1 strain
+  const int n = 400000;
+  std::vector<double> errors;
+  for (std::uint64_t seed : {5u, 6u, 7u}) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> g(0.0, sigma * std::sqrt(1 - rho * rho));
+    History h;
+    double x = 0;
+    for (int k = 0; k <= n; ++k) {
+      x = rho * x + g(rng);
+      h.strain.push_back(0.001 * k);
+      h.time.push_back(0.001 * k);
+      h.viscosity.push_back(100.0 + x);
+      h.shearRate.push_back(1);
+    }
+    const SteadyValue v = steadyViscosity(h, 0.0, false, 0.0, 10.0);  // 40 blocks of 100 correlation lengths
+    ASSERT_TRUE(v.ok);
+    errors.push_back(v.error);
+  }
+  const double expected = sigma * std::sqrt((1 + rho) / ((1 - rho) * n));
+  const double naive = sigma / std::sqrt(static_cast<double>(n));
+  const double mean = (errors[0] + errors[1] + errors[2]) / 3;
+  EXPECT_GT(mean, 0.7 * expected);
+  EXPECT_LT(mean, 1.3 * expected);
+  EXPECT_GT(mean, 5 * naive);  // the naive error bar would be 14x too small
+}
