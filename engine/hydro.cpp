@@ -11,21 +11,22 @@ template <int D>
 BlockLayout<D> BlockLayout<D>::build(const PairList& pairs, int n) {
   BlockLayout<D> L;
   L.pattern.n = D * n;
-  std::vector<int> partners(n, 0);
+  L.incoming.assign(n, 0);
   L.pairRank.resize(pairs.size());
-  for (int k = 0; k < pairs.size(); ++k) L.pairRank[k] = partners[pairs.first[k]]++;
+  // pairs are sorted by first, so the pairs (i, j) of each j come in ascending i
+  for (int k = 0; k < pairs.size(); ++k) L.pairRank[k] = L.incoming[pairs.second[k]]++;
   L.pattern.colptr.assign(D * n + 1, 0);
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < D; ++k) L.pattern.colptr[D * i + k + 1] = (D - k) + D * partners[i];
+  for (int j = 0; j < n; ++j)
+    for (int k = 0; k < D; ++k) L.pattern.colptr[D * j + k + 1] = D * L.incoming[j] + (k + 1);
   for (int c = 0; c < D * n; ++c) L.pattern.colptr[c + 1] += L.pattern.colptr[c];
   L.pattern.rowidx.resize(L.pattern.nnz());
-  for (int i = 0; i < n; ++i)
+  for (int j = 0; j < n; ++j)
     for (int k = 0; k < D; ++k)
-      for (int r = k; r < D; ++r) L.pattern.rowidx[L.diagEntry(i, r, k)] = D * i + r;
+      for (int r = 0; r <= k; ++r) L.pattern.rowidx[L.diagEntry(j, r, k)] = D * j + r;
   for (int p = 0; p < pairs.size(); ++p)
     for (int k = 0; k < D; ++k)
       for (int r = 0; r < D; ++r)
-        L.pattern.rowidx[L.pairEntry(pairs.first[p], L.pairRank[p], r, k)] = D * pairs.second[p] + r;
+        L.pattern.rowidx[L.pairEntry(pairs.second[p], L.pairRank[p], r, k)] = D * pairs.first[p] + r;
   return L;
 }
 
@@ -38,12 +39,12 @@ void assembleResistance(const BlockLayout<D>& L, const PairSet& pairs, const std
   s.diagSecond.resize(np);
   tbb::parallel_for(tbb::blocked_range<int>(0, np, 256), [&](const tbb::blocked_range<int>& rg) {
     for (int p = rg.begin(); p != rg.end(); ++p) {
-      const int i = pairs.list.first[p];
+      const int j = pairs.list.second[p];
       Block<D> off = Block<D>::Zero();
       if (pairs.kind[p] != PairKind::kIdle) {
         const auto& res = pairs.resistance[p];
         const Vec3& nv = pairs.normal[p];
-        off = lub::subBlock<D>(res, nv, 1, 0);  // rows of j, columns of i
+        off = lub::subBlock<D>(res, nv, 0, 1);  // rows of i, columns of j
         s.diagFirst[p] = lub::subBlock<D>(res, nv, 0, 0);
         s.diagSecond[p] = lub::subBlock<D>(res, nv, 1, 1);
       } else {
@@ -51,7 +52,7 @@ void assembleResistance(const BlockLayout<D>& L, const PairSet& pairs, const std
         s.diagSecond[p].setZero();
       }
       for (int k = 0; k < D; ++k)
-        for (int r = 0; r < D; ++r) values[L.pairEntry(i, L.pairRank[p], r, k)] = off(r, k);
+        for (int r = 0; r < D; ++r) values[L.pairEntry(j, L.pairRank[p], r, k)] = off(r, k);
     }
   });
   tbb::parallel_for(tbb::blocked_range<int>(0, n, 256), [&](const tbb::blocked_range<int>& rg) {
@@ -63,7 +64,7 @@ void assembleResistance(const BlockLayout<D>& L, const PairSet& pairs, const std
         d += pairs.list.first[p] == i ? s.diagFirst[p] : s.diagSecond[p];
       }
       for (int k = 0; k < D; ++k)
-        for (int r = k; r < D; ++r) values[L.diagEntry(i, r, k)] = d(r, k);
+        for (int r = 0; r <= k; ++r) values[L.diagEntry(i, r, k)] = d(r, k);
     }
   });
 }

@@ -1,5 +1,6 @@
-// Assembly of R_FU into a block-sparse lower-triangular compressed-column matrix (physics.md §2.4, §2.5,
-// §4.2). The pattern is that of the pair list (explicit zeros for idle pairs), so it and the symbolic
+// Assembly of R_FU into a block-sparse upper-triangular compressed-column matrix (physics.md §2.4, §2.5;
+// LF_DEM stores the lower triangle, §4.2, which CHOLMOD transposes at every factorisation). The pattern is
+// that of the pair list (explicit zeros for idle pairs), so it and the symbolic
 // factorisation live as long as the list; each step writes values into precomputed slots.
 #pragma once
 #include <vector>
@@ -10,23 +11,26 @@
 
 namespace thicket {
 
-// Lower triangle in compressed-column form (0-based, rows sorted within a column).
+// Upper triangle in compressed-column form (0-based, rows sorted within a column; CHOLMOD stype = +1).
 struct SparsePattern {
   int n = 0;
   std::vector<int> colptr, rowidx;
   int nnz() const { return colptr.empty() ? 0 : colptr.back(); }
 };
 
+// Block column j holds, for every pair (i, j) with i < j in ascending i, the D x D block of rows of i, then
+// the upper part of the diagonal block of j.
 template <int D>
 struct BlockLayout {
   SparsePattern pattern;
-  std::vector<int> pairRank;  // position of pair k among the partners j > i of its first particle
+  std::vector<int> pairRank;   // position of pair k among the pairs (i, j) of its second particle j
+  std::vector<int> incoming;   // per particle j: the number of pairs (i, j) with i < j
 
   static BlockLayout build(const PairList& pairs, int n);
-  int diagEntry(int i, int r, int k) const { return pattern.colptr[D * i + k] + (r - k); }
-  int pairEntry(int i, int rank, int r, int k) const {
-    return pattern.colptr[D * i + k] + (D - k) + D * rank + r;
-  }
+  // entry (row D j + r, column D j + k), r <= k
+  int diagEntry(int j, int r, int k) const { return pattern.colptr[D * j + k] + D * incoming[j] + r; }
+  // entry (row D i + r, column D j + k) of the pair (i, j) with the given rank in column j
+  int pairEntry(int j, int rank, int r, int k) const { return pattern.colptr[D * j + k] + D * rank + r; }
 };
 
 template <int D>

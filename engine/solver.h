@@ -12,7 +12,7 @@ namespace thicket {
 class LinearSolver {
  public:
   virtual ~LinearSolver() = default;
-  // Symbolic analysis of a new pattern (lower triangle, compressed columns).
+  // Symbolic analysis of a new pattern (upper triangle, compressed columns).
   virtual void analyze(const SparsePattern& pattern) = 0;
   // Numeric factorisation of values on the analysed pattern; false if the matrix is not positive definite.
   virtual bool factorize(const std::vector<double>& values) = 0;

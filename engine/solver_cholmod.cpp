@@ -25,7 +25,7 @@ class CholmodSolver final : public LinearSolver {
 
   void analyze(const SparsePattern& p) override {
     release();
-    a_ = cholmod_allocate_sparse(p.n, p.n, p.nnz(), 1, 1, -1, CHOLMOD_REAL, &c_);
+    a_ = cholmod_allocate_sparse(p.n, p.n, p.nnz(), 1, 1, 1, CHOLMOD_REAL, &c_);  // upper triangle
     if (!a_) throw std::runtime_error("CHOLMOD could not allocate the matrix");
     std::memcpy(a_->p, p.colptr.data(), sizeof(int) * (p.n + 1));
     std::memcpy(a_->i, p.rowidx.data(), sizeof(int) * p.nnz());

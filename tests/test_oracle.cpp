@@ -29,7 +29,7 @@ Eigen::MatrixXd denseFromSparse(const BlockLayout<D>& L, const std::vector<doubl
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
   for (int c = 0; c < n; ++c)
     for (int e = L.pattern.colptr[c]; e < L.pattern.colptr[c + 1]; ++e) {
-      EXPECT_GE(L.pattern.rowidx[e], c) << "entry above the diagonal";
+      EXPECT_LE(L.pattern.rowidx[e], c) << "entry below the diagonal";
       m(L.pattern.rowidx[e], c) = v[e];
       m(c, L.pattern.rowidx[e]) = v[e];
     }
