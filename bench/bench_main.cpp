@@ -5,10 +5,12 @@
 #include <cstring>
 #include <vector>
 
+#include "engine/allocator.h"
 #include "engine/threads.h"
 
 int main(int argc, char** argv) {
   const int threads = thicket::settleThreadEnvironment(argc, argv).kernels;
+  thicket::keepFreedMemory();
   std::vector<char*> rest;  // drop --threads N before Google Benchmark parses the flags
   for (int k = 0; k < argc; ++k) {
     if (std::strcmp(argv[k], "--threads") == 0 || std::strcmp(argv[k], "--solver-threads") == 0) { ++k; continue; }

@@ -8,7 +8,7 @@ add_library(thicket_engine STATIC
   solver_cholmod.cpp solver_dense.cpp
   packing_io.cpp packing_generator.cpp
   config.cpp validate_scene.cpp steady_state.cpp h5_writer.cpp timing.cpp
-  run.cpp run_loop.cpp threads.cpp app.cpp analyzer.cpp records.cpp checkpoint.cpp
+  run.cpp run_loop.cpp threads.cpp app.cpp analyzer.cpp records.cpp checkpoint.cpp allocator.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/jamming_table.cpp)
 target_include_directories(thicket_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
 target_link_libraries(thicket_engine PUBLIC thicket_kernels TBB::tbb ${CMAKE_DL_LIBS} PRIVATE CHOLMOD::CHOLMOD ${HDF5_C_LIBRARIES}

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "engine/checkpoint.h"
+#include "engine/allocator.h"
 #include "engine/config.h"
 #include "engine/run_loop.h"
 #include "engine/h5_writer.h"
@@ -63,6 +64,7 @@ int resumeRun(const std::string& dir, const std::vector<std::string>& sets, cons
 
 int appMain(int argc, char** argv) {
   const ThreadBudget budget = settleThreadEnvironment(argc, argv);
+  keepFreedMemory();
   const int threads = budget.kernels;
   CLI::App app{"thicket: task-parallel LF-DEM for dense suspensions under shear"};
   app.require_subcommand(0, 1);
