@@ -2,7 +2,7 @@
 """validate: the 2D mu = 1 flow curve at N = 500 (examples/flow-curve-2d.toml) shear-thickens: every point
 completes or shear-jams (at phi = 0.78 the frictional branch is at its jamming point: the highest stresses
 may jam, never a lower one), eta_r rises from the frictionless branch to the frictional one by more than 5x,
-and the largest overlap stays under 5 %. About 15 minutes on 2 cores."""
+and the largest overlap stays under 5 %. About 25 minutes on 2 cores."""
 import csv
 import subprocess
 import sys
