@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <unistd.h>
+
 #include "engine/config.h"
 #include "engine/packing_io.h"
 
@@ -13,7 +15,9 @@ namespace {
 
 std::string sceneFile(const std::string& text) {
   static int k = 0;
-  const auto p = std::filesystem::temp_directory_path() / ("thicket_scene_" + std::to_string(k++) + ".toml");
+  // ctest runs tests as parallel processes: the pid keeps their files apart
+  const auto p = std::filesystem::temp_directory_path() /
+                 ("thicket_scene_" + std::to_string(getpid()) + "_" + std::to_string(k++) + ".toml");
   std::ofstream(p) << text;
   return p.string();
 }

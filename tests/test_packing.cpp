@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <unistd.h>
+
 #include "engine/packing_generator.h"
 #include "engine/packing_io.h"
 #include "test_data.h"
@@ -23,7 +25,7 @@ PackingRequest request(int d, int n, double phi, std::uint64_t seed = 1) {
 }
 
 std::string tempFile(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / ("thicket_test_" + name);
+  const fs::path p = fs::temp_directory_path() / ("thicket_test_" + std::to_string(getpid()) + "_" + name);
   std::ofstream(p) << text;
   return p.string();
 }

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+
+#include <unistd.h>
 #include <sstream>
 
 #include "engine/config.h"
@@ -18,7 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("thicket_run_" + name);
+  const fs::path d = fs::temp_directory_path() / ("thicket_run_" + std::to_string(getpid()) + "_" + name);
   fs::remove_all(d);
   return d.string();
 }
