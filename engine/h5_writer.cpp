@@ -43,6 +43,24 @@ void stringAttribute(hid_t obj, const char* name, const std::string& value) {
   H5Tclose(type);
 }
 
+void h5mdHeader(hid_t file, const std::string& version) {
+  const hid_t h5md = H5Gcreate2(file, "h5md", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const int ver[2] = {1, 1};
+  const hsize_t two[1] = {2};
+  const hid_t vs = H5Screate_simple(1, two, nullptr);
+  const hid_t va = H5Acreate2(h5md, "version", H5T_NATIVE_INT, vs, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(va, H5T_NATIVE_INT, ver);
+  H5Aclose(va);
+  H5Sclose(vs);
+  for (const char* g : {"author", "creator"}) {
+    const hid_t gg = H5Gcreate2(h5md, g, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    stringAttribute(gg, "name", g[0] == 'a' ? "thicket user" : "thicket");
+    if (g[0] == 'c') stringAttribute(gg, "version", version);
+    H5Gclose(gg);
+  }
+  H5Gclose(h5md);
+}
+
 }  // namespace
 
 ObservableWriter::ObservableWriter(const std::string& path, const std::vector<std::string>& names,
@@ -55,22 +73,7 @@ ObservableWriter::ObservableWriter(const std::string& path, const std::vector<st
   file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
   H5Pclose(fapl);
   if (file_ < 0) throw std::runtime_error(path + ": cannot create the HDF5 file");
-  const hid_t h5md = H5Gcreate2(file_, "h5md", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  const int ver[2] = {1, 1};
-  const hsize_t two[1] = {2};
-  const hid_t vs = H5Screate_simple(1, two, nullptr);
-  const hid_t va = H5Acreate2(h5md, "version", H5T_NATIVE_INT, vs, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(va, H5T_NATIVE_INT, ver);
-  H5Aclose(va);
-  H5Sclose(vs);
-  const hid_t author = H5Gcreate2(h5md, "author", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  stringAttribute(author, "name", "thicket user");
-  H5Gclose(author);
-  const hid_t creator = H5Gcreate2(h5md, "creator", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  stringAttribute(creator, "name", "thicket");
-  stringAttribute(creator, "version", version);
-  H5Gclose(creator);
-  H5Gclose(h5md);
+  h5mdHeader(file_, version);
   const hid_t params = H5Gcreate2(file_, "parameters", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   stringAttribute(params, "scene", scene);
   H5Gclose(params);
@@ -228,23 +231,6 @@ void scalarAttribute(hid_t obj, const char* name, hid_t type, const void* value)
   H5Sclose(space);
 }
 
-void h5mdHeader(hid_t file, const std::string& version) {
-  const hid_t h5md = H5Gcreate2(file, "h5md", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  const int ver[2] = {1, 1};
-  const hsize_t two[1] = {2};
-  const hid_t vs = H5Screate_simple(1, two, nullptr);
-  const hid_t va = H5Acreate2(h5md, "version", H5T_NATIVE_INT, vs, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(va, H5T_NATIVE_INT, ver);
-  H5Aclose(va);
-  H5Sclose(vs);
-  for (const char* g : {"author", "creator"}) {
-    const hid_t gg = H5Gcreate2(h5md, g, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    stringAttribute(gg, "name", g[0] == 'a' ? "thicket user" : "thicket");
-    if (g[0] == 'c') stringAttribute(gg, "version", version);
-    H5Gclose(gg);
-  }
-  H5Gclose(h5md);
-}
 
 }  // namespace
 
