@@ -85,6 +85,8 @@ int appMain(int argc, char** argv) {
   run->add_option("--threads", threadArg, "threads for the TBB kernels (default: all cores)");
   run->add_option("--solver-threads", solverThreads, "threads for CHOLMOD's OpenMP and BLAS (default 1)");
   run->add_option("--seed", seed, "seed of the generated packing (overrides system.seed)");
+  bool overwrite = false;
+  run->add_flag("--overwrite", overwrite, "replace an earlier run in the output directory");
 
   auto* init = app.add_subcommand("init", "write a random non-overlapping bidisperse packing");
   PackingRequest q;
@@ -119,6 +121,7 @@ int appMain(int argc, char** argv) {
       RunOptions o;
       o.threads = threads;
       o.version = std::string(kVersion) + " (git " + kGitRevision + ")";
+      o.overwrite = overwrite;
       if (!resumeDir.empty()) return resumeRun(resumeDir, sets, outDir, scenePath, o);
       if (scenePath.empty()) throw InputError("thicket run: give a scene file, or --resume DIR");
       Scene scene = loadScene(scenePath, sets);

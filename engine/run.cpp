@@ -124,6 +124,9 @@ int runScene(Scene s, const RunOptions& o) {
   if (s.pair_skin < 0) s.pair_skin = p.dimension == 2 ? 0.5 : 0.1;
   s.pair_skin = std::min(s.pair_skin, 0.999 * (0.5 * lmin - cut));
   const ChiWeights weights = chiWeightsOf(s);  // reads the jamming table: bad input stops here
+  if (!o.resume && !o.overwrite && fs::exists(fs::path(o.outDir) / "rheo.h5"))
+    throw InputError(o.outDir + ": holds an earlier run (rheo.h5): continue it with --resume " + o.outDir +
+                     ", choose another --out, or pass --overwrite");
   prepareOutputDir(o.outDir);
   return p.dimension == 2 ? runLoop<3>(s, std::move(p), modelOf(s), weights, o)
                           : runLoop<6>(s, std::move(p), modelOf(s), weights, o);

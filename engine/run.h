@@ -16,6 +16,7 @@ struct RunOptions {
   int threads = 1;
   std::string version = "unknown";
   const Checkpoint* resume = nullptr;  // continue from this checkpoint (thicket run --resume)
+  bool overwrite = false;              // replace an earlier run in outDir (otherwise refused)
 };
 
 // The packing a scene asks for (generated or imported and checked). Updates the scene's system keys from

@@ -21,6 +21,9 @@ while IFS='|' read -r name args status words; do
   if ! grep -qF -- "$words" "$work/$name.stderr"; then
     echo "FAIL $name: message lacks '$words':"; cat "$work/$name.stderr"; fail=$((fail + 1)); continue
   fi
+  if [[ "$name" == earlier_run_kept ]] && ! grep -q "only checks" "$dir/earlier_run/rheo.h5"; then
+    echo "FAIL $name: the earlier run was overwritten"; fail=$((fail + 1)); continue
+  fi
   if [[ -e "$out" ]]; then
     echo "FAIL $name: left an output directory behind"; fail=$((fail + 1)); continue
   fi

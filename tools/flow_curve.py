@@ -4,7 +4,8 @@
     /usr/bin/python3 tools/flow_curve.py SCENE.toml [--stresses 0.1,0.3,...] [-j 2] [--out DIR]
 
 Each stress runs as `thicket run SCENE --set flow.stress=S --out DIR/stress_S --threads 1`, at most -j at
-once; a point whose summary.json says completed or jammed is not run again. Writes DIR/flow_curve.csv and
+once; a point whose summary.json says completed or jammed is not run again, an interrupted one is
+resumed from its checkpoint. Writes DIR/flow_curve.csv and
 DIR/flow_curve.png (eta_r with its block-average error bar against sigma/sigma0, log-log; points that
 shear-jammed are drawn as red triangles above the curve). Exit 0 when every point completed or jammed."""
 import argparse
@@ -25,7 +26,11 @@ def run_point(binary, scene, stress, out, extra):
         with open(summary) as f:
             if json.load(f).get("status") in ("completed", "jammed"):  # final outcomes
                 return stress, d, 0
-    cmd = [binary, "run", scene, "--set", f"flow.stress={stress:g}", "--out", d, "--threads", "1"] + extra
+    if os.path.exists(os.path.join(d, "checkpoint.h5")):  # an interrupted point continues where it stopped
+        cmd = [binary, "run", "--resume", d, "--threads", "1"]
+    else:
+        cmd = [binary, "run", scene, "--set", f"flow.stress={stress:g}", "--out", d, "--threads", "1",
+               "--overwrite"] + extra
     with open(os.path.join(out, f"stress_{stress:g}.log"), "w") as log:
         code = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT).returncode
     return stress, d, code
