@@ -138,6 +138,29 @@ TEST(Friction, OverlapRelaxationTime) {
   }
 }
 
+// Pressed and sheared: a 3D pair along the vorticity axis under shear (rate control) relaxes with the same
+// tau, since the imposed flow moves both spheres alike; friction is on and its state stays consistent.
+TEST(Friction, OverlapRelaxationUnderShear) {
+  Model m = frictionalModel(2000.0);
+  const double tau = m.relaxationTime + 1.0 / (2 * m.kn), delta0 = 0.01, dt = tau / 100;
+  Packing p;
+  p.dimension = 3;
+  p.box = Box{30.0, 30.0, 30.0, 0.0};
+  p.position = {Vec3(10, 10, 12), Vec3(10, 12 - delta0, 12)};
+  p.radius = {1.0, 1.0};
+  Dynamics<6> d(p, m, makeCholmodSolver(), 0.0);
+  double overlap = delta0;
+  for (int k = 0; k < 100; ++k) {
+    const Evaluation e = d.evaluate(FlowControl{false, 0, 0.5});
+    ASSERT_TRUE(e.ok);
+    d.advance(dt, 0.5);
+    overlap *= 1 - dt / tau;
+  }
+  EXPECT_NEAR(-d.pairs().gap[0], overlap, 1e-9);
+  EXPECT_NEAR(d.pairs().rij[0].x(), 0.0, 1e-12);  // no relative motion along the flow
+  EXPECT_GE(d.pairs().state[0], contact::kLocked);  // F_n = 2000 x 0.0037 > F0: frictional
+}
+
 // The predictor-corrector on the same relaxation is Heun's method: each step multiplies the overlap by
 // 1 - h + h^2/2 with h = dt/tau (physics.md §4.6).
 TEST(Friction, PredictorCorrectorIsSecondOrderOnTheRelaxation) {
