@@ -48,6 +48,14 @@ void installPairList(PairSet& p, PairList list, const std::vector<double>& a) {
 
 namespace {
 
+// The reduced-gap cutoff of lubrication (physics.md §2.1): xi_max when 0.5 < a_i/a_j < 2, else the range
+// a_i + a_j + xi_max min(a_i, a_j), i.e. xi_max min(a_i, a_j)/abar.
+double lubricationCutoff(double ai, double aj, double maxGap) {
+  const double ratio = ai / aj;
+  if (ratio > 0.5 && ratio < 2.0) return maxGap;
+  return maxGap * std::min(ai, aj) / (0.5 * (ai + aj));
+}
+
 // Tangential part of a contact (physics.md §3.3, §3.4): increment with the old geometry, then the law.
 void tangentialUpdate(PairSet& p, int k, int i, int j, const Vec3& oldNormal, int oldZOffset, bool wasContact,
                       double abar, double fn, const Box& box, const std::vector<double>& a, const Model& m,
@@ -108,7 +116,7 @@ void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const s
         p.state[k] = contact::kNone;
         p.stretch[k].setZero();
         p.tangential[k].setZero();
-        if (xi < m.maxGap && m.lubrication != LubricationModel::kNone) {
+        if (xi < lubricationCutoff(a[i], a[j], m.maxGap) && m.lubrication != LubricationModel::kNone) {
           p.kind[k] = PairKind::kLubrication;
           p.factors[k] = lub::gapFactors(xi, m.delta);
           p.resistance[k] = lub::scaledResistance(p.scalars[k], p.factors[k].fX, p.factors[k].fY);

@@ -126,3 +126,18 @@ TEST(Dynamics, FailedFactorisationIsReported) {
   EXPECT_FALSE(e.ok);
   EXPECT_NE(e.failure.find("factorisation"), std::string::npos);
 }
+
+// Lubrication range (physics.md §2.1): xi < xi_max for 0.5 < a_i/a_j < 2, else r < a_i + a_j + xi_max min(a).
+TEST(Dynamics, LubricationRangeOfVeryUnequalPairs) {
+  for (auto [aj, xi, lubricated] : {std::tuple{1.4, 0.45, true}, {2.5, 0.45, false}, {2.5, 0.25, true}}) {
+    Packing p;
+    p.dimension = 2;
+    p.box = Box{40.0, 0.0, 40.0, 0.0};
+    const double abar = 0.5 * (1.0 + aj);
+    p.position = {Vec3(10, 0, 20), Vec3(10 + (2 + xi) * abar, 0, 20)};
+    p.radius = {1.0, aj};
+    Dynamics<3> d(p, Model{}, makeCholmodSolver(), 0.0);
+    ASSERT_EQ(d.pairs().size(), 1);
+    EXPECT_EQ(d.pairs().kind[0] == PairKind::kLubrication, lubricated) << "a_j = " << aj << ", xi = " << xi;
+  }
+}
