@@ -27,3 +27,4 @@ add_test(NAME validate_flow_curve_2d COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SO
 set_tests_properties(validate_flow_curve_2d PROPERTIES LABELS validate TIMEOUT 3600)
 
 add_test(NAME restart COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_restart.py $<TARGET_FILE:thicket>)
+add_test(NAME determinism COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_determinism.py $<TARGET_FILE:thicket>)
