@@ -10,6 +10,7 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 
 #include "engine/config.h"
 #include "engine/dynamics.h"
@@ -65,7 +66,9 @@ class RunLoop {
         flow_{s.control == "stress", s.stress / (6 * M_PI), s.rate},
         stiffness_{model.kn, s.target_overlap} {
     const std::string resolved = resolvedToml(s) + engineNotes(s, model, D, o);
-    std::ofstream(o.outDir + "/scene.resolved.toml") << resolved;
+    std::ofstream f(o.outDir + "/scene.resolved.toml");
+    f << resolved;
+    if (!f) throw std::runtime_error(o.outDir + "/scene.resolved.toml: cannot write (disk full?)");
     if (resume) {
       dyn_.restoreState(resume->dyn);
       L_ = resume->loop;
