@@ -12,6 +12,7 @@
 
 #include "engine/checkpoint.h"
 #include "engine/allocator.h"
+#include "engine/commands.h"
 #include "engine/config.h"
 #include "engine/run_loop.h"
 #include "engine/h5_writer.h"
@@ -105,6 +106,26 @@ int appMain(int argc, char** argv) {
   init->add_option("--threads", threadArg, "threads");
   init->add_option("--solver-threads", solverThreads, "unused by init");
 
+  auto* rigidity = app.add_subcommand("rigidity", "the (3,3) pebble game on a 2D contact list; prints JSON");
+  RigidityRequest rq;
+  rigidity->add_option("file", rq.path, "contact list: a traj.h5, or a RigidLibrary lattice or simulation file")->required();
+  rigidity->add_option("--format", rq.format, "rigidlibrary-lattice, rigidlibrary-sim or traj-h5 (default: from the file)")
+      ->check(CLI::IsMember({"rigidlibrary-lattice", "rigidlibrary-sim", "traj-h5"}));
+  rigidity->add_option("--snapshot", rq.snapshot, "traj.h5: the snapshot (negative counts from the end; default -1, the last)");
+  rigidity->add_option("--particles", rq.particles, "number of disks (default: the largest index + 1)");
+  rigidity->add_flag("--members", rq.members, "also list the disks of each cluster");
+
+  auto* sweep = app.add_subcommand("sweep", "run a grid of state points, several at once; writes summary.csv");
+  SweepRequest sq;
+  sweep->add_option("sweep", sq.sweepFile, "sweep file (TOML: [scene] and [grid])");
+  sweep->add_option("-j,--jobs", sq.jobs, "points run at once (default 1)");
+  sweep->add_option("--out", sq.outDir, "sweep directory (default: the sweep file's name)");
+  sweep->add_option("--threads", sq.threads, "cores shared by the points (default: all); each point gets threads/jobs");
+  sweep->add_option("--plan", sq.plan, "slurm: write DIR/sweep.slurm (a job array, one point per task) instead of running");
+  sweep->add_option("--point", sq.point, "run only this point (what a Slurm array task does)");
+  sweep->add_option("--collect", sq.collectDir, "merge the finished points of DIR into DIR/summary.csv");
+  sweep->add_option("--solver-threads", solverThreads, "threads for CHOLMOD and BLAS in each point (default 1)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -127,6 +148,13 @@ int appMain(int argc, char** argv) {
       Scene scene = loadScene(scenePath, sets);
       o.outDir = outDir.empty() ? std::filesystem::path(scenePath).stem().string() : outDir;
       return runScene(scene, o);
+    }
+    if (*rigidity) return rigidityCommand(rq);
+    if (*sweep) {
+      std::error_code ec;
+      sq.executable = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+      if (ec) sq.executable = argv[0];
+      return sweepCommand(sq);
     }
     if (*init) {
       if (numberFraction >= 0) {

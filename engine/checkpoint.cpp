@@ -80,10 +80,12 @@ struct Reader {
   }
 };
 
-const char* kHistory[] = {"strain", "time", "shear_rate", "viscosity", "Z_L", "Z_NL", "chi", "activation", "sliding"};
+const char* kHistory[] = {"strain", "time", "shear_rate", "viscosity", "Z_L", "Z_NL", "chi", "activation", "sliding",
+                          "rigidity_strain", "s_max_fraction"};
+constexpr int kHistorySeries = 11;
 std::vector<double>* historySeries(History& h, int k) {
-  std::vector<double>* s[] = {&h.strain, &h.time, &h.shearRate, &h.viscosity, &h.ZL, &h.ZNL, &h.chi, &h.activation,
-                              &h.sliding};
+  std::vector<double>* s[] = {&h.strain, &h.time,      &h.shearRate, &h.viscosity,      &h.ZL,          &h.ZNL,
+                              &h.chi,    &h.activation, &h.sliding, &h.rigidityStrain, &h.sMaxFraction};
   return s[k];
 }
 
@@ -103,12 +105,13 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
     putL(lg, "step", L.step);
     putL(lg, "records", L.records);
     putL(lg, "snapshots", L.snapshots);
-    for (auto [n, v] : {std::pair{"strain0", L.strain0}, {"next_out", L.nextOut}, {"next_snapshot", L.nextSnapshot},
+    putL(lg, "rigidity_records", L.rigidityRecords);
+    for (auto [n, v] : {std::pair{"strain0", L.strain0}, {"next_out", L.nextOut}, {"next_snapshot", L.nextSnapshot}, {"next_rigidity", L.nextRigidity},
                         {"disp_max", L.dispMax}, {"last_dt", L.lastDt}, {"last_record_strain", L.lastRecordStrain},
                         {"stiffness_average", L.stiffnessAverage}})
       putS(lg, n, v);
     History h = L.hist;
-    for (int k = 0; k < 9; ++k) putD(lg, kHistory[k], *historySeries(h, k));
+    for (int k = 0; k < kHistorySeries; ++k) putD(lg, kHistory[k], *historySeries(h, k));
     H5Gclose(lg);
     const DynamicsState& D = c.dyn;
     const hid_t dg = H5Gcreate2(f, "dynamics", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -172,14 +175,16 @@ Checkpoint readCheckpoint(const std::string& path) {
     L.step = r.l(lg, "step");
     L.records = r.l(lg, "records");
     L.snapshots = r.l(lg, "snapshots");
+    L.rigidityRecords = r.l(lg, "rigidity_records");
     L.strain0 = r.s(lg, "strain0");
     L.nextOut = r.s(lg, "next_out");
     L.nextSnapshot = r.s(lg, "next_snapshot");
+    L.nextRigidity = r.s(lg, "next_rigidity");
     L.dispMax = r.s(lg, "disp_max");
     L.lastDt = r.s(lg, "last_dt");
     L.lastRecordStrain = r.s(lg, "last_record_strain");
     L.stiffnessAverage = r.s(lg, "stiffness_average");
-    for (int k = 0; k < 9; ++k) *historySeries(L.hist, k) = r.d(lg, kHistory[k]);
+    for (int k = 0; k < kHistorySeries; ++k) *historySeries(L.hist, k) = r.d(lg, kHistory[k]);
     DynamicsState& D = c.dyn;
     D.packing.dimension = static_cast<int>(r.l(dg, "dimension"));
     const auto box = r.d(dg, "box");

@@ -11,13 +11,14 @@
 
 namespace thicket {
 
-constexpr int kCheckpointVersion = 1;
+constexpr int kCheckpointVersion = 2;  // 2: rigidity records
 
 struct LoopState {
   long step = 0;
   double strain0 = 0, nextOut = 0, nextSnapshot = 0, dispMax = 0, lastDt = 0, lastRecordStrain = 0;
   double stiffnessAverage = -1;
-  long records = 0, snapshots = 0;
+  long records = 0, snapshots = 0, rigidityRecords = 0;
+  double nextRigidity = -1;  // < 0: at the first record
   History hist;
 };
 

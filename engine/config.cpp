@@ -61,6 +61,7 @@ const std::vector<KeyInfo>& keyTable() {
       {"analysis.alpha", &Scene::alpha, {}},
       {"analysis.beta", &Scene::beta, {}},
       {"analysis.sliding_is_locked", &Scene::sliding_is_locked, {}},
+      {"analysis.rigidity_interval", &Scene::rigidity_interval, {}},
       {"output.schedule", &Scene::schedule, {"strain", "steps", "log"}},
       {"output.interval", &Scene::interval, {}},
       {"output.step_interval", &Scene::step_interval, {}},
@@ -226,6 +227,8 @@ std::string formatValue(const Scene& s, const KeyInfo& k) {
 }
 
 }  // namespace
+
+std::string nearestSceneKey(const std::string& key) { return nearestKey(key); }
 
 std::vector<std::string> knownKeys() {
   std::vector<std::string> v;

@@ -20,3 +20,23 @@ std::string resolvedToml(const Scene& s);
 std::vector<std::string> knownKeys();
 
 }  // namespace thicket
+
+namespace thicket {
+
+// The known key nearest to a misspelt one (for messages).
+std::string nearestSceneKey(const std::string& key);
+
+// A sweep file (interface.md): a base scene ([scene] inline, or scene = "base.toml") and a [grid] whose keys
+// are dotted scene keys with lists of values; the points are their product, the first key varying slowest.
+struct SweepSpec {
+  std::string source;      // the sweep file
+  std::string sceneFile;   // scene = "file" (absolute), or empty for an inline [scene]
+  std::string sceneText;   // the inline scene as TOML (relative configuration paths made absolute)
+  std::vector<std::string> keys;
+  std::vector<std::vector<std::string>> literals;  // per key: each value as a TOML literal, for --set
+  std::vector<std::vector<std::string>> labels;    // per key: each value for directory names and tables
+};
+// Throws InputError naming the file, line and key (unknown keys, empty or missing grid, wrong types).
+SweepSpec loadSweep(const std::string& path);
+
+}  // namespace thicket

@@ -1,10 +1,12 @@
-// A small JSON object writer for summary.json (flat keys, numbers, strings, null), written atomically.
+// A small JSON object writer (summary.json, fit.json, thicket rigidity): numbers, strings, null, arrays of
+// numbers and nested objects, written atomically.
 #pragma once
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace thicket {
 
@@ -19,6 +21,24 @@ class JsonObject {
   JsonObject& integer(const std::string& key, long v) { return raw(key, std::to_string(v)); }
   JsonObject& null(const std::string& key) { return raw(key, "null"); }
   JsonObject& string(const std::string& key, const std::string& v) { return raw(key, quote(v)); }
+  template <typename T>
+  JsonObject& numbers(const std::string& key, const std::vector<T>& v) {
+    std::string o = "[";
+    for (size_t k = 0; k < v.size(); ++k) {
+      std::ostringstream x;
+      x.precision(12);
+      if (std::isfinite(static_cast<double>(v[k]))) x << v[k]; else x << "null";
+      o += (k ? ", " : "") + x.str();
+    }
+    return raw(key, o + "]");
+  }
+  JsonObject& object(const std::string& key, const JsonObject& inner) {
+    std::string t = inner.text();
+    t.pop_back();  // the final newline
+    std::string indented;
+    for (char c : t) indented += c == '\n' ? std::string("\n  ") : std::string(1, c);
+    return raw(key, indented);
+  }
   std::string text() const { return "{\n" + body_ + "\n}\n"; }
 
   // write, flush, rename: a reader never sees half a file

@@ -129,7 +129,7 @@ int runScene(Scene s, const RunOptions& o) {
                      ", choose another --out, or pass --overwrite");
   prepareOutputDir(o.outDir);
   if (!o.resume)  // --overwrite: nothing of the earlier run may pass for part of this one
-    for (const char* f : {"rheo.h5", "traj.h5", "checkpoint.h5", "summary.json", "timing.txt"})
+    for (const char* f : {"rheo.h5", "traj.h5", "rigidity.h5", "checkpoint.h5", "summary.json", "timing.txt"})
       fs::remove(fs::path(o.outDir) / f);
   return p.dimension == 2 ? runLoop<3>(s, std::move(p), modelOf(s), weights, o)
                           : runLoop<6>(s, std::move(p), modelOf(s), weights, o);

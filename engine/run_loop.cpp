@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -17,6 +18,7 @@
 #include "engine/h5_writer.h"
 #include "engine/json.h"
 #include "engine/packing_io.h"
+#include "engine/pebble_game.h"
 #include "engine/records.h"
 #include "engine/schedule.h"
 #include "engine/steady_state.h"
@@ -75,6 +77,9 @@ class RunLoop {
       stiffness_.kn = resume->dyn.kn;
       stiffness_.average = L_.stiffnessAverage;
       out_ = ObservableWriter::resume(o.outDir + "/rheo.h5", observableNames(), resolved, o.version, L_.records);
+      if (rigidityOn(s))
+        rigidity_ = ObservableWriter::resume(o.outDir + "/rigidity.h5", rigidityNames(), resolved, o.version,
+                                             L_.rigidityRecords);
       if (s.snapshot_interval > 0)
         traj_ = TrajectoryWriter::resume(o.outDir + "/traj.h5", dyn_.packing().radius, o.version, L_.snapshots);
     } else {
@@ -82,6 +87,8 @@ class RunLoop {
       L_.nextOut = L_.nextSnapshot = -1;  // strain 0 always writes
       L_.dispMax = s.disp_max;
       out_ = std::make_unique<ObservableWriter>(o.outDir + "/rheo.h5", observableNames(), resolved, o.version);
+      if (rigidityOn(s))
+        rigidity_ = std::make_unique<ObservableWriter>(o.outDir + "/rigidity.h5", rigidityNames(), resolved, o.version);
       if (s.snapshot_interval > 0)
         traj_ = std::make_unique<TrajectoryWriter>(o.outDir + "/traj.h5", dyn_.packing().radius, o.version);
     }
@@ -130,9 +137,42 @@ class RunLoop {
     reason_ = why + " at step " + std::to_string(L_.step);
   }
 
+  static bool rigidityOn(const Scene& s) { return D == 3 && s.rigidity_interval > 0; }
+  static const std::vector<std::string>& rigidityNames() {
+    static const std::vector<std::string> n = {"strain",          "s_max",        "s_max_fraction", "rigid_clusters",
+                                               "redundant_bonds", "free_pebbles", "bonds"};
+    return n;
+  }
+
+  // The (3,3) pebble game on the live frictional contacts (analysis.md §5), on its own strain schedule.
+  void recordRigidity(double strain) {
+    std::vector<RigidContact> contacts;
+    const PairSet& p = dyn_.pairs();
+    for (int k = 0; k < p.size(); ++k)
+      if (p.kind[k] == PairKind::kContact && bondsOfState(p.state[k]) > 0)
+        contacts.push_back({p.list.first[k], p.list.second[k], bondsOfState(p.state[k])});
+    const int n = dyn_.packing().size();
+    const RigidityResult r = playPebbleGame(n, contacts);
+    const double fraction = static_cast<double>(r.sMax()) / n;
+    rigidity_->append(L_.step, dyn_.time(),
+                      {strain, static_cast<double>(r.sMax()), fraction, static_cast<double>(r.clusterSizes.size()),
+                       static_cast<double>(r.redundantBonds), static_cast<double>(r.freePebbles),
+                       static_cast<double>(r.bonds)});
+    ++L_.rigidityRecords;
+    L_.hist.rigidityStrain.push_back(strain);
+    L_.hist.sMaxFraction.push_back(fraction);
+    const double interval = s_.rigidity_interval;
+    L_.nextRigidity = L_.strain0 + interval * (std::floor((strain - L_.strain0) / interval + 1e-6) + 1);
+  }
+
   void record(const Evaluation& ev, double strain) {
+    ContactCensus c;
+    {
+      Timers::Scope t(&timers_, Region::kAnalyzer);
+      c = contactCensus(dyn_.pairs().state, dyn_.packing().size(), weights_, s_.sliding_is_locked);
+      if (rigidity_ && (L_.nextRigidity < 0 || strain >= L_.nextRigidity - eps_)) recordRigidity(strain);
+    }
     Timers::Scope t(&timers_, Region::kOutput);
-    const ContactCensus c = contactCensus(dyn_.pairs().state, dyn_.packing().size(), weights_, s_.sliding_is_locked);
     const std::vector<double> values =
         recordValues({&ev, &dyn_.pairs(), dyn_.packing().size(), strain, L_.lastDt, dyn_.model().kn, c});
     out_->append(L_.step, dyn_.time(), values);
@@ -161,6 +201,7 @@ class RunLoop {
     }
     if (wall() - lastFlush_ > 1.0 || strain >= strainEnd_ - eps_) {
       out_->flush();
+      if (rigidity_) rigidity_->flush();
       lastFlush_ = wall();
     }
     L_.nextOut = L_.nextOut < 0 ? records_.first(L_.strain0, L_.step)
@@ -215,6 +256,7 @@ class RunLoop {
   void checkpoint() {
     Timers::Scope t(&timers_, Region::kOutput);
     out_->flush();
+    if (rigidity_) rigidity_->flush();
     writeCheckpoint(o_.outDir + "/checkpoint.h5", Checkpoint{checkpointSceneKey(s_), L_, dyn_.saveState()});
     lastCheckpointWall_ = wall();
   }
@@ -235,6 +277,7 @@ class RunLoop {
   int finish() {
     if (lastProgress_ > 0 && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
     out_->flush();
+    if (rigidity_) rigidity_->flush();
     // a completed or interrupted run can be continued; a failed state is not worth resuming from
     if (status_ == "completed" || status_ == "interrupted") checkpoint();
     const double seconds = wall();
@@ -265,6 +308,16 @@ class RunLoop {
       if (v.ok) j.number(name, v.value).number(std::string(name) + "_err", v.error);
       else j.null(name).null(std::string(name) + "_err");
     }
+    std::vector<double> sMax;
+    for (size_t k = 0; k < h.rigidityStrain.size(); ++k)
+      if (h.rigidityStrain[k] >= transientEnd - eps_) sMax.push_back(h.sMaxFraction[k]);
+    if (sMax.empty()) j.null("s_max_fraction_median");
+    else {
+      std::nth_element(sMax.begin(), sMax.begin() + sMax.size() / 2, sMax.end());
+      double median = sMax[sMax.size() / 2];
+      if (sMax.size() % 2 == 0) median = 0.5 * (median + *std::max_element(sMax.begin(), sMax.begin() + sMax.size() / 2));
+      j.number("s_max_fraction_median", median).integer("rigidity_records", static_cast<long>(sMax.size()));
+    }
     j.number("alpha", weights_.alpha).number("beta", weights_.beta).number("kn_final", dyn_.model().kn);
     j.integer("pair_list_builds", dyn_.rebuilds()).integer("symbolic_analyses", dyn_.analyses());
     j.writeAtomically(o_.outDir + "/summary.json");
@@ -278,7 +331,7 @@ class RunLoop {
   Dynamics<D> dyn_;
   FlowControl flow_;
   StiffnessController stiffness_;
-  std::unique_ptr<ObservableWriter> out_;
+  std::unique_ptr<ObservableWriter> out_, rigidity_;
   std::unique_ptr<TrajectoryWriter> traj_;
   LoopState L_;
   Schedule records_, snapshots_;

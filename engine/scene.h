@@ -55,6 +55,7 @@ struct Scene {
   double alpha = -1.0;             // > 0: fixed alpha; else 1/(2d)
   double beta = -1.0;              // > 0: fixed beta; else 1/Z_J(mu) from the table
   bool sliding_is_locked = false;  // count sliding contacts (state 3) as locked (the paper's Fig. S1B)
+  double rigidity_interval = 0.1;  // 2D: strain between pebble-game records in rigidity.h5 (0: off; 3D: none)
   // [output]
   std::string schedule = "strain";  // rheo.h5 records: "strain" (every interval), "steps", "log"
   double interval = 0.01;          // strain between records of rheo.h5 (log: the first point after 0)

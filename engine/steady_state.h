@@ -16,6 +16,7 @@ struct SteadyValue {
 struct History {
   std::vector<double> strain, time, shearRate, viscosity;
   std::vector<double> ZL, ZNL, chi, activation, sliding;  // the analyzer's series
+  std::vector<double> rigidityStrain, sMaxFraction;       // 2D pebble-game records (their own schedule)
 };
 
 // Relative viscosity over strain >= transient. Stress control: eta_r = (sigma/sigma0) / <rate>_t with the

@@ -6,11 +6,11 @@
 
 namespace thicket {
 
-enum class Region { kCellList, kPairs, kAssembly, kAnalysis, kFactorisation, kSolve, kStress, kOutput, kCount };
+enum class Region { kCellList, kPairs, kAssembly, kAnalysis, kFactorisation, kSolve, kStress, kAnalyzer, kOutput, kCount };
 
 inline const char* regionName(Region r) {
   static const char* names[] = {"cell list", "pairs",  "assembly", "symbolic analysis",
-                                "factorisation", "solve", "stress", "output"};
+                                "factorisation", "solve", "stress", "analyzer", "output"};
   return names[static_cast<int>(r)];
 }
 

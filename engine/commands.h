@@ -1,0 +1,40 @@
+// The subcommands beyond `run` and `init`, each in its own file: rigidity (rigidity_command.cpp), sweep
+// (sweep.cpp) and fit (fit_command.cpp). Each returns the exit status and throws InputError for bad input.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace thicket {
+
+struct RigidityRequest {
+  std::string path;
+  std::string format;    // "" = from the file (.h5: traj-h5; commas: rigidlibrary-lattice; else rigidlibrary-sim)
+  long snapshot = -1;    // traj.h5: which snapshot (-1 the last)
+  int particles = 0;     // > 0: the number of disks (text formats count up to the largest index)
+  bool members = false;  // also list each cluster's disks
+};
+int rigidityCommand(const RigidityRequest& r);
+
+struct SweepRequest {
+  std::string sweepFile, outDir;
+  int jobs = 1, threads = 0;  // threads: the cores to share (0: all)
+  std::string plan;           // "slurm": write the job-array script instead of running
+  long point = -1;            // run this one point (a Slurm array task)
+  std::string collectDir;     // merge finished points of DIR into DIR/summary.csv
+  std::string executable;     // this program, for the child runs
+};
+int sweepCommand(const SweepRequest& r);
+
+struct FitRequest {
+  std::string summary, outDir;
+  int grid = 101;
+  double alphaLo = 0.15, alphaHi = 0.40, betaLo = 0.15, betaHi = 0.45;
+  double bestFraction = 0.05;   // T = the loss spread of this best fraction of the grid
+  double tailQuantile = 0.5;    // the diverging tail: log10 eta_r above this quantile of the mu's data
+  std::string statusFilter = "completed";  // rows with another status are dropped (with a warning); "" keeps all
+  int restarts = 8;
+  long seed = 1;
+};
+int fitCommand(const FitRequest& r);
+
+}  // namespace thicket

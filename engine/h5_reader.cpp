@@ -1,0 +1,76 @@
+#include "engine/h5_reader.h"
+
+#include <hdf5.h>
+
+#include <cstdio>
+
+#include "engine/packing_io.h"
+
+namespace thicket {
+namespace {
+
+struct File {
+  hid_t id;
+  ~File() {
+    if (id >= 0) H5Fclose(id);
+  }
+};
+
+template <typename T>
+std::vector<T> readAll(hid_t parent, const std::string& name, hid_t type, const std::string& path) {
+  const hid_t d = H5Dopen2(parent, name.c_str(), H5P_DEFAULT);
+  if (d < 0) throw InputError(path + ": no dataset " + name + " (not a thicket traj.h5?)");
+  const hid_t s = H5Dget_space(d);
+  const hssize_t n = H5Sget_simple_extent_npoints(s);
+  H5Sclose(s);
+  std::vector<T> v(n > 0 ? n : 0);
+  const herr_t st = n > 0 ? H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) : 0;
+  H5Dclose(d);
+  if (st < 0) throw InputError(path + ": cannot read " + name);
+  return v;
+}
+
+}  // namespace
+
+TrajContacts readTrajContacts(const std::string& path, long snapshot) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  File f{H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT)};
+  if (f.id < 0) f.id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f.id < 0) throw InputError(path + ": not a readable HDF5 file");
+  TrajContacts t;
+  t.list.source = path;
+  t.list.particles = static_cast<int>(readAll<double>(f.id, "particles/trajectory/radius", H5T_NATIVE_DOUBLE, path).size());
+  for (;; ++t.snapshots) {
+    char name[32];
+    std::snprintf(name, sizeof name, "contacts/%06ld", t.snapshots);
+    if (H5Lexists(f.id, "contacts", H5P_DEFAULT) <= 0 || H5Lexists(f.id, name, H5P_DEFAULT) <= 0) break;
+  }
+  if (t.snapshots == 0) throw InputError(path + ": no contact snapshots under /contacts");
+  t.snapshot = snapshot < 0 ? t.snapshots + snapshot : snapshot;
+  if (t.snapshot < 0 || t.snapshot >= t.snapshots)
+    throw InputError(path + ": snapshot " + std::to_string(snapshot) + " out of range (the file has " +
+                     std::to_string(t.snapshots) + ")");
+  char name[32];
+  std::snprintf(name, sizeof name, "contacts/%06ld", t.snapshot);
+  const hid_t g = H5Gopen2(f.id, name, H5P_DEFAULT);
+  const std::vector<int> i = readAll<int>(g, "i", H5T_NATIVE_INT, path), j = readAll<int>(g, "j", H5T_NATIVE_INT, path),
+                         state = readAll<int>(g, "state", H5T_NATIVE_INT, path);
+  const hid_t a = H5Aopen(g, "strain", H5P_DEFAULT);
+  if (a >= 0) {
+    H5Aread(a, H5T_NATIVE_DOUBLE, &t.strain);
+    H5Aclose(a);
+  }
+  H5Gclose(g);
+  if (i.size() != j.size() || i.size() != state.size()) throw InputError(path + ": " + name + ": i, j, state differ in length");
+  for (size_t k = 0; k < i.size(); ++k) {
+    if (i[k] < 0 || j[k] < 0 || i[k] >= t.list.particles || j[k] >= t.list.particles || i[k] == j[k])
+      throw InputError(path + ": " + name + ": contact " + std::to_string(k) + " has bad indices " +
+                       std::to_string(i[k]) + ", " + std::to_string(j[k]));
+    t.list.contacts.push_back({i[k], j[k], bondsOfState(state[k])});
+  }
+  const std::vector<double> edges = readAll<double>(f.id, "particles/trajectory/box/edges/value", H5T_NATIVE_DOUBLE, path);
+  t.monolayer = edges.size() >= static_cast<size_t>(9 * (t.snapshot + 1)) && edges[9 * t.snapshot + 4] == 0.0;
+  return t;
+}
+
+}  // namespace thicket
