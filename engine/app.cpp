@@ -126,6 +126,21 @@ int appMain(int argc, char** argv) {
   sweep->add_option("--collect", sq.collectDir, "merge the finished points of DIR into DIR/summary.csv");
   sweep->add_option("--solver-threads", solverThreads, "threads for CHOLMOD and BLAS in each point (default 1)");
 
+  auto* fit = app.add_subcommand("fit", "the collapse fit of a sweep's summary.csv; writes fit.json and landscape.h5");
+  FitRequest fq;
+  fit->add_option("summary", fq.summary, "summary.csv (columns d, mu, eta_r, Z_L, Z_NL; others ignored)")->required();
+  fit->add_option("--out", fq.outDir, "output directory (default: the summary's)");
+  fit->add_option("--grid", fq.grid, "grid points per axis (default 101)");
+  fit->add_option("--alpha-min", fq.alphaLo, "alpha range (default 1/(2d) - 0.05 to 1/(2d) + 0.05)");
+  fit->add_option("--alpha-max", fq.alphaHi);
+  fit->add_option("--beta-min", fq.betaLo, "beta range (default 1/(2d) - 0.03 to 1/(d+1) + 0.03)");
+  fit->add_option("--beta-max", fq.betaHi);
+  fit->add_option("--best-fraction", fq.bestFraction, "T = the loss spread of this best fraction of the grid (default 0.05)");
+  fit->add_option("--tail-quantile", fq.tailQuantile, "the diverging tail: log10 eta_r above this quantile per mu (default 0.5)");
+  fit->add_option("--status", fq.statusFilter, "use rows with this status only (default completed; \"\": all)");
+  fit->add_option("--restarts", fq.restarts, "restarts of the second-layer Nelder-Mead (default 8)");
+  fit->add_option("--seed", fq.seed, "seed of the restarts (default 1)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -150,6 +165,7 @@ int appMain(int argc, char** argv) {
       return runScene(scene, o);
     }
     if (*rigidity) return rigidityCommand(rq);
+    if (*fit) return fitCommand(fq);
     if (*sweep) {
       std::error_code ec;
       sq.executable = std::filesystem::read_symlink("/proc/self/exe", ec).string();

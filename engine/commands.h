@@ -1,6 +1,7 @@
 // The subcommands beyond `run` and `init`, each in its own file: rigidity (rigidity_command.cpp), sweep
 // (sweep.cpp) and fit (fit_command.cpp). Each returns the exit status and throws InputError for bad input.
 #pragma once
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,8 @@ int sweepCommand(const SweepRequest& r);
 struct FitRequest {
   std::string summary, outDir;
   int grid = 101;
-  double alphaLo = 0.15, alphaHi = 0.40, betaLo = 0.15, betaHi = 0.45;
+  // grid ranges; NaN: alpha 1/(2d) +- 0.05, beta from 1/(2d) - 0.03 to 1/(d+1) + 0.03
+  double alphaLo = NAN, alphaHi = NAN, betaLo = NAN, betaHi = NAN;
   double bestFraction = 0.05;   // T = the loss spread of this best fraction of the grid
   double tailQuantile = 0.5;    // the diverging tail: log10 eta_r above this quantile of the mu's data
   std::string statusFilter = "completed";  // rows with another status are dropped (with a warning); "" keeps all

@@ -356,3 +356,38 @@ std::string hdf5Version() {
 }
 
 }  // namespace thicket
+
+namespace thicket {
+
+void writeLandscapes(const std::string& path, const std::vector<double>& alpha, const std::vector<double>& beta,
+                     const std::vector<double>& mus, const std::vector<std::vector<double>>& losses) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const std::string tmp = path + ".tmp";
+  const hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) throw std::runtime_error(tmp + ": cannot create");
+  auto write = [&](hid_t parent, const char* name, const std::vector<double>& v, hsize_t rows, hsize_t cols) {
+    const hsize_t dims[2] = {rows, cols};
+    const hid_t s = H5Screate_simple(cols > 1 ? 2 : 1, dims, nullptr);
+    const hid_t d = H5Dcreate2(parent, name, H5T_NATIVE_DOUBLE, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const herr_t st = H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    H5Dclose(d);
+    H5Sclose(s);
+    return st >= 0;
+  };
+  bool ok = write(f, "alpha", alpha, alpha.size(), 1) && write(f, "beta", beta, beta.size(), 1);
+  for (size_t k = 0; ok && k < mus.size(); ++k) {
+    const std::string name = "mu_" + std::to_string(k);
+    const hid_t g = H5Gcreate2(f, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t s = H5Screate(H5S_SCALAR);
+    const hid_t a = H5Acreate2(g, "mu", H5T_NATIVE_DOUBLE, s, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_DOUBLE, &mus[k]);
+    H5Aclose(a);
+    H5Sclose(s);
+    ok = write(g, "loss", losses[k], alpha.size(), beta.size());
+    H5Gclose(g);
+  }
+  if (H5Fclose(f) < 0 || !ok) throw std::runtime_error(tmp + ": cannot write (disk full?)");
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot rename");
+}
+
+}  // namespace thicket

@@ -68,3 +68,12 @@ class TrajectoryWriter {
 std::string hdf5Version();
 
 }  // namespace thicket
+
+namespace thicket {
+
+// The collapse fit's loss landscapes: /alpha, /beta (the grid axes) and /mu_<k>/loss (alpha x beta) with
+// an attribute mu, for `thicket fit`. Throws std::runtime_error.
+void writeLandscapes(const std::string& path, const std::vector<double>& alpha, const std::vector<double>& beta,
+                     const std::vector<double>& mus, const std::vector<std::vector<double>>& losses);
+
+}  // namespace thicket

@@ -288,10 +288,18 @@ int sweepCommand(const SweepRequest& q) {
   SweepRequest r = q;
   if (r.outDir.empty()) r.outDir = fs::path(q.sweepFile).stem().string();
   std::error_code ec;
+  const bool created = !fs::exists(r.outDir);
   fs::create_directories(r.outDir, ec);
   if (ec || access(r.outDir.c_str(), W_OK) != 0) throw InputError(r.outDir + ": cannot create or write the sweep directory");
-  const std::string base = baseScenePath(spec, r.outDir);
-  const std::vector<SweepPoint> points = sweepPoints(spec, base);
+  std::string base;
+  std::vector<SweepPoint> points;
+  try {
+    base = baseScenePath(spec, r.outDir);
+    points = sweepPoints(spec, base);
+  } catch (const InputError&) {
+    if (created) fs::remove_all(r.outDir, ec);  // a refused sweep leaves nothing behind
+    throw;
+  }
   if (fs::exists(fs::path(r.outDir) / "points.csv")) {
     std::vector<std::string> keys;
     const std::vector<SweepPoint> old = readPointTable(r.outDir, &keys);

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs every case of tests/bad_input/cases.txt: the exit status must match, stderr must contain the words,
+# Runs every case of tests/bad_input/cases.txt (thicket run, or the subcommand a case names first): the exit status must match, stderr must contain the words,
 # and a failed run must leave no output directory behind.
 set -u
 bin=$1
@@ -11,9 +11,12 @@ while IFS='|' read -r name args status words; do
   [[ -z "$name" || "$name" == \#* ]] && continue
   out="$work/$name"
   extra=(--out "$out")
-  [[ "$args" == *--out* || "$args" == *--resume* ]] && extra=()
+  [[ "$args" == *--out* || "$args" == *--resume* || "$args" == *--collect* ]] && extra=()
+  command=run  # cases name their subcommand when it is not run
+  case "$args" in sweep\ * | fit\ * | rigidity\ *) command=${args%% *}; args=${args#* } ;; esac
+  [[ $command == rigidity ]] && extra=()
   # shellcheck disable=SC2086
-  (cd "$dir" && "$bin" run $args "${extra[@]}" >"$work/$name.stdout" 2>"$work/$name.stderr")
+  (cd "$dir" && "$bin" $command $args "${extra[@]}" >"$work/$name.stdout" 2>"$work/$name.stderr")
   got=$?
   if [[ $got -ne $status ]]; then
     echo "FAIL $name: exit $got, expected $status"; cat "$work/$name.stderr"; fail=$((fail + 1)); continue

@@ -1,0 +1,128 @@
+#!/usr/bin/python3
+"""thicket sweep (issue 5): a 4-point grid of tiny scenes runs; killed (SIGKILL of the sweep) and started
+again it resumes and gives the same summary.csv as an uninterrupted sweep; --plan slurm writes a job array
+whose tasks, run here one by one, and --collect give that summary too; a failing point (a corrupt packing,
+a physics stop) is recorded and the sweep goes on."""
+import csv
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+thicket = sys.argv[1]
+failures, passed = [], []
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what, flush=True)
+    (passed if cond else failures).append(what)
+
+
+SWEEP = """
+[scene.system]
+dimension = 2
+n = 60
+phi = 0.72
+[scene.run]
+strain_end = 0.6
+transient = 0.0
+[scene.output]
+progress_seconds = 0
+checkpoint_steps = 300
+snapshot_interval = 0.2
+[grid]
+"contact.mu" = [0.3, 1.0]
+"flow.stress" = [1.0, 10.0]
+"""
+
+
+def rows(path):
+    with open(path) as f:
+        return [{k: v for k, v in r.items() if k != "wall_seconds"} for r in csv.DictReader(f)]
+
+
+work = tempfile.mkdtemp(prefix=f"thicket_sweep_{os.getpid()}_")
+try:
+    sweep = os.path.join(work, "grid.toml")
+    with open(sweep, "w") as f:
+        f.write(SWEEP)
+
+    # 1. uninterrupted
+    a = os.path.join(work, "a")
+    r = subprocess.run([thicket, "sweep", sweep, "-j", "2", "--out", a], capture_output=True, text=True)
+    check(r.returncode == 0, f"the sweep finishes (exit {r.returncode}) {r.stderr[-300:]}")
+    ref = rows(f"{a}/summary.csv")
+    check(len(ref) == 4 and all(x["status"] == "completed" for x in ref), "4 points, all completed")
+    check(set(ref[0]) >= {"d", "mu", "phi", "stress", "eta_r", "eta_r_err", "Z_L", "Z_NL", "chi", "strain", "status",
+                          "run_dir"}, "summary.csv has the interface's columns")
+    check([x["mu"] for x in ref] == ["0.3", "0.3", "1", "1"] and [x["stress"] for x in ref] == ["1", "10", "1", "10"],
+          "points in grid order, the first key varying slowest")
+    check("4/4 done" in r.stderr, "a progress line counts the points done")
+
+    # 2. killed and started again
+    b = os.path.join(work, "b")
+    p = subprocess.Popen([thicket, "sweep", sweep, "-j", "2", "--out", b], stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 60
+    while time.time() < deadline and not any(
+            os.path.exists(os.path.join(b, d, "checkpoint.h5")) for d in (os.listdir(b) if os.path.isdir(b) else [])):
+        time.sleep(0.05)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    time.sleep(1.0)  # the runs get SIGTERM from the kernel (parent death signal) and checkpoint
+    statuses = []
+    for d in sorted(os.listdir(b)):
+        if os.path.exists(os.path.join(b, d, "summary.json")):
+            with open(os.path.join(b, d, "summary.json")) as f:
+                statuses.append('"interrupted"' in f.read())
+    check(any(statuses), f"the killed sweep left interrupted points ({statuses})")
+    r = subprocess.run([thicket, "sweep", sweep, "-j", "2", "--out", b], capture_output=True, text=True)
+    check(r.returncode == 0 and "already finished" in r.stderr, f"started again it resumes: {r.stderr[:200]}")
+    check(rows(f"{b}/summary.csv") == ref, "the resumed sweep's summary equals the uninterrupted one")
+    r = subprocess.run([thicket, "sweep", sweep, "--out", b], capture_output=True, text=True)
+    check(r.returncode == 0 and "4 already finished, 0 to run" in r.stderr, "a finished sweep runs nothing again")
+
+    # 3. Slurm plan, the array tasks run here one after the other, and collect
+    c = os.path.join(work, "c")
+    r = subprocess.run([thicket, "sweep", sweep, "--plan", "slurm", "--out", c], capture_output=True, text=True)
+    script = open(f"{c}/sweep.slurm").read() if os.path.exists(f"{c}/sweep.slurm") else ""
+    check(r.returncode == 0 and "#SBATCH --array=0-3" in script and "--point \"$SLURM_ARRAY_TASK_ID\"" in script,
+          "--plan slurm writes a 4-task job array")
+    for task in range(4):
+        env = dict(os.environ, SLURM_ARRAY_TASK_ID=str(task), SLURM_CPUS_PER_TASK="1")
+        t = subprocess.run(["bash", f"{c}/sweep.slurm"], env=env, capture_output=True, text=True)
+        check(t.returncode == 0, f"array task {task} runs its point (exit {t.returncode})")
+    r = subprocess.run([thicket, "sweep", "--collect", c], capture_output=True, text=True)
+    check(r.returncode == 0 and rows(f"{c}/summary.csv") == ref, "--collect merges the tasks into the same summary")
+
+    # 4. failing points are recorded, not fatal
+    good = os.path.join(work, "good.dat")
+    subprocess.run([thicket, "init", "-d", "2", "-n", "60", "--phi", "0.72", "--out", good], check=True,
+                   capture_output=True)
+    bad = os.path.join(work, "bad.dat")
+    with open(bad, "w") as f:
+        f.write("# np1 np2 vf lx ly lz vf1 vf2 disp\n30 30 0.72 1 0 1\n")
+    failing = os.path.join(work, "failing.toml")
+    with open(failing, "w") as f:
+        f.write(SWEEP.split("[grid]")[0].replace("n = 60\nphi = 0.72\n", "") +
+                '[grid]\n"system.configuration" = ["good.dat", "bad.dat"]\n"run.overlap_limit" = [0.2, 0.0001]\n')
+    d = os.path.join(work, "d")
+    r = subprocess.run([thicket, "sweep", failing, "-j", "2", "--out", d], capture_output=True, text=True)
+    got = {(x["run_dir"].split("_")[1], x["run_dir"].split("_")[-1]): x["status"] for x in rows(f"{d}/summary.csv")}
+    check(r.returncode == 0, f"a sweep with failing points still finishes (exit {r.returncode})")
+    check(got.get(("configurationgood", "limit0.2")) == "completed", f"the good point completes ({got})")
+    check(got.get(("configurationgood", "limit0.0001")) == "overlap", "the physics stop is recorded as 'overlap'")
+    check(got.get(("configurationbad", "limit0.2")) == "bad_input" and got.get(("configurationbad", "limit0.0001")) ==
+          "bad_input", "the corrupt packing is recorded as 'bad_input'")
+    check("failed or stopped" in r.stderr and "bad_input" in r.stderr, "the sweep says which points failed")
+
+    # 5. another sweep's directory is refused
+    r = subprocess.run([thicket, "sweep", failing, "--out", a], capture_output=True, text=True)
+    check(r.returncode == 1 and "holds another sweep's points" in r.stderr, "a directory of another sweep is refused")
+finally:
+    shutil.rmtree(work, ignore_errors=True)
+
+print(f"sweep: {len(passed)} passed, {len(failures)} failed")
+sys.exit(1 if failures else 0)
