@@ -109,7 +109,7 @@ long writeSweepSummary(const std::string& dir) {
   const std::vector<SweepPoint> points = readPointTable(dir, &keys);
   const char* averaged[] = {"eta_r", "eta_r_err", "Z_L", "Z_NL", "chi"};
   const char* extras[] = {"chi_err", "Z_L_err", "Z_NL_err", "activation", "activation_err", "sliding_fraction",
-                          "sliding_fraction_err", "s_max_fraction_median", "steps", "wall_seconds"};
+                          "sliding_fraction_err", "s_max_fraction_median", "alpha", "beta", "steps", "wall_seconds"};
   std::ostringstream o;
   o << "d,mu,phi,stress,eta_r,eta_r_err,Z_L,Z_NL,chi,strain,status,run_dir";
   for (const char* e : extras) o << "," << e;

@@ -30,3 +30,5 @@ set_tests_properties(validate_flow_curve_2d PROPERTIES LABELS validate TIMEOUT 3
 add_test(NAME restart COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_restart.py $<TARGET_FILE:thicket>)
 add_test(NAME determinism COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_determinism.py $<TARGET_FILE:thicket>)
 add_test(NAME sweep COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep.py $<TARGET_FILE:thicket>)
+add_test(NAME figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_figures.py $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
+add_test(NAME fit_rigidity_cli COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_fit_rigidity_cli.py $<TARGET_FILE:thicket>)
