@@ -65,6 +65,7 @@ int resumeRun(const std::string& dir, const std::vector<std::string>& sets, cons
 
 int appMain(int argc, char** argv) {
   const ThreadBudget budget = settleThreadEnvironment(argc, argv);
+  hdf5NoCleanupAtExit();
   keepFreedMemory();
   const int threads = budget.kernels;
   CLI::App app{"thicket: task-parallel LF-DEM for dense suspensions under shear"};

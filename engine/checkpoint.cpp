@@ -108,7 +108,7 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
     putL(lg, "rigidity_records", L.rigidityRecords);
     for (auto [n, v] : {std::pair{"strain0", L.strain0}, {"next_out", L.nextOut}, {"next_snapshot", L.nextSnapshot}, {"next_rigidity", L.nextRigidity},
                         {"disp_max", L.dispMax}, {"last_dt", L.lastDt}, {"last_record_strain", L.lastRecordStrain},
-                        {"stiffness_average", L.stiffnessAverage}})
+                        {"stiffness_average", L.stiffnessAverage}, {"scene_disp_max", L.sceneDispMax}})
       putS(lg, n, v);
     History h = L.hist;
     for (int k = 0; k < kHistorySeries; ++k) putD(lg, kHistory[k], *historySeries(h, k));
@@ -145,7 +145,10 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
     std::remove(tmp.c_str());
     throw;
   }
-  if (H5Fclose(f) < 0) throw std::runtime_error(tmp + ": cannot close the checkpoint (disk full?)");
+  if (H5Fclose(f) < 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(tmp + ": cannot close the checkpoint (disk full?)");
+  }
   const int fd = open(tmp.c_str(), O_RDONLY);
   if (fd >= 0) {
     fsync(fd);
@@ -184,6 +187,7 @@ Checkpoint readCheckpoint(const std::string& path) {
     L.lastDt = r.s(lg, "last_dt");
     L.lastRecordStrain = r.s(lg, "last_record_strain");
     L.stiffnessAverage = r.s(lg, "stiffness_average");
+    L.sceneDispMax = r.s(lg, "scene_disp_max");
     for (int k = 0; k < kHistorySeries; ++k) *historySeries(L.hist, k) = r.d(lg, kHistory[k]);
     DynamicsState& D = c.dyn;
     D.packing.dimension = static_cast<int>(r.l(dg, "dimension"));

@@ -17,6 +17,7 @@ struct LoopState {
   long step = 0;
   double strain0 = 0, nextOut = 0, nextSnapshot = 0, dispMax = 0, lastDt = 0, lastRecordStrain = 0;
   double stiffnessAverage = -1;
+  double sceneDispMax = 0;  // run.disp_max the run was started or last continued with
   long records = 0, snapshots = 0, rigidityRecords = 0;
   double nextRigidity = -1;  // < 0: at the first record
   History hist;

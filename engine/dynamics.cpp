@@ -93,6 +93,12 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow) {
     gatherRightHandSide<D>(pairs_, contactCol_, n, rhs_.data());
     gatherRightHandSide<D>(pairs_, rateCol_, n, rhs_.data() + m);
   }
+  for (double f : rhs_)
+    if (!std::isfinite(f)) {
+      ev.ok = false;
+      ev.failure = "non-finite force (contact or lubrication)";
+      return ev;
+    }
   if (!factorize()) {
     ev.ok = false;
     ev.failure = "factorisation failed: the resistance matrix is not positive definite";

@@ -349,6 +349,8 @@ void TrajectoryWriter::append(long step, double time, double strain, const doubl
   if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("HDF5: flush failed (disk full?)");
 }
 
+void hdf5NoCleanupAtExit() { H5dont_atexit(); }
+
 std::string hdf5Version() {
   unsigned maj, min, rel;
   H5get_libversion(&maj, &min, &rel);

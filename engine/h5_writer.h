@@ -64,6 +64,10 @@ class TrajectoryWriter {
   int n_ = 0;
 };
 
+// Called first thing: HDF5 must not close files itself at exit (after a failed close on a full disk its
+// exit handler crashes); the writers close their files in their destructors.
+void hdf5NoCleanupAtExit();
+
 // "HDF5 x.y.z" for --version.
 std::string hdf5Version();
 

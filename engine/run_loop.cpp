@@ -74,6 +74,10 @@ class RunLoop {
     if (resume) {
       dyn_.restoreState(resume->dyn);
       L_ = resume->loop;
+      if (s.disp_max != L_.sceneDispMax) {  // continued with another step size (e.g. after a failure)
+        L_.dispMax = L_.sceneDispMax = s.disp_max;
+        L_.sceneDispMax = s.disp_max;
+      }
       stiffness_.kn = resume->dyn.kn;
       stiffness_.average = L_.stiffnessAverage;
       out_ = ObservableWriter::resume(o.outDir + "/rheo.h5", observableNames(), resolved, o.version, L_.records);
@@ -105,8 +109,19 @@ class RunLoop {
     std::signal(SIGTERM, onSignal);
     const long firstStep = L_.step;
     lastCheckpointWall_ = wall();
+    try {
+      loop(firstStep);
+    } catch (const std::runtime_error& e) {  // a file could not be written (disk full, file system gone)
+      stop("write_failed", std::string(e.what()));
+    }
+    return finish();
+  }
+
+ private:
+  void loop(long firstStep) {
     while (true) {
       periodicCheckpoint(firstStep);
+      if (!rollback_.valid || L_.step - rollback_.loop.step >= kRollbackSteps) keepRollback();
       const Evaluation ev = dyn_.evaluate(flow_);
       if (!ev.ok) {
         stop(ev.failure.rfind("factorisation", 0) == 0 ? "factorisation_failed" : "diverged", ev.failure);
@@ -125,10 +140,8 @@ class RunLoop {
       if (!step(ev, strain)) break;
       progress(firstStep);
     }
-    return finish();
   }
 
- private:
   using Clock = std::chrono::steady_clock;
   double wall() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
 
@@ -253,6 +266,20 @@ class RunLoop {
     if (bySteps || byWall) checkpoint();
   }
 
+  // The state a failed run's checkpoint is written from: the loop top at most kRollbackSteps steps before
+  // the failure (the failing state itself would fail again on resume).
+  static constexpr long kRollbackSteps = 200;
+  struct Rollback {
+    bool valid = false;
+    LoopState loop;
+    DynamicsState dyn;
+  };
+  void keepRollback() {
+    rollback_.loop = L_;
+    rollback_.dyn = dyn_.saveState();
+    rollback_.valid = true;
+  }
+
   void checkpoint() {
     Timers::Scope t(&timers_, Region::kOutput);
     out_->flush();
@@ -274,14 +301,47 @@ class RunLoop {
                  (L_.step - firstStep) / wall(), humanSeconds(left).c_str(), tty ? "   " : "\n");
   }
 
+  // One write at the end; a failure is reported, not thrown, so the other files still get their chance.
+  template <class F>
+  bool attempt(const char* what, F f) {
+    try {
+      f();
+      return true;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s: %s\n", what, e.what());
+      return false;
+    }
+  }
+
   int finish() {
     if (lastProgress_ > 0 && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
-    out_->flush();
-    if (rigidity_) rigidity_->flush();
-    // a completed or interrupted run can be continued; a failed state is not worth resuming from
-    if (status_ == "completed" || status_ == "interrupted") checkpoint();
+    attempt("flushing rheo.h5", [&] {
+      out_->flush();
+      if (rigidity_) rigidity_->flush();
+    });
+    // a completed or interrupted run continues from here; a failed one from the state kept before the failure
+    // (written atomically: if the disk is full the previous checkpoint stays as it was)
+    if (status_ == "completed" || status_ == "interrupted") {
+      attempt("writing checkpoint.h5", [&] { checkpoint(); });
+    } else if (rollback_.valid) {
+      Timers::Scope t(&timers_, Region::kOutput);
+      if (attempt("writing checkpoint.h5", [&] {
+            writeCheckpoint(o_.outDir + "/checkpoint.h5",
+                            Checkpoint{checkpointSceneKey(s_), rollback_.loop, rollback_.dyn});
+          })) {
+        checkpointStep_ = rollback_.loop.step;
+        checkpointStrain_ = rollback_.dyn.packing.strain - L_.strain0;
+      }
+    }
+    if (status_ == "write_failed")
+      std::fprintf(stderr,
+                   "error: the run could not write its files (%s); %s: free space, then continue with thicket run "
+                   "--resume %s\n", reason_.c_str(),
+                   checkpointStep_ >= 0 ? ("checkpoint.h5 holds step " + std::to_string(checkpointStep_)).c_str()
+                                        : "the checkpoint.h5 already there (if any) is left as it was",
+                   o_.outDir.c_str());
     const double seconds = wall();
-    writeSummary(seconds);
+    attempt("writing summary.json", [&] { writeSummary(seconds); });
     const std::string table = timers_.table(seconds);
     std::ofstream(o_.outDir + "/timing.txt") << table;
     std::printf("%s", table.c_str());
@@ -298,6 +358,8 @@ class RunLoop {
     const SteadyValue eta = steadyViscosity(h, transientEnd, flow_.stressControlled, s_.stress);
     JsonObject j;
     j.string("status", status_).string("reason", reason_);
+    if (checkpointStep_ >= 0)
+      j.integer("checkpoint_step", checkpointStep_).number("checkpoint_strain", checkpointStrain_);
     j.number("strain", dyn_.packing().strain - L_.strain0).integer("steps", L_.step).number("wall_seconds", seconds);
     if (eta.ok) j.number("eta_r", eta.value).number("eta_r_err", eta.error).integer("eta_r_blocks", eta.blocks);
     else j.null("eta_r").null("eta_r_err").string("eta_r_note", eta.note);
@@ -320,7 +382,8 @@ class RunLoop {
     }
     j.number("alpha", weights_.alpha).number("beta", weights_.beta).number("kn_final", dyn_.model().kn);
     j.integer("pair_list_builds", dyn_.rebuilds()).integer("symbolic_analyses", dyn_.analyses());
-    j.writeAtomically(o_.outDir + "/summary.json");
+    if (!j.writeAtomically(o_.outDir + "/summary.json"))
+      throw std::runtime_error(o_.outDir + "/summary.json: cannot write (disk full?)");
   }
 
   const Scene& s_;
@@ -338,6 +401,9 @@ class RunLoop {
   double strainEnd_ = 0, eps_ = 0, lastFlush_ = 0, lastProgress_ = 0, lastCheckpointWall_ = 0;
   double startStrain_ = 0;
   std::string status_ = "completed", reason_;
+  Rollback rollback_;
+  long checkpointStep_ = -1;  // a failed run: the step its checkpoint was taken at
+  double checkpointStrain_ = 0;
 };
 
 }  // namespace
@@ -347,7 +413,8 @@ std::string checkpointSceneKey(const Scene& s) {
   std::string out, line;
   while (std::getline(in, line))  // keys a continued run may change
     if (line.rfind("strain_end =", 0) != 0 && line.rfind("progress_seconds =", 0) != 0 &&
-        line.rfind("checkpoint_", 0) != 0)
+        line.rfind("checkpoint_", 0) != 0 && line.rfind("disp_max =", 0) != 0 && line.rfind("dt_max =", 0) != 0 &&
+        line.rfind("dt_min =", 0) != 0 && line.rfind("overlap_limit =", 0) != 0)
       out += line + "\n";
   return out;
 }

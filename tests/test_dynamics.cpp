@@ -1,5 +1,6 @@
 // The velocity evaluation: stress-control identity, the rate-control round trip, the dilute limit, and
 // two spheres squeezed together at the rate the lubrication resistance gives.
+#include <cmath>
 #include <gtest/gtest.h>
 
 #include "engine/dynamics.h"
@@ -125,6 +126,19 @@ TEST(Dynamics, FailedFactorisationIsReported) {
   const Evaluation e = bad.evaluate(FlowControl{true, 1.0, 0});
   EXPECT_FALSE(e.ok);
   EXPECT_NE(e.failure.find("factorisation"), std::string::npos);
+}
+
+// The guard of issue 7: a non-finite force (here a NaN stiffness on an overlapping pair) fails the
+// evaluation before the solve, with the reason, so the run loop stops with status 2.
+TEST(Dynamics, NonFiniteForceIsReported) {
+  Model m;
+  Packing p = twoSpheres(-0.01, 2);  // overlapping: a contact force
+  Dynamics<3> d(p, m, makeCholmodSolver(), 0.0);
+  EXPECT_TRUE(d.evaluate(FlowControl{true, 1.0, 0}).ok);
+  d.setStiffness(std::nan(""), 0.5);
+  const Evaluation e = d.evaluate(FlowControl{true, 1.0, 0});
+  EXPECT_FALSE(e.ok);
+  EXPECT_NE(e.failure.find("non-finite force"), std::string::npos) << e.failure;
 }
 
 // Lubrication range (physics.md §2.1): xi < xi_max for 0.5 < a_i/a_j < 2, else r < a_i + a_j + xi_max min(a).
