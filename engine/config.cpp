@@ -256,6 +256,9 @@ Scene loadScene(const std::string& path, const std::vector<std::string>& overrid
     throw InputError(path + (line ? ":" + std::to_string(line) : std::string()) + ": " +
                      std::string(e.description()));
   }
+  if (t.empty())
+    throw InputError(path + ": the scene file is empty (every key would take its default: give at least one, "
+                            "e.g. [run] strain_end)");
   walk(s, t, "", path);
   for (const auto& kv : overrides) applyOverride(s, kv);
   applyPreset(s);

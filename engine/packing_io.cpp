@@ -128,7 +128,7 @@ void writeThicketPacking(const Packing& p, const std::string& path) {
   if (!out) throw InputError(path + ": write failed");
 }
 
-double largestOverlap(const Packing& p) {
+double largestOverlap(const Packing& p, int* first, int* second) {
   PairCriterion c;
   c.rangeFactor = 2.0;
   const PairList list = buildPairList(p.box, p.position, p.radius, c);
@@ -137,6 +137,10 @@ double largestOverlap(const Packing& p) {
     const int i = list.first[k], j = list.second[k];
     int z;
     const double r = p.box.separation(p.position[i], p.position[j], z).norm();
+    if (first && (2.0 - 2.0 * r / (p.radius[i] + p.radius[j])) > worst) {
+      *first = i;
+      *second = j;
+    }
     worst = std::max(worst, 2.0 - 2.0 * r / (p.radius[i] + p.radius[j]));
   }
   return worst;

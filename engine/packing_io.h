@@ -22,6 +22,7 @@ void writeLfdemPacking(const Packing& p, const std::string& path);
 void writeThicketPacking(const Packing& p, const std::string& path);
 
 // Largest overlap -xi over all pairs (brute force over the cell-list pairs), for import checks.
-double largestOverlap(const Packing& p);
+// Optionally the pair it occurs at.
+double largestOverlap(const Packing& p, int* first = nullptr, int* second = nullptr);
 
 }  // namespace thicket

@@ -37,7 +37,12 @@ Packing importPacking(Scene& s) {
   agree(s, "system.phi", std::abs(s.phi - p.fraction()) < 1e-4, "phi = " + std::to_string(p.fraction()));
   agree(s, "system.size_ratio", std::abs(s.size_ratio - rmax / rmin) < 1e-6,
         "size ratio " + std::to_string(rmax / rmin));
-  const double worst = largestOverlap(p);
+  int i = -1, j = -1;
+  const double worst = largestOverlap(p, &i, &j);
+  int z;
+  if (i >= 0 && p.box.separation(p.position[i], p.position[j], z).norm() < 1e-9 * p.radius[i])
+    throw InputError(path.string() + ": particles " + std::to_string(i) + " and " + std::to_string(j) +
+                     " (0-based, in file order) are at the same position: a duplicated particle");
   if (worst > s.overlap_tolerance)
     throw InputError(path.string() + ": particles overlap by " + std::to_string(worst) +
                      " (units of the mean radius), more than system.overlap_tolerance = " +
