@@ -9,6 +9,8 @@
 namespace thicket {
 namespace {
 
+constexpr double kMaxContactIndex = 1e7;  // a larger index is a corrupt file, not a packing
+
 [[noreturn]] void bad(const std::string& path, long line, const std::string& what) {
   throw InputError(path + ":" + std::to_string(line) + ": " + what);
 }
@@ -33,7 +35,7 @@ std::vector<double> fields(const std::string& text, bool commas, const std::stri
 }
 
 int index(double v, int base, const std::string& path, long line) {
-  if (v != std::floor(v) || v < base || v > 1e8)
+  if (v != std::floor(v) || v < base || v > kMaxContactIndex)
     bad(path, line, "particle index " + std::to_string(v) + " is not an integer >= " + std::to_string(base));
   return static_cast<int>(v) - base;
 }

@@ -9,9 +9,10 @@
 namespace thicket {
 namespace {
 
+// At most 4096 cells per axis: a huge box (or a tiny cutoff) must not ask for more cells than memory.
 int cellsAlong(double length, double minEdge) {
-  if (length <= 0) return 1;
-  return std::max(1, static_cast<int>(std::floor(length / minEdge)));
+  if (!(length > 0) || !(minEdge > 0)) return 1;
+  return static_cast<int>(std::clamp(std::floor(length / minEdge), 1.0, 4096.0));
 }
 
 int clampCell(int c, int n) { return c < 0 ? 0 : (c >= n ? n - 1 : c); }
@@ -30,17 +31,15 @@ void neighbourCells(const CellGrid& g, const Box& box, double reach, int cx, int
     if (z >= g.nz) shift = -box.offset;  // j lies across the top: its image is at x_j + D
     if (z < 0) shift = box.offset;
     const int zc = wrapIndex(z, g.nz);
-    int xlo, xhi;
-    if (shift == 0.0) {
-      xlo = cx - 1;
-      xhi = cx + 1;
-    } else {
-      xlo = static_cast<int>(std::floor((cx * g.hx + shift - reach) / g.hx));
-      xhi = static_cast<int>(std::floor(((cx + 1) * g.hx + shift + reach) / g.hx));
+    double lo = cx - 1, hi = cx + 1;
+    if (shift != 0.0) {
+      lo = std::floor((cx * g.hx + shift - reach) / g.hx);
+      hi = std::floor(((cx + 1) * g.hx + shift + reach) / g.hx);
     }
-    if (xhi - xlo + 1 >= g.nx || g.nz < 3) {  // few cells: take the whole row
-      xlo = 0;
-      xhi = g.nx - 1;
+    int xlo = 0, xhi = g.nx - 1;
+    if (hi - lo + 1 < g.nx && g.nz >= 3) {  // else few cells: take the whole row
+      xlo = static_cast<int>(lo);
+      xhi = static_cast<int>(hi);
     }
     const int ylo = g.ny >= 3 ? cy - 1 : 0, yhi = g.ny >= 3 ? cy + 1 : g.ny - 1;
     for (int y = ylo; y <= yhi; ++y)

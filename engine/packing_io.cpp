@@ -19,6 +19,11 @@ double Packing::fraction() const {
 
 namespace {
 
+constexpr double kMaxParticles = 1e7;   // more is a corrupt header, not a packing
+constexpr double kMaxBoxLength = 1e6;   // box edge, units of the radius
+constexpr double kMaxRadius = 1e3;
+
+
 std::vector<double> numbersOf(const std::string& text, const std::string& where) {
   std::istringstream in(text);
   std::vector<double> v;
@@ -65,6 +70,10 @@ Packing readPacking(const std::string& path) {
     p.strain = h[6];
   } else {
     if (h.size() != 9) throw InputError(at(path, lineNo) + ": expected 9 header values 'np1 np2 vf lx ly lz vf1 vf2 disp'");
+    for (int k : {0, 1})
+      if (!(h[k] >= 0 && h[k] <= kMaxParticles && h[k] == std::floor(h[k])))
+        throw InputError(at(path, lineNo) + ": np1 and np2 must be whole numbers from 0 to " +
+                         std::to_string(static_cast<long>(kMaxParticles)));
     expected = static_cast<int>(h[0]) + static_cast<int>(h[1]);
     p.box = Box{h[3], h[4], h[5], h[8]};
     p.dimension = h[4] == 0.0 ? 2 : 3;
@@ -72,6 +81,9 @@ Packing readPacking(const std::string& path) {
   if (p.dimension != 2 && p.dimension != 3) throw InputError(at(path, lineNo) + ": dimension must be 2 or 3");
   if (!(p.box.lx > 0 && p.box.lz > 0 && p.box.ly >= 0) || (p.dimension == 3 && p.box.ly <= 0))
     throw InputError(at(path, lineNo) + ": box lengths must be positive (ly = 0 only for a 2D monolayer)");
+  if (std::max({p.box.lx, p.box.ly, p.box.lz, std::abs(p.box.offset)}) > kMaxBoxLength)
+    throw InputError(at(path, lineNo) + ": box lengths beyond " + std::to_string(static_cast<long>(kMaxBoxLength)) +
+                     " radii: not a packing this engine can simulate");
   if (p.dimension == 2 && p.box.ly != 0.0) throw InputError(at(path, lineNo) + ": a 2D packing needs ly = 0");
   if (expected < 2) throw InputError(at(path, lineNo) + ": the particle count must be at least 2");
   if (p.box.offset < 0 || p.box.offset >= p.box.lx) p.box.offset -= p.box.lx * std::floor(p.box.offset / p.box.lx);
@@ -83,6 +95,7 @@ Packing readPacking(const std::string& path) {
     if (v.size() < 4) throw InputError(at(path, lineNo) + ": expected 'x y z a'");
     const Vec3 x(v[0], v[1], v[2]);
     if (v[3] <= 0) throw InputError(at(path, lineNo) + ": the radius must be positive");
+    if (v[3] > kMaxRadius) throw InputError(at(path, lineNo) + ": a radius above 1000 (units of the small radius)");
     const bool inside = x.x() >= 0 && x.x() <= p.box.lx && x.z() >= 0 && x.z() <= p.box.lz &&
                         (p.dimension == 2 ? x.y() == 0.0 : (x.y() >= 0 && x.y() <= p.box.ly));
     if (!inside)
