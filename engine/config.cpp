@@ -57,6 +57,8 @@ const std::vector<KeyInfo>& keyTable() {
       {"run.dt_min", &Scene::dt_min, {}},
       {"run.overlap_limit", &Scene::overlap_limit, {}},
       {"run.pair_skin", &Scene::pair_skin, {}},
+      {"solver.method", &Scene::solver_method, {"supernodal", "simplicial", "auto"}},
+      {"solver.ordering", &Scene::solver_ordering, {"default", "amd", "metis", "nesdis"}},
       {"analysis.jamming_table", &Scene::jamming_table, {}},
       {"analysis.alpha", &Scene::alpha, {}},
       {"analysis.beta", &Scene::beta, {}},
@@ -256,9 +258,9 @@ Scene loadScene(const std::string& path, const std::vector<std::string>& overrid
     throw InputError(path + (line ? ":" + std::to_string(line) : std::string()) + ": " +
                      std::string(e.description()));
   }
-  if (t.empty())
+  if (t.empty() && overrides.empty())
     throw InputError(path + ": the scene file is empty (every key would take its default: give at least one, "
-                            "e.g. [run] strain_end)");
+                            "e.g. [run] strain_end, or --set)");
   walk(s, t, "", path);
   for (const auto& kv : overrides) applyOverride(s, kv);
   applyPreset(s);

@@ -55,6 +55,7 @@ class Dynamics {
   const std::vector<Vec3>& velocity() const { return U_; }
   const std::vector<Vec3>& angularVelocity() const { return W_; }
   long analyses() const { return analyses_; }
+  double factorNonzeros() const { return solver_->factorNonzeros(); }
   long rebuilds() const { return rebuilds_; }
   double time() const { return time_; }
 

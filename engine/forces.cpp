@@ -1,7 +1,6 @@
 #include "engine/forces.h"
+#include "engine/parallel.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "engine/dofs.h"
 #include "kernels/friction.h"
@@ -14,7 +13,7 @@ void pairWrenches(const PairSet& p, const Box& box, const std::vector<Vec3>& x, 
   rc.resize(p.size());
   const Mat3 E = unitShearStrain();
   const Vec3 w = unitShearVorticity();
-  tbb::parallel_for(tbb::blocked_range<int>(0, p.size(), 512), [&](const tbb::blocked_range<int>& r) {
+  parallelFor(0, p.size(), 512, [&](const IndexRange& r) {
     for (int k = r.begin(); k != r.end(); ++k) {
       const int i = p.list.first[k], j = p.list.second[k];
       const Vec3& n = p.normal[k];
@@ -46,7 +45,7 @@ void pairWrenches(const PairSet& p, const Box& box, const std::vector<Vec3>& x, 
 
 template <int D>
 void gatherRightHandSide(const PairSet& p, const WrenchBuffer& w, int n, double* rhs) {
-  tbb::parallel_for(tbb::blocked_range<int>(0, n, 512), [&](const tbb::blocked_range<int>& r) {
+  parallelFor(0, n, 512, [&](const IndexRange& r) {
     for (int i = r.begin(); i != r.end(); ++i) {
       Vec3 f = Vec3::Zero(), t = Vec3::Zero();
       for (int s = p.list.touchStart[i]; s < p.list.touchStart[i + 1]; ++s) {

@@ -1,7 +1,6 @@
 #include "engine/hydro.h"
+#include "engine/parallel.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "engine/dofs.h"
 
@@ -37,7 +36,7 @@ void assembleResistance(const BlockLayout<D>& L, const PairSet& pairs, const std
   values.resize(L.pattern.nnz());
   s.diagFirst.resize(np);
   s.diagSecond.resize(np);
-  tbb::parallel_for(tbb::blocked_range<int>(0, np, 256), [&](const tbb::blocked_range<int>& rg) {
+  parallelFor(0, np, 256, [&](const IndexRange& rg) {
     for (int p = rg.begin(); p != rg.end(); ++p) {
       const int j = pairs.list.second[p];
       Block<D> off = Block<D>::Zero();
@@ -55,7 +54,7 @@ void assembleResistance(const BlockLayout<D>& L, const PairSet& pairs, const std
         for (int r = 0; r < D; ++r) values[L.pairEntry(j, L.pairRank[p], r, k)] = off(r, k);
     }
   });
-  tbb::parallel_for(tbb::blocked_range<int>(0, n, 256), [&](const tbb::blocked_range<int>& rg) {
+  parallelFor(0, n, 256, [&](const IndexRange& rg) {
     for (int i = rg.begin(); i != rg.end(); ++i) {
       Block<D> d = Block<D>::Zero();
       for (int k = 0; k < D; ++k) d(k, k) = drag * Dofs<D>::drag(k, radius[i]);

@@ -1,7 +1,6 @@
 #include "engine/neighbors.h"
+#include "engine/parallel.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -62,7 +61,7 @@ CellGrid buildCells(const Box& box, const std::vector<Vec3>& x, double minEdge) 
   g.hz = box.lz / g.nz;
   const int n = static_cast<int>(x.size());
   std::vector<int> cellOf(n);
-  tbb::parallel_for(tbb::blocked_range<int>(0, n, 1024), [&](const tbb::blocked_range<int>& r) {
+  parallelFor(0, n, 1024, [&](const IndexRange& r) {
     for (int i = r.begin(); i != r.end(); ++i) {
       const int cx = clampCell(static_cast<int>(x[i].x() / g.hx), g.nx);
       const int cy = box.monolayer() ? 0 : clampCell(static_cast<int>(x[i].y() / g.hy), g.ny);
@@ -104,7 +103,7 @@ PairList buildPairList(const Box& box, const std::vector<Vec3>& x, const std::ve
   constexpr int kChunk = 64;
   const int chunks = (n + kChunk - 1) / kChunk;
   std::vector<std::vector<std::pair<int, int>>> found(chunks);
-  tbb::parallel_for(tbb::blocked_range<int>(0, chunks, 1), [&](const tbb::blocked_range<int>& r) {
+  parallelFor(0, chunks, 1, [&](const IndexRange& r) {
     std::vector<int> cells;
     std::vector<int> partners;
     for (int ch = r.begin(); ch != r.end(); ++ch) {

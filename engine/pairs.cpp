@@ -1,7 +1,6 @@
 #include "engine/pairs.h"
+#include "engine/parallel.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 
@@ -34,7 +33,7 @@ void installPairList(PairSet& p, PairList list, const std::vector<double>& a) {
   p.normal = std::move(normal);
   p.zOffset = std::move(zoff);
   p.scalars.resize(m);
-  tbb::parallel_for(tbb::blocked_range<int>(0, m, 512), [&](const tbb::blocked_range<int>& r) {
+  parallelFor(0, m, 512, [&](const IndexRange& r) {
     for (int k = r.begin(); k != r.end(); ++k)
       p.scalars[k] = lub::geometricScalars(a[p.list.first[k]], a[p.list.second[k]]);
   });
@@ -88,7 +87,7 @@ void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const s
                  const Model& m, const PairMotion* motion) {
   const contact::DashpotCoefficients dash =
       contact::dashpotCoefficients(m.kn, m.relaxationTime, m.delta, m.tangential(), m.friction);
-  tbb::parallel_for(tbb::blocked_range<int>(0, p.size(), 512), [&](const tbb::blocked_range<int>& r) {
+  parallelFor(0, p.size(), 512, [&](const IndexRange& r) {
     for (int k = r.begin(); k != r.end(); ++k) {
       const int i = p.list.first[k], j = p.list.second[k];
       const Vec3 oldNormal = p.normal[k];

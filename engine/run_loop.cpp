@@ -1,5 +1,6 @@
 #include "engine/run_loop.h"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -35,7 +36,7 @@ std::string engineNotes(const Scene& s, const Model& m, int D, const RunOptions&
   std::snprintf(b, sizeof b,
                 "\n# --- chosen by the engine (comments; not keys) ---\n"
                 "# unknowns per particle: %d\n# threads: %d (TBB kernels); CHOLMOD OpenMP limit %s, BLAS %s (--solver-threads)\n"
-                "# solver: CHOLMOD supernodal Cholesky, symbolic analysis reused while the pair list lasts\n"
+                "# solver: CHOLMOD Cholesky (solver.method, solver.ordering), symbolic analysis reused while the pair list lasts\n"
                 "# stiffness used: kn = %.10g F0/a (kn_scaling = \"%s\")\n"
                 "# friction machinery: %s\n"
                 "# out-of-plane unknowns: %s\n",
@@ -64,7 +65,7 @@ class RunLoop {
   RunLoop(const Scene& s, Packing packing, const Model& model, const ChiWeights& w, const RunOptions& o,
           const Checkpoint* resume)
       : s_(s), weights_(w), o_(o), t0_(Clock::now()),
-        dyn_(std::move(packing), model, makeCholmodSolver(), s.pair_skin, &timers_),
+        dyn_(std::move(packing), model, makeCholmodSolver({s.solver_method, s.solver_ordering}), s.pair_skin, &timers_),
         flow_{s.control == "stress", s.stress / (6 * M_PI), s.rate},
         stiffness_{model.kn, s.target_overlap} {
     const std::string resolved = resolvedToml(s) + engineNotes(s, model, D, o);
@@ -382,6 +383,9 @@ class RunLoop {
     }
     j.number("alpha", weights_.alpha).number("beta", weights_.beta).number("kn_final", dyn_.model().kn);
     j.integer("pair_list_builds", dyn_.rebuilds()).integer("symbolic_analyses", dyn_.analyses());
+    rusage use{};
+    getrusage(RUSAGE_SELF, &use);
+    j.number("factor_nonzeros", dyn_.factorNonzeros()).number("peak_rss_mb", use.ru_maxrss / 1024.0);
     if (!j.writeAtomically(o_.outDir + "/summary.json"))
       throw std::runtime_error(o_.outDir + "/summary.json: cannot write (disk full?)");
   }

@@ -49,6 +49,9 @@ struct Scene {
   double dt_min = 1e-12;           // a smaller step stops the run (timestep_collapse); <= 0: off
   double overlap_limit = 0.2;      // an overlap beyond this (units of abar) stops the run (status 2)
   double pair_skin = -1.0;         // pair-list skin (units of a); < 0: 0.5 in 2D, 0.1 in 3D (bench/README.md)
+  // [solver]
+  std::string solver_method = "supernodal";  // CHOLMOD: "supernodal", "simplicial", "auto" (bench/README.md)
+  std::string solver_ordering = "default";   // "default" (AMD, METIS too if AMD fills badly), "amd", "metis", "nesdis"
   // [analysis]
   std::string jamming_table;       // Z_J(mu) table for beta = 1/Z_J(mu); "" = the built-in copy of
                                    // ../shared/data/jamming_contact_numbers.csv

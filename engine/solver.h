@@ -19,9 +19,15 @@ class LinearSolver {
   // Solves for ncols right-hand sides at once (column-major, n x ncols) on the current factor.
   virtual void solve(const double* rhs, double* x, int ncols) = 0;
   virtual std::string name() const = 0;
+  // Entries of the last factor (CHOLMOD's nnz(L); 0 when unknown) and the symbolic analyses' fill choice.
+  virtual double factorNonzeros() const { return 0; }
 };
 
-std::unique_ptr<LinearSolver> makeCholmodSolver();
+struct CholmodOptions {
+  std::string method = "supernodal";  // "supernodal", "simplicial" or "auto" (CHOLMOD chooses by flops/nnz)
+  std::string ordering = "default";   // "default" (CHOLMOD: AMD, METIS too if AMD fills badly), "amd", "metis", "nesdis"
+};
+std::unique_ptr<LinearSolver> makeCholmodSolver(const CholmodOptions& options = {});
 std::unique_ptr<LinearSolver> makeDenseSolver();
 
 // "CHOLMOD x.y.z" for --version.

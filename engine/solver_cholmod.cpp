@@ -12,9 +12,14 @@ namespace {
 
 class CholmodSolver final : public LinearSolver {
  public:
-  CholmodSolver() {
+  explicit CholmodSolver(const CholmodOptions& o) : options_(o) {
     cholmod_start(&c_);
-    c_.supernodal = CHOLMOD_SUPERNODAL;
+    c_.supernodal = o.method == "simplicial" ? CHOLMOD_SIMPLICIAL : o.method == "auto" ? CHOLMOD_AUTO : CHOLMOD_SUPERNODAL;
+    if (o.ordering != "default") {
+      c_.nmethods = 1;
+      c_.method[0].ordering = o.ordering == "metis" ? CHOLMOD_METIS : o.ordering == "nesdis" ? CHOLMOD_NESDIS : CHOLMOD_AMD;
+      c_.postorder = 1;
+    }
     c_.print = 0;
     c_.error_handler = nullptr;
   }
@@ -52,7 +57,14 @@ class CholmodSolver final : public LinearSolver {
     std::memcpy(x, x_->x, sizeof(double) * n * ncols);
   }
 
-  std::string name() const override { return "cholmod-supernodal"; }
+  std::string name() const override { return "cholmod-" + options_.method + "-" + options_.ordering; }
+  double factorNonzeros() const override {
+    if (!l_) return 0;
+    if (l_->is_super) return static_cast<double>(l_->xsize);  // supernodal: entries stored, explicit zeros included
+    double nz = 0;
+    for (size_t j = 0; j < l_->n; ++j) nz += static_cast<const int*>(l_->nz)[j];
+    return nz;
+  }
 
  private:
   void release() {
@@ -64,6 +76,7 @@ class CholmodSolver final : public LinearSolver {
     if (e_) cholmod_free_dense(&e_, &c_);
   }
 
+  CholmodOptions options_;
   cholmod_common c_{};
   cholmod_sparse* a_ = nullptr;
   cholmod_factor* l_ = nullptr;
@@ -72,7 +85,7 @@ class CholmodSolver final : public LinearSolver {
 
 }  // namespace
 
-std::unique_ptr<LinearSolver> makeCholmodSolver() { return std::make_unique<CholmodSolver>(); }
+std::unique_ptr<LinearSolver> makeCholmodSolver(const CholmodOptions& o) { return std::make_unique<CholmodSolver>(o); }
 
 std::string cholmodVersion() {
   int v[3];

@@ -1,7 +1,6 @@
 #include "engine/stress.h"
+#include "engine/parallel.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <cmath>
 
@@ -16,7 +15,7 @@ StressSplit stressSplit(const PairSet& p, const Box& box, const std::vector<Vec3
   part.resize(p.size());
   const Mat3 E = unitShearStrain();
   const Vec3 w = unitShearVorticity();
-  tbb::parallel_for(tbb::blocked_range<int>(0, p.size(), 512), [&](const tbb::blocked_range<int>& r) {
+  parallelFor(0, p.size(), 512, [&](const IndexRange& r) {
     for (int k = r.begin(); k != r.end(); ++k) {
       const int i = p.list.first[k], j = p.list.second[k];
       const Vec3& n = p.normal[k];

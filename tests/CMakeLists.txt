@@ -34,3 +34,12 @@ add_test(NAME figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_
 add_test(NAME fit_rigidity_cli COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_fit_rigidity_cli.py $<TARGET_FILE:thicket>)
 add_test(NAME faults COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_faults.py $<TARGET_FILE:thicket>)
 set_tests_properties(faults PROPERTIES TIMEOUT 600)
+
+# ThreadSanitizer build (-DTHICKET_SANITIZE=thread): the kernels' tests under TSan, and a canary that TSan
+# must catch (a race written on purpose), so a clean run means something.
+if(THICKET_SANITIZE MATCHES "thread")
+  add_executable(tsan_canary tsan_canary.cpp)
+  target_link_libraries(tsan_canary PRIVATE thicket_engine)
+  add_test(NAME tsan_canary COMMAND tsan_canary)
+  set_tests_properties(tsan_canary PROPERTIES WILL_FAIL TRUE ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1")
+endif()

@@ -1,0 +1,41 @@
+// The doorway to TBB's loops: every kernel's parallel loop goes through parallelFor. Normally a
+// tbb::parallel_for over fixed-grain chunks. In a ThreadSanitizer build (THICKET_SANITIZE=thread) the chunks
+// run on std::threads instead: Debian's libtbb is not instrumented, so TSan cannot see TBB's task hand-off
+// and reports every capture as a race; with plain threads it checks the kernel bodies themselves.
+#pragma once
+#include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#if defined(__SANITIZE_THREAD__)
+#include <algorithm>
+#include <thread>
+#include <vector>
+#endif
+
+namespace thicket {
+
+struct IndexRange {
+  int lo, hi;
+  int begin() const { return lo; }
+  int end() const { return hi; }
+};
+
+template <class Body>
+void parallelFor(int begin, int end, int grain, const Body& body) {
+#if defined(__SANITIZE_THREAD__)
+  const int workers = static_cast<int>(
+      std::max<size_t>(2, tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
+  std::vector<std::thread> pool;
+  for (int w = 0; w < workers; ++w)
+    pool.emplace_back([&, w] {
+      for (int lo = begin + w * grain; lo < end; lo += workers * grain) body(IndexRange{lo, std::min(end, lo + grain)});
+    });
+  for (auto& t : pool) t.join();
+#else
+  tbb::parallel_for(tbb::blocked_range<int>(begin, end, grain),
+                    [&](const tbb::blocked_range<int>& r) { body(IndexRange{r.begin(), r.end()}); });
+#endif
+}
+
+}  // namespace thicket
