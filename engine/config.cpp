@@ -59,6 +59,7 @@ const std::vector<KeyInfo>& keyTable() {
       {"run.pair_skin", &Scene::pair_skin, {}},
       {"solver.method", &Scene::solver_method, {"supernodal", "simplicial", "auto"}},
       {"solver.ordering", &Scene::solver_ordering, {"default", "amd", "metis", "nesdis"}},
+      {"solver.supernode_relax", &Scene::supernode_relax, {}},
       {"analysis.jamming_table", &Scene::jamming_table, {}},
       {"analysis.alpha", &Scene::alpha, {}},
       {"analysis.beta", &Scene::beta, {}},

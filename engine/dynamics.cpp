@@ -87,7 +87,7 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow) {
   const int n = packing_.size(), m = D * n;
   assemble();
   {
-    Timers::Scope t(timers_, Region::kAssembly);
+    Timers::Scope t(timers_, Region::kContacts);  // contact and lubrication forces, gathered per particle
     pairWrenches(pairs_, packing_.box, packing_.position, packing_.radius, model_, contactCol_, rateCol_);
     rhs_.resize(2 * m);
     gatherRightHandSide<D>(pairs_, contactCol_, n, rhs_.data());

@@ -65,7 +65,7 @@ class RunLoop {
   RunLoop(const Scene& s, Packing packing, const Model& model, const ChiWeights& w, const RunOptions& o,
           const Checkpoint* resume)
       : s_(s), weights_(w), o_(o), t0_(Clock::now()),
-        dyn_(std::move(packing), model, makeCholmodSolver({s.solver_method, s.solver_ordering}), s.pair_skin, &timers_),
+        dyn_(std::move(packing), model, makeCholmodSolver({s.solver_method, s.solver_ordering, s.supernode_relax}), s.pair_skin, &timers_),
         flow_{s.control == "stress", s.stress / (6 * M_PI), s.rate},
         stiffness_{model.kn, s.target_overlap} {
     const std::string resolved = resolvedToml(s) + engineNotes(s, model, D, o);

@@ -26,6 +26,7 @@ class LinearSolver {
 struct CholmodOptions {
   std::string method = "supernodal";  // "supernodal", "simplicial" or "auto" (CHOLMOD chooses by flops/nnz)
   std::string ordering = "default";   // "default" (CHOLMOD: AMD, METIS too if AMD fills badly), "amd", "metis", "nesdis"
+  double relax = 1.0;                 // supernode amalgamation: CHOLMOD's nrelax x relax, zrelax[1,2] x relax
 };
 std::unique_ptr<LinearSolver> makeCholmodSolver(const CholmodOptions& options = {});
 std::unique_ptr<LinearSolver> makeDenseSolver();

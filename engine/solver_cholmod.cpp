@@ -2,6 +2,7 @@
 // all right-hand sides solved together on one factor (physics.md §4.3).
 #include <cholmod.h>
 
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
@@ -19,6 +20,14 @@ class CholmodSolver final : public LinearSolver {
       c_.nmethods = 1;
       c_.method[0].ordering = o.ordering == "metis" ? CHOLMOD_METIS : o.ordering == "nesdis" ? CHOLMOD_NESDIS : CHOLMOD_AMD;
       c_.postorder = 1;
+    }
+    if (o.relax != 1.0) {  // supernode amalgamation: bigger supernodes, more explicit zeros, fewer BLAS calls
+      const double k = o.relax;
+      c_.nrelax[0] = static_cast<size_t>(4 * k);
+      c_.nrelax[1] = static_cast<size_t>(16 * k);
+      c_.nrelax[2] = static_cast<size_t>(48 * k);
+      c_.zrelax[1] = std::min(0.9, 0.1 * k);
+      c_.zrelax[2] = std::min(0.9, 0.05 * k);
     }
     c_.print = 0;
     c_.error_handler = nullptr;
