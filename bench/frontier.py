@@ -1,0 +1,120 @@
+#!/usr/bin/python3
+"""Speed-accuracy frontier (issue 6): a converged reference for a 2D N = 500 frictional scene (phi = 0.76,
+mu = 1, sigma/sigma0 = 10; Euler with disp_max 2.5e-4 over 5 strain) and runs that trade accuracy for speed:
+the step (disp_max), the integrator, the lubrication cutoff xi_max, the contact stiffness, the h_min
+regularisation, and the exact supernode setting. For each: steady-state eta_r and chi with block error
+bars against the reference, and CPU seconds per unit strain (the process's user + system time, less
+sensitive than wall time to a shared machine). Writes OUT/frontier.csv and OUT/frontier.png.
+    /usr/bin/python3 bench/frontier.py THICKET OUT [-j 2]     (about 30 CPU minutes)
+    /usr/bin/python3 bench/frontier.py --plot OUT             (the chart again from frontier.csv)"""
+import argparse
+import concurrent.futures
+import csv
+import json
+import math
+import os
+import subprocess
+
+SCENE = """[system]
+dimension = 2
+n = 500
+phi = 0.76
+seed = 7
+[flow]
+stress = 10.0
+[contact]
+mu = 1.0
+[run]
+strain_end = 3.0
+transient = 1.0
+[output]
+progress_seconds = 0
+snapshot_interval = 0
+"""
+RUNS = [  # name, --set overrides
+    ("reference (euler, disp_max 2.5e-4, 5 strain)", ["run.disp_max=2.5e-4", "run.strain_end=5.0"]),
+    ("default (euler, disp_max 1e-3)", []),
+    ("disp_max 5e-4", ["run.disp_max=5e-4"]),
+    ("disp_max 2e-3", ["run.disp_max=2e-3"]),
+    ("disp_max 4e-3", ["run.disp_max=4e-3"]),
+    ("predictor-corrector, disp_max 1e-3", ["run.integrator=\"predictor-corrector\""]),
+    ("predictor-corrector, disp_max 2e-3", ["run.integrator=\"predictor-corrector\"", "run.disp_max=2e-3"]),
+    ("xi_max 0.25", ["lubrication.max_gap=0.25"]),
+    ("kn 53.05 (LF_DEM's 1000s)", ["contact.kn=53.05"]),
+    ("kn 100", ["contact.kn=100.0"]),
+    ("h_min (regularization) 1e-2", ["lubrication.regularization=1e-2"]),
+    ("supernode_relax 1 (exact)", ["solver.supernode_relax=1.0"]),
+]
+
+
+def one(thicket, out, k, name, sets):
+    d = os.path.join(out, f"r{k:02d}")
+    args = ["/usr/bin/time", "-f", "%U %S", "-o", f"{d}.time", thicket, "run", os.path.join(out, "scene.toml"),
+            "--out", d, "--overwrite", "--threads", "1"]
+    for s in sets:
+        args += ["--set", s]
+    subprocess.run(args, capture_output=True, text=True)
+    s = json.load(open(os.path.join(d, "summary.json")))
+    user, sys_ = (float(x) for x in open(f"{d}.time").read().split()[-2:])
+    row = {"name": name, "status": s["status"], "strain": s["strain"], "steps": s["steps"],
+           "cpu_per_strain": (user + sys_) / max(s["strain"], 1e-9), "wall_per_strain": s["wall_seconds"] / max(s["strain"], 1e-9)}
+    for key in ("eta_r", "eta_r_err", "chi", "chi_err"):
+        row[key] = s.get(key) if s.get(key) is not None else float("nan")
+    return row
+
+
+def plot(out, rows):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    ref = rows[0]
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
+    for ax, key in zip(axes, ("eta_r", "chi")):
+        for r in rows[1:]:
+            if not math.isfinite(float(r[key])):
+                continue
+            err = abs(float(r[key]) - float(ref[key])) / float(ref[key])
+            bar = math.hypot(float(r[key + "_err"]), float(ref[key + "_err"])) / float(ref[key])
+            color = "red" if r["name"].startswith("default") else "tab:blue"
+            ax.errorbar(float(r["cpu_per_strain"]), err, yerr=bar, fmt="o", color=color, capsize=3)
+            ax.annotate(r["name"], (float(r["cpu_per_strain"]), err), fontsize=7, xytext=(4, 3), textcoords="offset points")
+        ax.axhline(float(ref[key + "_err"]) / float(ref[key]), color="0.5", ls="--", label="reference error bar")
+        ax.set_xscale("log")
+        ax.set_xlabel("CPU seconds per unit strain")
+        ax.set_ylabel(f"|{key} - reference| / reference")
+        ax.legend(fontsize=8)
+    fig.suptitle(f"2D N = 500, φ = 0.76, μ = 1, σ/σ0 = 10: reference η_r = {float(ref['eta_r']):.1f} ± "
+                 f"{float(ref['eta_r_err']):.1f}, χ = {float(ref['chi']):.3f} ± {float(ref['chi_err']):.3f}")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "frontier.png"), dpi=110)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("thicket", nargs="?")
+    ap.add_argument("out")
+    ap.add_argument("-j", type=int, default=2)
+    ap.add_argument("--plot", action="store_true")
+    a = ap.parse_args()
+    path = os.path.join(a.out, "frontier.csv")
+    if a.plot:
+        rows = list(csv.DictReader(open(path)))
+    else:
+        os.makedirs(a.out, exist_ok=True)
+        with open(os.path.join(a.out, "scene.toml"), "w") as f:
+            f.write(SCENE)
+        with concurrent.futures.ThreadPoolExecutor(a.j) as pool:
+            rows = list(pool.map(lambda x: one(a.thicket, a.out, x[0], *x[1]), enumerate(RUNS)))
+        with open(path, "w") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+    for r in rows:
+        print(f"{r['name']:<46} {r['status']:<10} eta_r {float(r['eta_r']):8.2f} +- {float(r['eta_r_err']):6.2f}  chi "
+              f"{float(r['chi']):.4f} +- {float(r['chi_err']):.4f}  cpu/strain {float(r['cpu_per_strain']):7.1f} s  steps {r['steps']}")
+    plot(a.out, rows)
+    print(f"wrote {path} and {a.out}/frontier.png")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,100 @@
+#!/usr/bin/python3
+"""Stability map (issue 6): which (disp_max, kn) pairs stay stable, for Euler and predictor-corrector, on a
+small frictional 2D scene (N = 200, phi = 0.76, mu = 1, sigma/sigma0 = 10, 0.3 strain from a fresh packing),
+and how the others fail (the engine's guards: overlap beyond run.overlap_limit, jammed, step collapse,
+diverged). Runs the grid with a process pool, writes OUT/stability.csv and OUT/stability_map.png.
+    /usr/bin/python3 bench/stability_map.py THICKET OUT [-j 2]"""
+import argparse
+import concurrent.futures
+import csv
+import json
+import os
+import subprocess
+
+SCENE = """[system]
+dimension = 2
+n = 200
+phi = 0.76
+seed = 5
+[flow]
+stress = 10.0
+[contact]
+mu = 1.0
+[run]
+strain_end = 0.3
+transient = 0.0
+[output]
+progress_seconds = 0
+snapshot_interval = 0
+"""
+DISP = [1e-3, 3e-3, 1e-2, 3e-2, 1e-1]
+KN = [50.0, 200.0, 800.0]
+INTEGRATORS = ["euler", "predictor-corrector"]
+
+
+def one(thicket, out, disp, kn, integ):
+    d = os.path.join(out, f"{integ}_kn{kn:g}_disp{disp:g}")
+    subprocess.run([thicket, "run", os.path.join(out, "scene.toml"), "--out", d, "--overwrite", "--threads", "1",
+                    "--set", f"run.disp_max={disp}", "--set", f"contact.kn={kn}", "--set", f"run.integrator=\"{integ}\""],
+                   capture_output=True, text=True)
+    try:
+        s = json.load(open(os.path.join(d, "summary.json")))
+    except (OSError, ValueError):
+        s = {"status": "crashed", "reason": "", "strain": 0, "steps": 0, "wall_seconds": 0}
+    return {"integrator": integ, "kn": kn, "disp_max": disp, "status": s["status"], "reason": s.get("reason", ""),
+            "strain": s.get("strain", 0), "steps": s.get("steps", 0), "wall_seconds": s.get("wall_seconds", 0)}
+
+
+def plot(out, rows):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    colors = {"completed": "tab:green", "overlap": "tab:red", "jammed": "tab:orange", "timestep_collapse": "tab:purple",
+              "diverged": "black", "factorisation_failed": "tab:brown"}
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    for ax, integ in zip(axes, INTEGRATORS):
+        for r in rows:
+            if r["integrator"] != integ:
+                continue
+            c = colors.get(r["status"], "0.5")
+            ax.scatter(float(r["disp_max"]), float(r["kn"]), s=220, color=c, marker="s")
+            ax.annotate(f"{float(r['strain']):.2f}", (float(r["disp_max"]), float(r["kn"])), textcoords="offset points",
+                        xytext=(0, 12), ha="center", fontsize=7)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("run.disp_max (a)")
+        ax.set_title(integ)
+    axes[0].set_ylabel("contact.kn (F0/a per unit σ/σ0)")
+    for st, c in colors.items():
+        axes[1].scatter([], [], color=c, marker="s", label=st)
+    axes[1].legend(fontsize=7, loc="lower left")
+    fig.suptitle("2D N = 200, φ = 0.76, μ = 1, σ/σ0 = 10, 0.3 strain: status (strain reached above each point)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "stability_map.png"), dpi=110)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("thicket")
+    ap.add_argument("out")
+    ap.add_argument("-j", type=int, default=2)
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    with open(os.path.join(a.out, "scene.toml"), "w") as f:
+        f.write(SCENE)
+    jobs = [(d, k, i) for i in INTEGRATORS for k in KN for d in DISP]
+    with concurrent.futures.ThreadPoolExecutor(a.j) as pool:
+        rows = list(pool.map(lambda x: one(a.thicket, a.out, *x), jobs))
+    with open(os.path.join(a.out, "stability.csv"), "w") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    for r in rows:
+        print(f"{r['integrator']:<20} kn {r['kn']:>5g} disp_max {r['disp_max']:>6g}: {r['status']:<18} strain "
+              f"{float(r['strain']):.3f} steps {r['steps']:>6} {float(r['wall_seconds']):6.1f} s  {r['reason'][:70]}")
+    plot(a.out, rows)
+    print(f"wrote {a.out}/stability.csv and {a.out}/stability_map.png")
+
+
+if __name__ == "__main__":
+    main()
