@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The same scene and seed give bit-identical rheo.h5 values and final state at 1 and 2 TBB threads, for a
+"""The same scene and seed give bit-identical rheo.h5 values and final state at 1, 2 and 3 TBB threads, for a
 2D and a 3D frictional run (gathers instead of scatters, pair-ordered sums, fixed-chunk pair lists)."""
 import subprocess
 import sys
@@ -17,20 +17,21 @@ with tempfile.TemporaryDirectory() as tmp:
             f.write(f"[system]\ndimension = {d}\nn = {n}\nphi = {phi}\n[flow]\nstress = 10.0\n[run]\n"
                     "strain_end = 0.1\n[output]\nprogress_seconds = 0\n")
         runs = []
-        for t in (1, 2):
+        for t in (1, 2, 3):  # 3 on 2 cores: more threads than cores, other chunk-to-thread assignments
             out = f"{tmp}/d{d}_t{t}"
             code = subprocess.run([thicket, "run", scene, "--out", out, "--threads", str(t)],
                                   capture_output=True).returncode
             runs.append((out, code))
         ok = all(code == 0 for _, code in runs)
         if ok:
-            with h5py.File(f"{runs[0][0]}/rheo.h5", "r", libver="latest", swmr=True) as a, \
-                    h5py.File(f"{runs[1][0]}/rheo.h5", "r", libver="latest", swmr=True) as b:
-                ok = all(np.array_equal(a[f"observables/{k}/value"][:], b[f"observables/{k}/value"][:])
-                         for k in a["observables"])
-            with h5py.File(f"{runs[0][0]}/checkpoint.h5") as a, h5py.File(f"{runs[1][0]}/checkpoint.h5") as b:
-                ok = ok and np.array_equal(a["dynamics/position"][:], b["dynamics/position"][:])
-        print(("ok   " if ok else "FAIL ") + f"{d}D: 1 and 2 threads give bit-identical streams and final state")
+            for other in runs[1:]:
+                with h5py.File(f"{runs[0][0]}/rheo.h5", "r", libver="latest", swmr=True) as a, \
+                        h5py.File(f"{other[0]}/rheo.h5", "r", libver="latest", swmr=True) as b:
+                    ok = ok and all(np.array_equal(a[f"observables/{k}/value"][:], b[f"observables/{k}/value"][:])
+                                    for k in a["observables"])
+                with h5py.File(f"{runs[0][0]}/checkpoint.h5") as a, h5py.File(f"{other[0]}/checkpoint.h5") as b:
+                    ok = ok and np.array_equal(a["dynamics/position"][:], b["dynamics/position"][:])
+        print(("ok   " if ok else "FAIL ") + f"{d}D: 1, 2 and 3 threads give bit-identical streams and final state")
         (passed if ok else failures).append(d)
 print(f"determinism: {len(passed)} passed, {len(failures)} failed")
 sys.exit(1 if failures else 0)
