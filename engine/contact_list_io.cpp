@@ -1,5 +1,6 @@
 #include "engine/contact_list_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -15,24 +16,6 @@ constexpr double kMaxContactIndex = 1e7;  // a larger index is a corrupt file, n
   throw InputError(path + ":" + std::to_string(line) + ": " + what);
 }
 
-// One parsed row: the fields as numbers, each checked to be a finite number.
-std::vector<double> fields(const std::string& text, bool commas, const std::string& path, long line) {
-  std::string t = text;
-  if (commas)
-    for (char& c : t)
-      if (c == ',') c = ' ';
-  std::istringstream in(t);
-  std::vector<double> out;
-  std::string word;
-  while (in >> word) {
-    char* end = nullptr;
-    const double v = std::strtod(word.c_str(), &end);
-    if (end == word.c_str() || *end != '\0' || !std::isfinite(v))
-      bad(path, line, "'" + word + "' is not a finite number");
-    out.push_back(v);
-  }
-  return out;
-}
 
 int index(double v, int base, const std::string& path, long line) {
   if (v != std::floor(v) || v < base || v > kMaxContactIndex)
@@ -57,7 +40,8 @@ ContactList readContactList(const std::string& path, const std::string& format) 
   while (std::getline(f, text)) {
     ++line;
     if (text.find_first_not_of(" \t\r") == std::string::npos || text[text.find_first_not_of(" \t")] == '#') continue;
-    const std::vector<double> v = fields(text, lattice, path, line);
+    if (lattice) std::replace(text.begin(), text.end(), ',', ' ');
+    const std::vector<double> v = numbersOf(text, path + ":" + std::to_string(line));
     if (v.size() < minimum)
       bad(path, line, "expected " + std::to_string(minimum) + " fields (" +
                           (lattice ? "i,j,nx,ny,fullmobi" : "i j nx ny fullmobi fn ft ...") + "), found " +

@@ -120,7 +120,10 @@ int fitCommand(const FitRequest& request) {
     thresholds.push_back(threshold);
     first.push_back(weightedMoments(l, q.bestFraction));
     losses.push_back(l.loss);
-    axes = l;
+    if (axes.alpha.empty()) {
+      axes.alpha = l.alpha;
+      axes.beta = l.beta;
+    }
     if (p.size() < 4) std::fprintf(stderr, "warning: mu = %g has only %zu points; its fit is poorly determined\n", mu, p.size());
   }
   const JointFit joint = secondLayer(points, first, q.restarts, static_cast<std::uint64_t>(q.seed));

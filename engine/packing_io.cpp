@@ -24,6 +24,11 @@ constexpr double kMaxBoxLength = 1e6;   // box edge, units of the radius
 constexpr double kMaxRadius = 1e3;
 
 
+
+std::string at(const std::string& path, int line) { return path + ":" + std::to_string(line); }
+
+}  // namespace
+
 std::vector<double> numbersOf(const std::string& text, const std::string& where) {
   std::istringstream in(text);
   std::vector<double> v;
@@ -37,10 +42,6 @@ std::vector<double> numbersOf(const std::string& text, const std::string& where)
   }
   return v;
 }
-
-std::string at(const std::string& path, int line) { return path + ":" + std::to_string(line); }
-
-}  // namespace
 
 Packing readPacking(const std::string& path) {
   std::ifstream in(path);

@@ -2,6 +2,7 @@
 #pragma once
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "engine/particles.h"
 
@@ -12,6 +13,9 @@ class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// The whitespace-separated numbers of one line, each finite; where ("file:line") prefixes the message.
+std::vector<double> numbersOf(const std::string& text, const std::string& where);
 
 // Reads either format (told apart by the first line). Throws InputError naming file and line.
 Packing readPacking(const std::string& path);

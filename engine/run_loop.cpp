@@ -51,13 +51,6 @@ std::string engineNotes(const Scene& s, const Model& m, int D, const RunOptions&
   return b;
 }
 
-std::string humanSeconds(double s) {
-  char b[32];
-  if (s < 120) std::snprintf(b, sizeof b, "%.0fs", s);
-  else if (s < 7200) std::snprintf(b, sizeof b, "%.0fm%02.0fs", std::floor(s / 60), std::fmod(s, 60));
-  else std::snprintf(b, sizeof b, "%.1fh", s / 3600);
-  return b;
-}
 
 template <int D>
 class RunLoop {

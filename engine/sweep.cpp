@@ -21,6 +21,7 @@
 #include "engine/commands.h"
 #include "engine/json.h"
 #include "engine/packing_io.h"
+#include "engine/timing.h"
 
 namespace thicket {
 namespace {
@@ -39,13 +40,6 @@ int availableCores() {
 
 std::string shortKey(const std::string& key) { return key.substr(key.rfind('.') + 1); }
 
-std::string humanSeconds(double s) {
-  char b[32];
-  if (s < 120) std::snprintf(b, sizeof b, "%.0fs", s);
-  else if (s < 7200) std::snprintf(b, sizeof b, "%.0fm", s / 60);
-  else std::snprintf(b, sizeof b, "%.1fh", s / 3600);
-  return b;
-}
 
 // The base scene every point overrides: the named file, or the inline [scene] written into the sweep
 // directory (base.toml).

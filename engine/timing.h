@@ -14,6 +14,9 @@ inline const char* regionName(Region r) {
   return names[static_cast<int>(r)];
 }
 
+// "42s", "12m03s", "2.5h" for progress lines.
+std::string humanSeconds(double seconds);
+
 class Timers {
  public:
   using Clock = std::chrono::steady_clock;
