@@ -8,7 +8,7 @@ add_library(thicket_engine STATIC
   solver_cholmod.cpp solver_dense.cpp
   packing_io.cpp packing_generator.cpp
   config.cpp validate_scene.cpp steady_state.cpp h5_writer.cpp timing.cpp
-  run.cpp run_loop.cpp threads.cpp app.cpp analyzer.cpp records.cpp checkpoint.cpp allocator.cpp
+  run.cpp run_loop.cpp threads.cpp openmp_inline.cpp app.cpp analyzer.cpp records.cpp checkpoint.cpp allocator.cpp
   pebble_game.cpp contact_list_io.cpp h5_reader.cpp rigidity_command.cpp
   config_sweep.cpp sweep.cpp sweep_collect.cpp collapse_fit.cpp fit_command.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/jamming_table.cpp)

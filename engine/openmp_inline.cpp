@@ -1,0 +1,40 @@
+#include "engine/openmp_inline.h"
+
+#include <dlfcn.h>
+
+#include <atomic>
+
+namespace {
+
+std::atomic<bool> inlineRegions{false};
+
+using ParallelEntry = void (*)(void (*)(void*), void*, unsigned, unsigned);
+
+ParallelEntry libgompParallel() {
+  static const ParallelEntry real = reinterpret_cast<ParallelEntry>(dlsym(RTLD_NEXT, "GOMP_parallel"));
+  return real;
+}
+
+}  // namespace
+
+// GCC lowers `#pragma omp parallel [for]` to GOMP_parallel(body, data, threads, flags). Inside the body,
+// omp_get_num_threads() is 1 and omp_get_thread_num() 0 outside a team, so a worksharing loop runs whole.
+extern "C" void GOMP_parallel(void (*body)(void*), void* data, unsigned threads, unsigned flags) {
+  if (inlineRegions.load(std::memory_order_relaxed)) {
+    body(data);
+    return;
+  }
+  const ParallelEntry real = libgompParallel();
+  if (real) {
+    real(body, data, threads, flags);
+  } else {
+    body(data);  // no libgomp in the process: a team of one
+  }
+}
+
+namespace thicket {
+
+void setOpenmpInline(bool on) { inlineRegions.store(on, std::memory_order_relaxed); }
+bool openmpInline() { return inlineRegions.load(std::memory_order_relaxed); }
+
+}  // namespace thicket
