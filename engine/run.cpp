@@ -127,8 +127,6 @@ int runScene(Scene s, const RunOptions& o) {
   // The skin keeps the matrix pattern (and its symbolic analysis) for many steps; in 3D a wide skin costs
   // more fill-in than the saved analyses (bench/README.md), so the default is narrower there.
   if (s.pair_skin < 0) s.pair_skin = p.dimension == 2 ? 0.5 : 0.1;
-  // Bigger supernodes halve the 2D factorisation's BLAS and OpenMP overhead (bench/README.md, "Supernodes").
-  if (s.supernode_relax < 0) s.supernode_relax = p.dimension == 2 ? 3.0 : 1.0;
   s.pair_skin = std::min(s.pair_skin, 0.999 * (0.5 * lmin - cut));
   const ChiWeights weights = chiWeightsOf(s);  // reads the jamming table: bad input stops here
   if (!o.resume && !o.overwrite && fs::exists(fs::path(o.outDir) / "rheo.h5"))

@@ -52,7 +52,7 @@ struct Scene {
   // [solver]
   std::string solver_method = "supernodal";  // CHOLMOD: "supernodal", "simplicial", "auto" (bench/README.md)
   std::string solver_ordering = "default";   // "default" (AMD, METIS too if AMD fills badly), "amd", "metis", "nesdis"
-  double supernode_relax = -1.0;             // supernode amalgamation factor (CHOLMOD's = 1); < 0: 3 in 2D, 1 in 3D
+  double supernode_relax = 1.0;              // supernode amalgamation factor (CHOLMOD's = 1; bench/README.md)
   // [analysis]
   std::string jamming_table;       // Z_J(mu) table for beta = 1/Z_J(mu); "" = the built-in copy of
                                    // ../shared/data/jamming_contact_numbers.csv

@@ -57,7 +57,7 @@ void validateScene(Scene& s) {
   require(s, s.progress_seconds >= 0, "output.progress_seconds", "must be >= 0");
   require(s, s.checkpoint_minutes >= 0, "output.checkpoint_minutes", "must be >= 0 (0: only at the end)");
   require(s, s.checkpoint_steps >= 0, "output.checkpoint_steps", "must be >= 0 (0: off)");
-  require(s, s.supernode_relax < 0 || (s.supernode_relax >= 0.25 && s.supernode_relax <= 50), "solver.supernode_relax",
+  require(s, s.supernode_relax >= 0.25 && s.supernode_relax <= 50, "solver.supernode_relax",
           "must be in [0.25, 50] (negative: the default for the dimension)");
   require(s, s.rigidity_interval >= 0, "analysis.rigidity_interval", "must be >= 0 (0: off)");
   require(s, s.snapshot_interval >= 0, "output.snapshot_interval", "must be >= 0 (0: no snapshots)");
