@@ -4,6 +4,7 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <stdexcept>
 
@@ -11,6 +12,19 @@
 
 namespace thicket {
 namespace {
+
+// A checksum over every dataset written (FNV-1a of name and bytes, summed over datasets so that the
+// order does not matter). The writer reads the file back and compares: HDF5 has been seen to close a file
+// on a full disk without an error and with zeros in place of data, and a resume must never read such a file.
+thread_local std::uint64_t tDigest = 0;
+
+void digest(const char* name, const void* data, std::size_t bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const char* c = name; *c; ++c) h = (h ^ static_cast<unsigned char>(*c)) * 1099511628211ull;
+  const auto* b = static_cast<const unsigned char*>(data);
+  for (std::size_t k = 0; k < bytes; ++k) h = (h ^ b[k]) * 1099511628211ull;
+  tDigest += h;
+}
 
 void put(hid_t g, const char* name, hid_t type, const void* data, hsize_t rows, hsize_t cols) {
   const hsize_t dims[2] = {rows, cols};
@@ -20,6 +34,7 @@ void put(hid_t g, const char* name, hid_t type, const void* data, hsize_t rows, 
   if (d >= 0) H5Dclose(d);
   H5Sclose(space);
   if (d < 0 || st < 0) throw std::runtime_error(std::string("checkpoint: cannot write ") + name + " (disk full?)");
+  if (rows > 0) digest(name, data, rows * cols * H5Tget_size(type));
 }
 void putD(hid_t g, const char* n, const std::vector<double>& v) { put(g, n, H5T_NATIVE_DOUBLE, v.data(), v.size(), 1); }
 void putI(hid_t g, const char* n, const std::vector<int>& v) { put(g, n, H5T_NATIVE_INT, v.data(), v.size(), 1); }
@@ -48,9 +63,13 @@ struct Reader {
   }
   void read(hid_t g, const char* name, hid_t type, void* out) const {
     const hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
+    const hid_t space = H5Dget_space(d);
+    const hssize_t points = H5Sget_simple_extent_npoints(space);
+    H5Sclose(space);
     const herr_t st = H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out);
     H5Dclose(d);
-    if (st < 0) throw InputError(path + ": cannot read '" + name + "': the checkpoint is corrupt");
+    if (st < 0 || points < 0) throw InputError(path + ": cannot read '" + name + "': the checkpoint is corrupt");
+    digest(name, out, static_cast<std::size_t>(points) * H5Tget_size(type));
   }
   std::vector<double> d(hid_t g, const char* n) const {
     std::vector<double> v(rows(g, n, 1));
@@ -96,6 +115,7 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (f < 0) throw std::runtime_error(tmp + ": cannot create the checkpoint");
+  tDigest = 0;
   try {
     putL(f, "format_version", kCheckpointVersion);
     const std::vector<int> scene(c.scene.begin(), c.scene.end());
@@ -139,7 +159,11 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
     putI(dg, "pair_kind", kind);
     put(dg, "pair_factors", H5T_NATIVE_DOUBLE, p.factors.data(), p.factors.size(), 2);
     put(dg, "pair_resistance", H5T_NATIVE_DOUBLE, p.resistance.data(), p.resistance.size(), 16);
+    putD(dg, "factor_values", D.factorValues);
+    putL(dg, "factor_age", D.factorAge);
     H5Gclose(dg);
+    const unsigned long long sum = tDigest;
+    put(f, "checksum", H5T_NATIVE_ULLONG, &sum, 1, 1);
   } catch (...) {
     H5Fclose(f);
     std::remove(tmp.c_str());
@@ -154,6 +178,12 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
     fsync(fd);
     close(fd);
   }
+  try {
+    readCheckpoint(tmp);  // the read-back: its checksum must match what was written
+  } catch (const InputError& e) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": the checkpoint read back is not what was written (disk full?): " + e.what());
+  }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot rename the checkpoint");
 }
 
@@ -164,10 +194,11 @@ Checkpoint readCheckpoint(const std::string& path) {
   if (f < 0) throw InputError(path + ": not a readable checkpoint (truncated or corrupt)");
   Reader r{path};
   Checkpoint c;
+  tDigest = 0;
   try {
     const long version = r.l(f, "format_version");
-    if (version != kCheckpointVersion)
-      throw InputError(path + ": checkpoint format version " + std::to_string(version) + ", this thicket reads " +
+    if (version != kCheckpointVersion && version != 2)
+      throw InputError(path + ": checkpoint format version " + std::to_string(version) + ", this thicket reads 2 and " +
                        std::to_string(kCheckpointVersion));
     const auto scene = r.i(f, "scene");
     c.scene.assign(scene.begin(), scene.end());
@@ -224,8 +255,19 @@ Checkpoint readCheckpoint(const std::string& path) {
     p.resistance.resize(r.rows(dg, "pair_resistance", 16));
     if (!p.factors.empty()) r.read(dg, "pair_factors", H5T_NATIVE_DOUBLE, p.factors.data());
     if (!p.resistance.empty()) r.read(dg, "pair_resistance", H5T_NATIVE_DOUBLE, p.resistance.data());
+    if (version >= 3) {  // version 2 has no reused factor: the resumed run factorises afresh
+      D.factorValues = r.d(dg, "factor_values");
+      D.factorAge = r.l(dg, "factor_age");
+    }
     H5Gclose(lg);
     H5Gclose(dg);
+    if (version >= 3) {
+      const std::uint64_t computed = tDigest;
+      unsigned long long stored = 0;
+      if (r.rows(f, "checksum", 1) != 1) throw InputError(path + ": 'checksum' is not a scalar");
+      r.read(f, "checksum", H5T_NATIVE_ULLONG, &stored);
+      if (stored != computed) throw InputError(path + ": checksum mismatch: the checkpoint is corrupt (truncated or overwritten)");
+    }
     const std::size_t n = D.packing.radius.size();
     const bool consistent = D.packing.position.size() == n && D.drift.size() == n && p.list.second.size() == np &&
                             p.rij.size() == np && p.normal.size() == np && p.stretch.size() == np &&

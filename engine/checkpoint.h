@@ -11,7 +11,7 @@
 
 namespace thicket {
 
-constexpr int kCheckpointVersion = 2;  // 2: rigidity records
+constexpr int kCheckpointVersion = 3;  // 2: rigidity records; 3: the reused factor's matrix (2 still read)
 
 struct LoopState {
   long step = 0;
@@ -29,6 +29,8 @@ struct DynamicsState {
   long rebuilds = 0, analyses = 0;
   std::vector<Vec3> drift;
   PairSet pairs;  // scalars and touch lists are rebuilt from the list and the radii
+  std::vector<double> factorValues;  // factor reuse: the matrix of the current factor (empty: none)
+  long factorAge = 0;
 };
 
 struct Checkpoint {

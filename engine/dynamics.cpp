@@ -65,13 +65,54 @@ void Dynamics<D>::assemble() {
     solver_->analyze(layout_.pattern);
     analysed_ = true;
     ++analyses_;
+    factorCurrent_ = false;
+    if (!pendingFactor_.empty() && pendingFactor_.size() == values_.size() && reuse_.maxEvaluations > 1) {
+      // the factor a resumed run had: the same matrix gives the same factor, bit for bit
+      const std::vector<double> restored = std::move(pendingFactor_);
+      if (factorizeValues(restored)) factorAge_ = pendingAge_;
+    }
+    pendingFactor_.clear();
   }
 }
 
 template <int D>
-bool Dynamics<D>::factorize() {
+bool Dynamics<D>::factorizeValues(const std::vector<double>& values) {
   Timers::Scope t(timers_, Region::kFactorisation);
-  return solver_->factorize(values_);
+  if (!preEvalCaptured_) {
+    preEvalValues_ = std::move(factorValues_);
+    preEvalCaptured_ = true;
+  }
+  factorCurrent_ = solver_->factorize(values);
+  factorAge_ = 0;
+  ++counts_.factorisations;
+  if (factorCurrent_ && reuse_.maxEvaluations > 1) factorValues_ = values;
+  return factorCurrent_;
+}
+
+template <int D>
+bool Dynamics<D>::factorize() {
+  return factorizeValues(values_);
+}
+
+template <int D>
+bool Dynamics<D>::solveVelocityColumns() {
+  if (reuse_.maxEvaluations > 1 && factorCurrent_ && factorAge_ < reuse_.maxEvaluations) {
+    Timers::Scope t(timers_, Region::kIterative);
+    sol_.resize(rhs_.size());
+    const PcgResult r = preconditionedCg(layout_.pattern, values_, *solver_, rhs_.data(), sol_.data(), 2,
+                                         reuse_.tolerance, reuse_.maxIterations, pcg_);
+    ++counts_.iterativeSolves;
+    counts_.iterations += r.iterations;
+    if (r.converged) {
+      ++factorAge_;
+      return true;
+    }
+    ++counts_.fallbacks;
+  }
+  if (!factorize()) return false;
+  solve(rhs_, sol_, 2);
+  factorAge_ = 1;
+  return true;
 }
 
 template <int D>
@@ -85,6 +126,19 @@ template <int D>
 Evaluation Dynamics<D>::evaluate(const FlowControl& flow) {
   Evaluation ev;
   const int n = packing_.size(), m = D * n;
+  if (reuse_.maxEvaluations > 1) {  // the factor state this evaluation starts from, for saveState
+    movedSinceEvaluation_ = false;
+    preEvalCaptured_ = true;
+    preEvalAge_ = factorAge_;
+    if (!pendingFactor_.empty()) {
+      preEvalValues_ = pendingFactor_;
+      preEvalAge_ = pendingAge_;
+    } else if (!(analysed_ && factorCurrent_)) {
+      preEvalValues_.clear();
+    } else {
+      preEvalCaptured_ = false;  // factorValues_ until a factorisation in this evaluation replaces it
+    }
+  }
   assemble();
   {
     Timers::Scope t(timers_, Region::kContacts);  // contact and lubrication forces, gathered per particle
@@ -99,12 +153,11 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow) {
       ev.failure = "non-finite force (contact or lubrication)";
       return ev;
     }
-  if (!factorize()) {
+  if (!solveVelocityColumns()) {
     ev.ok = false;
     ev.failure = "factorisation failed: the resistance matrix is not positive definite";
     return ev;
   }
-  solve(rhs_, sol_, 2);
   Timers::Scope t(timers_, Region::kStress);
   for (int i = 0; i < n; ++i) {
     Dofs<D>::get(sol_.data() + D * i, columns_.uC[i], columns_.wC[i]);
@@ -148,6 +201,7 @@ double Dynamics<D>::maxSlidingSpeed(double rate) const {
 
 template <int D>
 void Dynamics<D>::advance(double dt, double rate) {
+  movedSinceEvaluation_ = true;
   const int n = packing_.size();
   time_ += dt;
   packing_.strain += rate * dt;
@@ -166,6 +220,7 @@ void Dynamics<D>::advance(double dt, double rate) {
 
 template <int D>
 void Dynamics<D>::predict(double dt, double rate) {
+  movedSinceEvaluation_ = true;
   const int n = packing_.size();
   start_.x = packing_.position;
   start_.U = U_;
@@ -188,6 +243,7 @@ void Dynamics<D>::predict(double dt, double rate) {
 
 template <int D>
 void Dynamics<D>::correct(double dt, double rateMinus, double ratePlus) {
+  movedSinceEvaluation_ = true;
   const int n = packing_.size();
   const double rate = 0.5 * (rateMinus + ratePlus);
   // strain and offset at the average rate, from the start of the step
@@ -225,6 +281,18 @@ DynamicsState Dynamics<D>::saveState() const {
   s.analyses = analyses_;
   s.drift = drift_;
   s.pairs = pairs_;
+  if (reuse_.maxEvaluations > 1) {
+    if (!movedSinceEvaluation_) {  // evaluated here: the resumed run evaluates here again
+      s.factorValues = preEvalCaptured_ ? preEvalValues_ : factorValues_;
+      s.factorAge = preEvalAge_;
+    } else if (!pendingFactor_.empty()) {
+      s.factorValues = pendingFactor_;
+      s.factorAge = pendingAge_;
+    } else if (analysed_ && factorCurrent_) {
+      s.factorValues = factorValues_;
+      s.factorAge = factorAge_;
+    }
+  }
   return s;
 }
 
@@ -246,6 +314,11 @@ void Dynamics<D>::restoreState(DynamicsState s) {
     pairs_.scalars[k] = lub::geometricScalars(packing_.radius[pairs_.list.first[k]], packing_.radius[pairs_.list.second[k]]);
   layout_ = BlockLayout<D>::build(pairs_.list, n);
   analysed_ = false;
+  factorCurrent_ = false;
+  pendingFactor_ = std::move(s.factorValues);
+  pendingAge_ = s.factorAge;
+  movedSinceEvaluation_ = true;
+  preEvalCaptured_ = false;
   u_.assign(n, Vec3::Zero());
   U_ = W_ = u_;
   columns_.resize(n);

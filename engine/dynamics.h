@@ -10,6 +10,7 @@
 #include "engine/forces.h"
 #include "engine/hydro.h"
 #include "engine/particles.h"
+#include "engine/pcg.h"
 #include "engine/solver.h"
 #include "engine/stress.h"
 #include "engine/timing.h"
@@ -20,6 +21,20 @@ struct FlowControl {
   bool stressControlled = true;
   double stress = 0;  // target shear stress, internal units F0/a^2 (sigma/sigma0 / (6 pi))
   double rate = 0;    // imposed shear rate (rate control), units of sigma0/eta0
+};
+
+// Factorising less often (bench/README.md, "Factor reuse"): a factor serves up to maxEvaluations velocity
+// evaluations; the ones after the first solve by conjugate gradients preconditioned with it (engine/pcg.h).
+// A solve that misses the tolerance within maxIterations refactorises at once. The factor's matrix goes into
+// the checkpoint, so a resumed run continues bit for bit.
+struct FactorReuse {
+  int maxEvaluations = 1;  // 1: factorise at every evaluation (direct solves only)
+  double tolerance = 1e-8;  // ||b - R x|| / ||b|| per right-hand side
+  int maxIterations = 6;
+};
+
+struct SolverCounts {
+  long factorisations = 0, iterativeSolves = 0, iterations = 0, fallbacks = 0;
 };
 
 struct Evaluation {
@@ -57,6 +72,8 @@ class Dynamics {
   long analyses() const { return analyses_; }
   double factorNonzeros() const { return solver_->factorNonzeros(); }
   long rebuilds() const { return rebuilds_; }
+  void setFactorReuse(const FactorReuse& r) { reuse_ = r; }
+  const SolverCounts& solverCounts() const { return counts_; }
   double time() const { return time_; }
 
   // Lower-level pieces, exposed for tests and benchmarks.
@@ -79,6 +96,8 @@ class Dynamics {
   bool needsRebuild() const;
   void relist();  // a new pair list and matrix layout; the pairs need an update before use
   double maxSlidingSpeed(double shearRate) const;
+  bool factorizeValues(const std::vector<double>& values);
+  bool solveVelocityColumns();  // R_FU sol = rhs for both columns, by a new factor or by PCG on the last one
 
   Packing packing_;
   Model model_;
@@ -100,6 +119,17 @@ class Dynamics {
     PairSet pairs;
     double offset = 0;
   } start_;
+  FactorReuse reuse_;
+  SolverCounts counts_;
+  std::vector<double> factorValues_, pendingFactor_;  // the factor's matrix; one restored from a checkpoint
+  long factorAge_ = 0, pendingAge_ = 0;               // evaluations the current factor has served
+  bool factorCurrent_ = false;                        // a factor of the current pattern exists
+  // The factor as it was before the last evaluation: a checkpoint taken after an evaluation, before the
+  // move (end of run, signal), must let the resumed run redo that evaluation with the same factor.
+  std::vector<double> preEvalValues_;
+  long preEvalAge_ = 0;
+  bool preEvalCaptured_ = false, movedSinceEvaluation_ = true;
+  PcgScratch pcg_;
   double strainSinceRebuild_ = 0, time_ = 0, listReach_ = 0;
   long analyses_ = 0, rebuilds_ = 0;
 };

@@ -61,6 +61,7 @@ class RunLoop {
         dyn_(std::move(packing), model, makeCholmodSolver({s.solver_method, s.solver_ordering, s.supernode_relax}), s.pair_skin, &timers_),
         flow_{s.control == "stress", s.stress / (6 * M_PI), s.rate},
         stiffness_{model.kn, s.target_overlap} {
+    dyn_.setFactorReuse(FactorReuse{static_cast<int>(s.factor_reuse), s.pcg_tolerance, static_cast<int>(s.pcg_max_iterations)});
     const std::string resolved = resolvedToml(s) + engineNotes(s, model, D, o);
     std::ofstream f(o.outDir + "/scene.resolved.toml");
     f << resolved;
@@ -379,6 +380,10 @@ class RunLoop {
     rusage use{};
     getrusage(RUSAGE_SELF, &use);
     j.number("factor_nonzeros", dyn_.factorNonzeros()).number("peak_rss_mb", use.ru_maxrss / 1024.0);
+    const SolverCounts& sc = dyn_.solverCounts();  // this process's share (a resumed run counts from the resume)
+    j.integer("factorisations", sc.factorisations).integer("pcg_solves", sc.iterativeSolves);
+    j.integer("pcg_fallbacks", sc.fallbacks);
+    j.number("pcg_iterations_mean", sc.iterativeSolves ? static_cast<double>(sc.iterations) / sc.iterativeSolves : 0.0);
     if (!j.writeAtomically(o_.outDir + "/summary.json"))
       throw std::runtime_error(o_.outDir + "/summary.json: cannot write (disk full?)");
   }

@@ -53,6 +53,9 @@ struct Scene {
   std::string solver_method = "supernodal";  // CHOLMOD: "supernodal", "simplicial", "auto" (bench/README.md)
   std::string solver_ordering = "default";   // "default" (AMD, METIS too if AMD fills badly), "amd", "metis", "nesdis"
   double supernode_relax = 1.0;              // supernode amalgamation factor (CHOLMOD's = 1; bench/README.md)
+  long factor_reuse = 1;        // evaluations one factor serves; > 1: PCG on the last factor between (bench/README.md)
+  double pcg_tolerance = 1e-8;  // relative residual of those solves
+  long pcg_max_iterations = 6;  // past this, refactorise
   // [analysis]
   std::string jamming_table;       // Z_J(mu) table for beta = 1/Z_J(mu); "" = the built-in copy of
                                    // ../shared/data/jamming_contact_numbers.csv

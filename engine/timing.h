@@ -6,11 +6,11 @@
 
 namespace thicket {
 
-enum class Region { kCellList, kPairs, kContacts, kAssembly, kAnalysis, kFactorisation, kSolve, kStress, kAnalyzer, kOutput, kCount };
+enum class Region { kCellList, kPairs, kContacts, kAssembly, kAnalysis, kFactorisation, kSolve, kIterative, kStress, kAnalyzer, kOutput, kCount };
 
 inline const char* regionName(Region r) {
   static const char* names[] = {"cell list", "pairs", "contact forces", "assembly", "symbolic analysis",
-                                "factorisation", "solve", "stress", "analyzer", "output"};
+                                "factorisation", "solve", "pcg solve", "stress", "analyzer", "output"};
   return names[static_cast<int>(r)];
 }
 

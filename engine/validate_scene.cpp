@@ -58,7 +58,12 @@ void validateScene(Scene& s) {
   require(s, s.checkpoint_minutes >= 0, "output.checkpoint_minutes", "must be >= 0 (0: only at the end)");
   require(s, s.checkpoint_steps >= 0, "output.checkpoint_steps", "must be >= 0 (0: off)");
   require(s, s.supernode_relax >= 0.25 && s.supernode_relax <= 50, "solver.supernode_relax",
-          "must be in [0.25, 50] (negative: the default for the dimension)");
+          "must be in [0.25, 50]");
+  require(s, s.factor_reuse >= 1 && s.factor_reuse <= 10000, "solver.factor_reuse",
+          "must be in [1, 10000] (1: factorise at every evaluation)");
+  require(s, s.pcg_tolerance > 0 && s.pcg_tolerance <= 1e-2, "solver.pcg_tolerance", "must be in (0, 1e-2]");
+  require(s, s.pcg_max_iterations >= 1 && s.pcg_max_iterations <= 200, "solver.pcg_max_iterations",
+          "must be in [1, 200]");
   require(s, s.rigidity_interval >= 0, "analysis.rigidity_interval", "must be >= 0 (0: off)");
   require(s, s.snapshot_interval >= 0, "output.snapshot_interval", "must be >= 0 (0: no snapshots)");
 }

@@ -1,11 +1,14 @@
 // The CHOLMOD doorway: OpenMP regions run inline (engine/openmp_inline.h) give the same factor, bit for
-// bit, as libgomp's, and an inline region runs its body once on the calling thread.
+// bit, as libgomp's; conjugate gradients on an earlier factor (engine/pcg.h) against direct solves.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <thread>
 
 #include "engine/dynamics.h"
 #include "engine/openmp_inline.h"
+#include "engine/pcg.h"
 #include "fixtures.h"
 
 extern "C" void GOMP_parallel(void (*body)(void*), void* data, unsigned threads, unsigned flags);
@@ -55,4 +58,121 @@ TEST(OpenmpInline, FactorIsBitIdenticalToLibgomps) {
   ASSERT_EQ(viaLibgomp.size(), inlined.size());
   ASSERT_GT(inlined.size(), 1000u);
   for (std::size_t k = 0; k < inlined.size(); ++k) ASSERT_EQ(inlined[k], viaLibgomp[k]) << "entry " << k;
+}
+
+// Conjugate gradients on an earlier factor (engine/pcg.h).
+namespace {
+
+// A symmetric positive definite matrix on a banded pattern (upper triangle), scaled entries.
+struct Banded {
+  SparsePattern pattern;
+  std::vector<double> values;
+};
+
+Banded banded(int n, double shift) {
+  Banded m;
+  m.pattern.n = n;
+  m.pattern.colptr.push_back(0);
+  for (int j = 0; j < n; ++j) {
+    for (int i = std::max(0, j - 3); i <= j; ++i) {
+      m.pattern.rowidx.push_back(i);
+      m.values.push_back(i == j ? 8.0 + shift * std::cos(j) : -1.0 + 0.1 * std::sin(i + j));
+    }
+    m.pattern.colptr.push_back(static_cast<int>(m.pattern.rowidx.size()));
+  }
+  return m;
+}
+
+std::vector<double> dense(const Banded& m) {
+  const int n = m.pattern.n;
+  std::vector<double> a(n * n, 0.0);
+  for (int j = 0; j < n; ++j)
+    for (int p = m.pattern.colptr[j]; p < m.pattern.colptr[j + 1]; ++p) {
+      const int i = m.pattern.rowidx[p];
+      a[i * n + j] = a[j * n + i] = m.values[p];
+    }
+  return a;
+}
+
+}  // namespace
+
+TEST(Pcg, SymmetricUpperMultiplyMatchesTheDenseProduct) {
+  const Banded m = banded(40, 0.5);
+  const std::vector<double> a = dense(m);
+  std::vector<double> x(40), y(40);
+  for (int i = 0; i < 40; ++i) x[i] = 1.0 + 0.3 * i;
+  symmetricUpperMultiply(m.pattern, m.values, x.data(), y.data());
+  for (int i = 0; i < 40; ++i) {
+    double expect = 0;
+    for (int j = 0; j < 40; ++j) expect += a[i * 40 + j] * x[j];
+    EXPECT_NEAR(y[i], expect, 1e-12 * std::abs(expect));
+  }
+}
+
+TEST(Pcg, ExactFactorNeedsNoIteration) {
+  const Banded m = banded(60, 0.5);
+  auto solver = makeCholmodSolver();
+  solver->analyze(m.pattern);
+  ASSERT_TRUE(solver->factorize(m.values));
+  std::vector<double> b(120), x(120);
+  for (int i = 0; i < 120; ++i) b[i] = std::sin(0.7 * i);
+  PcgScratch scratch;
+  const PcgResult r = preconditionedCg(m.pattern, m.values, *solver, b.data(), x.data(), 2, 1e-10, 5, scratch);
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_LT(r.worstResidual, 1e-12);
+}
+
+TEST(Pcg, EarlierFactorConvergesToTheNewMatrixsSolution) {
+  const Banded old = banded(80, 0.5), now = banded(80, 2.0);  // diagonal changed by up to 1.5 of 8
+  auto solver = makeCholmodSolver();
+  solver->analyze(old.pattern);
+  ASSERT_TRUE(solver->factorize(old.values));
+  std::vector<double> b(160), x(160), direct(160);
+  for (int i = 0; i < 160; ++i) b[i] = (i < 80) ? 1.0 + 0.01 * i : std::cos(0.2 * i);
+  b[10] = 0;  // a zero entry, and a zero column is handled too below
+  PcgScratch scratch;
+  const PcgResult r = preconditionedCg(now.pattern, now.values, *solver, b.data(), x.data(), 2, 1e-10, 50, scratch);
+  ASSERT_TRUE(r.converged);
+  EXPECT_GT(r.iterations, 0);
+  EXPECT_LE(r.worstResidual, 1e-10);
+  auto exact = makeCholmodSolver();
+  exact->analyze(now.pattern);
+  ASSERT_TRUE(exact->factorize(now.values));
+  exact->solve(b.data(), direct.data(), 2);
+  for (int i = 0; i < 160; ++i) EXPECT_NEAR(x[i], direct[i], 1e-9 * (1 + std::abs(direct[i]))) << i;
+  // too few iterations: reported, not hidden
+  const PcgResult capped = preconditionedCg(now.pattern, now.values, *solver, b.data(), x.data(), 2, 1e-14, 1, scratch);
+  EXPECT_FALSE(capped.converged);
+  EXPECT_GT(capped.worstResidual, 1e-14);
+  // a zero right-hand side gives zero, at once
+  std::vector<double> zero(80, 0.0), x0(80, 1.0);
+  const PcgResult z = preconditionedCg(now.pattern, now.values, *solver, zero.data(), x0.data(), 1, 1e-10, 5, scratch);
+  EXPECT_TRUE(z.converged);
+  for (double v : x0) EXPECT_EQ(v, 0.0);
+}
+
+// In a run: the velocities from PCG on the factor of the step before agree with a fresh factorisation's.
+TEST(Pcg, ReusedFactorGivesTheDirectVelocities) {
+  const Packing p = fixture::squeezedPacking(2, 300, 0.78, 0.985);
+  const FlowControl flow{true, 10.0 / (6 * M_PI), 0};
+  Dynamics<3> reuse(p, Model{}, makeCholmodSolver(), 0.3), direct(p, Model{}, makeCholmodSolver(), 0.3);
+  reuse.setFactorReuse(FactorReuse{4, 1e-10, 50});
+  for (int step = 0; step < 4; ++step) {
+    const Evaluation a = reuse.evaluate(flow), b = direct.evaluate(flow);
+    ASSERT_TRUE(a.ok && b.ok);
+    EXPECT_NEAR(a.shearRate, b.shearRate, 1e-8 * std::abs(b.shearRate)) << "step " << step;
+    double worst = 0, scale = 0;
+    for (int i = 0; i < p.size(); ++i) {
+      worst = std::max(worst, (reuse.nonAffineVelocity()[i] - direct.nonAffineVelocity()[i]).norm());
+      scale = std::max(scale, direct.nonAffineVelocity()[i].norm());
+    }
+    EXPECT_LT(worst, 1e-7 * scale) << "step " << step;
+    const double dt = 1e-3 / std::max(b.maxSpeed, std::abs(b.shearRate));
+    reuse.advance(dt, a.shearRate);
+    direct.advance(dt, b.shearRate);
+  }
+  EXPECT_EQ(reuse.solverCounts().factorisations, 1);
+  EXPECT_EQ(reuse.solverCounts().iterativeSolves, 3);
+  EXPECT_EQ(reuse.solverCounts().fallbacks, 0);
 }
