@@ -34,6 +34,13 @@ extern "C" void GOMP_parallel(void (*body)(void*), void* data, unsigned threads,
 
 namespace thicket {
 
+bool blasUsesOpenmp() {
+  // OpenBLAS says how it was built: 0 sequential, 1 its own pthreads, 2 OpenMP. Another BLAS: assume OpenMP.
+  using Query = int (*)();
+  const auto query = reinterpret_cast<Query>(dlsym(RTLD_DEFAULT, "openblas_get_parallel"));
+  return !query || query() == 2;
+}
+
 void setOpenmpInline(bool on) { inlineRegions.store(on, std::memory_order_relaxed); }
 bool openmpInline() { return inlineRegions.load(std::memory_order_relaxed); }
 

@@ -9,8 +9,11 @@
 
 namespace thicket {
 
-// On for the rest of the process (thicket turns it on when --solver-threads is 1).
+// On for the rest of the process. thicket turns it on with one solver thread, and with more when BLAS
+// threads by itself (OpenBLAS's pthreads build, Debian's default), since BLAS then holds all the parallelism.
 void setOpenmpInline(bool on);
+// True when the BLAS in the process threads through OpenMP (or is not OpenBLAS, so it might).
+bool blasUsesOpenmp();
 bool openmpInline();
 
 }  // namespace thicket

@@ -30,7 +30,7 @@ ThreadBudget settleThreadEnvironment(int argc, char** argv) {
   if (b.kernels <= 0) b.kernels = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   b.solver = std::max(1, optionValue(argc, argv, "--solver-threads"));
   const char* openmp = std::getenv("THICKET_CHOLMOD_OPENMP");  // "library": libgomp's regions (for comparison)
-  setOpenmpInline(b.solver == 1 && !(openmp && std::strcmp(openmp, "library") == 0));
+  setOpenmpInline((b.solver == 1 || !blasUsesOpenmp()) && !(openmp && std::strcmp(openmp, "library") == 0));
   if (std::getenv("THICKET_THREADS_SETTLED")) return b;
   const std::string t = std::to_string(b.solver);
   setenv("OMP_THREAD_LIMIT", t.c_str(), 0);
