@@ -43,7 +43,9 @@ TEST(Generator, DenseNonOverlappingAtTheLimits) {
       EXPECT_LT(x.x(), p.box.lx);
       EXPECT_GE(x.z(), 0);
       EXPECT_LT(x.z(), p.box.lz);
-      if (d == 2) EXPECT_EQ(x.y(), 0.0);
+      if (d == 2) {
+        EXPECT_EQ(x.y(), 0.0);
+      }
     }
   }
 }
