@@ -1,11 +1,11 @@
 #!/usr/bin/python3
 """Speed-accuracy frontier (issue 6): a converged reference for a 2D N = 500 frictional scene (phi = 0.76,
-mu = 1, sigma/sigma0 = 10; Euler with disp_max 2.5e-4 over 5 strain) and runs that trade accuracy for speed:
-the step (disp_max), the integrator, the lubrication cutoff xi_max, the contact stiffness, the h_min
-regularisation, and the exact supernode setting. For each: steady-state eta_r and chi with block error
+mu = 1, sigma/sigma0 = 10; Euler with disp_max 2.5e-4) and runs that trade accuracy for speed: the step
+(disp_max), the integrator, the lubrication cutoff xi_max, the contact stiffness, the h_min regularisation,
+factor reuse (PCG on the last factor) and an exact change (supernode setting) whose difference is chaos only. For each: steady-state eta_r and chi with block error
 bars against the reference, and CPU seconds per unit strain (the process's user + system time, less
 sensitive than wall time to a shared machine). Writes OUT/frontier.csv and OUT/frontier.png.
-    /usr/bin/python3 bench/frontier.py THICKET OUT [-j 2]     (about 30 CPU minutes)
+    /usr/bin/python3 bench/frontier.py THICKET OUT [-j 2] [--strain 3] [--runs 1,3,8]   (3 strain: ~30 CPU minutes)
     /usr/bin/python3 bench/frontier.py --plot OUT             (the chart again from frontier.csv)"""
 import argparse
 import concurrent.futures
@@ -31,8 +31,8 @@ transient = 1.0
 progress_seconds = 0
 snapshot_interval = 0
 """
-RUNS = [  # name, --set overrides
-    ("reference (euler, disp_max 2.5e-4, 5 strain)", ["run.disp_max=2.5e-4", "run.strain_end=5.0"]),
+RUNS = [  # name, --set overrides; the first is the reference
+    ("reference (euler, disp_max 2.5e-4)", ["run.disp_max=2.5e-4"]),
     ("default (euler, disp_max 1e-3)", []),
     ("disp_max 5e-4", ["run.disp_max=5e-4"]),
     ("disp_max 2e-3", ["run.disp_max=2e-3"]),
@@ -43,14 +43,15 @@ RUNS = [  # name, --set overrides
     ("kn 53.05 (LF_DEM's 1000s)", ["contact.kn=53.05"]),
     ("kn 100", ["contact.kn=100.0"]),
     ("h_min (regularization) 1e-2", ["lubrication.regularization=1e-2"]),
-    ("supernode_relax 1 (exact)", ["solver.supernode_relax=1.0"]),
+    ("supernode_relax 3 (exact: the chaos yardstick)", ["solver.supernode_relax=3.0"]),
+    ("factor reuse 4, pcg 1e-6", ["solver.factor_reuse=4", "solver.pcg_tolerance=1e-6", "solver.pcg_max_iterations=20"]),
 ]
 
 
-def one(thicket, out, k, name, sets):
+def one(thicket, out, k, name, sets, strain):
     d = os.path.join(out, f"r{k:02d}")
     args = ["/usr/bin/time", "-f", "%U %S", "-o", f"{d}.time", thicket, "run", os.path.join(out, "scene.toml"),
-            "--out", d, "--overwrite", "--threads", "1"]
+            "--out", d, "--overwrite", "--threads", "1", "--set", f"run.strain_end={strain}"]
     for s in sets:
         args += ["--set", s]
     subprocess.run(args, capture_output=True, text=True)
@@ -64,27 +65,32 @@ def one(thicket, out, k, name, sets):
 
 
 def plot(out, rows):
+    """Signed deviation from the reference against cost: one panel each for eta_r and chi, with the
+    reference's own error bar as a band; each point's bar combines its error with the reference's."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     ref = rows[0]
-    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5.5))
     for ax, key in zip(axes, ("eta_r", "chi")):
-        for r in rows[1:]:
+        r0, e0 = float(ref[key]), float(ref[key + "_err"])
+        ax.axhspan(-e0 / r0, e0 / r0, color="0.9", label="reference error bar")
+        ax.axhline(0, color="0.5", lw=0.8)
+        for k, r in enumerate(rows[1:]):
             if not math.isfinite(float(r[key])):
                 continue
-            err = abs(float(r[key]) - float(ref[key])) / float(ref[key])
-            bar = math.hypot(float(r[key + "_err"]), float(ref[key + "_err"])) / float(ref[key])
+            dev = (float(r[key]) - r0) / r0
+            bar = math.hypot(float(r[key + "_err"]), e0) / r0
             color = "red" if r["name"].startswith("default") else "tab:blue"
-            ax.errorbar(float(r["cpu_per_strain"]), err, yerr=bar, fmt="o", color=color, capsize=3)
-            ax.annotate(r["name"], (float(r["cpu_per_strain"]), err), fontsize=7, xytext=(4, 3), textcoords="offset points")
-        ax.axhline(float(ref[key + "_err"]) / float(ref[key]), color="0.5", ls="--", label="reference error bar")
-        ax.set_xscale("log")
-        ax.set_xlabel("CPU seconds per unit strain")
-        ax.set_ylabel(f"|{key} - reference| / reference")
-        ax.legend(fontsize=8)
-    fig.suptitle(f"2D N = 500, φ = 0.76, μ = 1, σ/σ0 = 10: reference η_r = {float(ref['eta_r']):.1f} ± "
-                 f"{float(ref['eta_r_err']):.1f}, χ = {float(ref['chi']):.3f} ± {float(ref['chi_err']):.3f}")
+            x = float(r["cpu_per_strain"])
+            ax.errorbar(x, dev, yerr=bar, fmt="o", color=color, capsize=3)
+            ax.annotate(r["name"], (x, dev), fontsize=7, xytext=(5, 8 if k % 2 else -10), textcoords="offset points")
+        ax.set_xlabel("CPU seconds per unit strain (one thread)")
+        ax.set_ylabel(f"({key} − reference) / reference")
+        ax.legend(fontsize=8, loc="upper right")
+    fig.suptitle(f"2D N = 500, φ = 0.76, μ = 1, σ/σ0 = 10: reference (disp_max 2.5e-4, "
+                 f"{float(ref['cpu_per_strain']):.0f} CPU s/strain) η_r = {float(ref['eta_r']):.1f} ± "
+                 f"{float(ref['eta_r_err']):.1f}, χ = {float(ref['chi']):.4f} ± {float(ref['chi_err']):.4f}")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "frontier.png"), dpi=110)
 
@@ -95,16 +101,45 @@ def main():
     ap.add_argument("out")
     ap.add_argument("-j", type=int, default=2)
     ap.add_argument("--plot", action="store_true")
+    ap.add_argument("--strain", type=float, default=3.0, help="strain per run (the first 1 is discarded)")
+    ap.add_argument("--speed", metavar="PACKING",
+                    help="time the runs in OUT/frontier.csv again, one at a time, for --strain from PACKING (a steady "
+                         "state: tools/packing_from_run.py OUT/r00 FILE), and put those CPU s/strain on the chart")
+    ap.add_argument("--runs", default="", help="comma-separated indices into RUNS (default all; 0, the reference, is always run)")
     a = ap.parse_args()
     path = os.path.join(a.out, "frontier.csv")
     if a.plot:
         rows = list(csv.DictReader(open(path)))
+    elif a.speed:  # the accuracy columns stay; the speed is measured again on an otherwise quiet machine
+        rows = list(csv.DictReader(open(path)))
+        with open(os.path.join(a.out, "speed.toml"), "w") as f:
+            f.write(SCENE.replace("n = 500\nphi = 0.76\nseed = 7\n", f"configuration = \"{os.path.abspath(a.speed)}\"\n")
+                    .replace("transient = 1.0", "transient = 0.0"))
+        names = [r[0] for r in RUNS]
+        for r in rows:
+            k = names.index(r["name"])
+            d = os.path.join(a.out, f"speed{k:02d}")
+            args = ["/usr/bin/time", "-f", "%U %S", "-o", f"{d}.time", a.thicket, "run", os.path.join(a.out, "speed.toml"),
+                    "--out", d, "--overwrite", "--threads", "1", "--set", f"run.strain_end={a.strain}"]
+            for x in RUNS[k][1]:
+                if not x.startswith("run.strain_end"):
+                    args += ["--set", x]
+            subprocess.run(args, capture_output=True, text=True)
+            user, sys_ = (float(x) for x in open(f"{d}.time").read().split()[-2:])
+            strain = json.load(open(os.path.join(d, "summary.json")))["strain"]
+            r.setdefault("cpu_per_strain_shared", r["cpu_per_strain"])
+            r["cpu_per_strain"] = (user + sys_) / max(strain, 1e-9)
+        with open(path, "w") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
     else:
         os.makedirs(a.out, exist_ok=True)
         with open(os.path.join(a.out, "scene.toml"), "w") as f:
             f.write(SCENE)
         with concurrent.futures.ThreadPoolExecutor(a.j) as pool:
-            rows = list(pool.map(lambda x: one(a.thicket, a.out, x[0], *x[1]), enumerate(RUNS)))
+            picked = sorted({0} | {int(k) for k in a.runs.split(",") if k}) if a.runs else range(len(RUNS))
+            rows = list(pool.map(lambda k: one(a.thicket, a.out, k, *RUNS[k], a.strain), picked))
         with open(path, "w") as f:
             w = csv.DictWriter(f, fieldnames=list(rows[0]))
             w.writeheader()

@@ -1,9 +1,11 @@
 #!/usr/bin/python3
 """Stability map (issue 6): which (disp_max, kn) pairs stay stable, for Euler and predictor-corrector, on a
-small frictional 2D scene (N = 200, phi = 0.76, mu = 1, sigma/sigma0 = 10, 0.3 strain from a fresh packing),
-and how the others fail (the engine's guards: overlap beyond run.overlap_limit, jammed, step collapse,
+small frictional 2D scene (N = 200, phi = 0.76, mu = 1, sigma/sigma0 = 10, 0.3 strain from a fresh packing,
+or --strain S from a steady-state packing given with --packing: the harder test, since the contact network
+is already loaded), and how the others fail (the engine's guards: overlap beyond run.overlap_limit, jammed, step collapse,
 diverged). Runs the grid with a process pool, writes OUT/stability.csv and OUT/stability_map.png.
-    /usr/bin/python3 bench/stability_map.py THICKET OUT [-j 2]"""
+    /usr/bin/python3 bench/stability_map.py THICKET OUT [-j 2] [--packing FILE.dat --strain 1]
+A steady packing: run the scene for 2 strain, then tools/packing_from_run.py RUN_DIR FILE.dat."""
 import argparse
 import concurrent.futures
 import csv
@@ -32,9 +34,10 @@ KN = [50.0, 200.0, 800.0]
 INTEGRATORS = ["euler", "predictor-corrector"]
 
 
-def one(thicket, out, disp, kn, integ):
+def one(thicket, out, disp, kn, integ, strain):
     d = os.path.join(out, f"{integ}_kn{kn:g}_disp{disp:g}")
     subprocess.run([thicket, "run", os.path.join(out, "scene.toml"), "--out", d, "--overwrite", "--threads", "1",
+                    "--set", f"run.strain_end={strain}",
                     "--set", f"run.disp_max={disp}", "--set", f"contact.kn={kn}", "--set", f"run.integrator=\"{integ}\""],
                    capture_output=True, text=True)
     try:
@@ -45,7 +48,7 @@ def one(thicket, out, disp, kn, integ):
             "strain": s.get("strain", 0), "steps": s.get("steps", 0), "wall_seconds": s.get("wall_seconds", 0)}
 
 
-def plot(out, rows):
+def plot(out, rows, title):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -68,7 +71,7 @@ def plot(out, rows):
     for st, c in colors.items():
         axes[1].scatter([], [], color=c, marker="s", label=st)
     axes[1].legend(fontsize=7, loc="lower left")
-    fig.suptitle("2D N = 200, φ = 0.76, μ = 1, σ/σ0 = 10, 0.3 strain: status (strain reached above each point)")
+    fig.suptitle(f"2D N = 200, φ = 0.76, μ = 1, σ/σ0 = 10, {title}: status (strain reached above each point)")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "stability_map.png"), dpi=110)
 
@@ -78,11 +81,17 @@ def main():
     ap.add_argument("thicket")
     ap.add_argument("out")
     ap.add_argument("-j", type=int, default=2)
+    ap.add_argument("--packing", help="start from this packing (system.configuration) instead of a fresh one")
+    ap.add_argument("--strain", type=float, default=0.3)
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
+    scene = SCENE
+    if a.packing:
+        scene = scene.replace("n = 200\nphi = 0.76\nseed = 5\n", f"configuration = \"{os.path.abspath(a.packing)}\"\n")
     with open(os.path.join(a.out, "scene.toml"), "w") as f:
-        f.write(SCENE)
-    jobs = [(d, k, i) for i in INTEGRATORS for k in KN for d in DISP]
+        f.write(scene)
+    title = f"{a.strain:g} strain from " + ("a steady-state packing" if a.packing else "a fresh packing")
+    jobs = [(d, k, i, a.strain) for i in INTEGRATORS for k in KN for d in DISP]
     with concurrent.futures.ThreadPoolExecutor(a.j) as pool:
         rows = list(pool.map(lambda x: one(a.thicket, a.out, *x), jobs))
     with open(os.path.join(a.out, "stability.csv"), "w") as f:
@@ -92,7 +101,7 @@ def main():
     for r in rows:
         print(f"{r['integrator']:<20} kn {r['kn']:>5g} disp_max {r['disp_max']:>6g}: {r['status']:<18} strain "
               f"{float(r['strain']):.3f} steps {r['steps']:>6} {float(r['wall_seconds']):6.1f} s  {r['reason'][:70]}")
-    plot(a.out, rows)
+    plot(a.out, rows, title)
     print(f"wrote {a.out}/stability.csv and {a.out}/stability_map.png")
 
 
