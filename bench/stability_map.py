@@ -71,26 +71,30 @@ def plot(out, rows, title):
     for st, c in colors.items():
         axes[1].scatter([], [], color=c, marker="s", label=st)
     axes[1].legend(fontsize=7, loc="lower left")
-    fig.suptitle(f"2D N = 200, φ = 0.76, μ = 1, σ/σ0 = 10, {title}: status (strain reached above each point)")
+    fig.suptitle(f"2D N = 200, φ = 0.76, μ = 1, σ/σ0 = 10, {title}\nstatus (strain reached above each point)")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "stability_map.png"), dpi=110)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("thicket")
+    ap.add_argument("thicket", nargs="?")
     ap.add_argument("out")
     ap.add_argument("-j", type=int, default=2)
     ap.add_argument("--packing", help="start from this packing (system.configuration) instead of a fresh one")
     ap.add_argument("--strain", type=float, default=0.3)
+    ap.add_argument("--plot", action="store_true", help="draw OUT/stability.csv again")
     a = ap.parse_args()
+    title = f"{a.strain:g} strain from " + ("a steady-state packing" if a.packing else "a fresh packing")
+    if a.plot:
+        plot(a.out, list(csv.DictReader(open(os.path.join(a.out, "stability.csv")))), title)
+        return
     os.makedirs(a.out, exist_ok=True)
     scene = SCENE
     if a.packing:
         scene = scene.replace("n = 200\nphi = 0.76\nseed = 5\n", f"configuration = \"{os.path.abspath(a.packing)}\"\n")
     with open(os.path.join(a.out, "scene.toml"), "w") as f:
         f.write(scene)
-    title = f"{a.strain:g} strain from " + ("a steady-state packing" if a.packing else "a fresh packing")
     jobs = [(d, k, i, a.strain) for i in INTEGRATORS for k in KN for d in DISP]
     with concurrent.futures.ThreadPoolExecutor(a.j) as pool:
         rows = list(pool.map(lambda x: one(a.thicket, a.out, *x), jobs))
