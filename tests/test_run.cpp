@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include <unistd.h>
 #include <sstream>
@@ -19,9 +20,21 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The run directories of this process, removed at exit when every test passed (kept to look at otherwise).
+struct RunDirs {
+  std::vector<fs::path> made;
+  ~RunDirs() {
+    if (!::testing::UnitTest::GetInstance()->Passed()) return;
+    std::error_code ec;
+    for (const fs::path& d : made) fs::remove_all(d, ec);
+  }
+};
+RunDirs runDirs;
+
 std::string freshDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("thicket_run_" + std::to_string(getpid()) + "_" + name);
   fs::remove_all(d);
+  runDirs.made.push_back(d);
   return d.string();
 }
 
