@@ -15,6 +15,8 @@ import math
 import os
 import subprocess
 
+from scene_text import from_packing
+
 SCENE = """[system]
 dimension = 2
 n = 500
@@ -113,8 +115,7 @@ def main():
     elif a.speed:  # the accuracy columns stay; the speed is measured again on an otherwise quiet machine
         rows = list(csv.DictReader(open(path)))
         with open(os.path.join(a.out, "speed.toml"), "w") as f:
-            f.write(SCENE.replace("n = 500\nphi = 0.76\nseed = 7\n", f"configuration = \"{os.path.abspath(a.speed)}\"\n")
-                    .replace("transient = 1.0", "transient = 0.0"))
+            f.write(from_packing(SCENE, a.speed).replace("transient = 1.0", "transient = 0.0"))
         names = [r[0] for r in RUNS]
         for r in rows:
             k = names.index(r["name"])

@@ -13,6 +13,8 @@ import json
 import os
 import subprocess
 
+from scene_text import from_packing
+
 SCENE = """[system]
 dimension = 2
 n = 200
@@ -92,7 +94,7 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     scene = SCENE
     if a.packing:
-        scene = scene.replace("n = 200\nphi = 0.76\nseed = 5\n", f"configuration = \"{os.path.abspath(a.packing)}\"\n")
+        scene = from_packing(scene, a.packing)
     with open(os.path.join(a.out, "scene.toml"), "w") as f:
         f.write(scene)
     jobs = [(d, k, i, a.strain) for i in INTEGRATORS for k in KN for d in DISP]
