@@ -4,7 +4,7 @@ file(READ ${CMAKE_SOURCE_DIR}/data/jamming_contact_numbers.csv THICKET_JAMMING_T
 configure_file(jamming_table.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/jamming_table.cpp @ONLY)
 
 add_library(thicket_engine STATIC
-  neighbors.cpp pairs.cpp hydro.cpp forces.cpp stress.cpp dynamics.cpp pcg.cpp
+  neighbors.cpp pairs.cpp hydro.cpp forces.cpp stress.cpp dynamics.cpp pcg.cpp block_jacobi.cpp
   solver_cholmod.cpp solver_dense.cpp
   packing_io.cpp packing_generator.cpp
   config.cpp validate_scene.cpp steady_state.cpp h5_writer.cpp timing.cpp

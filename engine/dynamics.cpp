@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/block_jacobi.h"
 #include "engine/dofs.h"
 
 namespace thicket {
@@ -40,6 +41,7 @@ void Dynamics<D>::relist() {
   installPairList(pairs_, std::move(list), packing_.radius);
   layout_ = BlockLayout<D>::build(pairs_.list, packing_.size());
   analysed_ = false;
+  csrCurrent_ = false;
   drift_.assign(packing_.size(), Vec3::Zero());
   strainSinceRebuild_ = 0;
   ++rebuilds_;
@@ -60,19 +62,33 @@ void Dynamics<D>::assemble() {
     Timers::Scope t(timers_, Region::kAssembly);
     assembleResistance<D>(layout_, pairs_, packing_.radius, model_.drag, values_, scratch_);
   }
-  if (!analysed_) {
-    Timers::Scope t(timers_, Region::kAnalysis);
-    solver_->analyze(layout_.pattern);
-    analysed_ = true;
-    ++analyses_;
-    factorCurrent_ = false;
-    if (!pendingFactor_.empty() && pendingFactor_.size() == values_.size() && reuse_.maxEvaluations > 1) {
-      // the factor a resumed run had: the same matrix gives the same factor, bit for bit
-      const std::vector<double> restored = std::move(pendingFactor_);
-      if (factorizeValues(restored)) factorAge_ = pendingAge_;
-    }
-    pendingFactor_.clear();
+  if (!analysed_ && !iterative_.enabled) analyseDirect();  // conjugate gradients analyse only to fall back
+}
+
+template <int D>
+void Dynamics<D>::analyseDirect() {
+  Timers::Scope t(timers_, Region::kAnalysis);
+  solver_->analyze(layout_.pattern);
+  analysed_ = true;
+  ++analyses_;
+  factorCurrent_ = false;
+  if (!pendingFactor_.empty() && pendingFactor_.size() == values_.size() && reuse_.maxEvaluations > 1) {
+    // the factor a resumed run had: the same matrix gives the same factor, bit for bit
+    const std::vector<double> restored = std::move(pendingFactor_);
+    if (factorizeValues(restored)) factorAge_ = pendingAge_;
   }
+  pendingFactor_.clear();
+}
+
+template <int D>
+void Dynamics<D>::refreshCsr() {
+  if (csrCurrent_) return;
+  csr_ = SymmetricCsr::fromUpper(layout_.pattern);
+  if (iterative_.enabled) {
+    if (!jacobi_) jacobi_ = makeBlockJacobi(D);
+    jacobi_->analyze(layout_.pattern);
+  }
+  csrCurrent_ = true;
 }
 
 template <int D>
@@ -95,11 +111,29 @@ bool Dynamics<D>::factorize() {
 }
 
 template <int D>
+bool Dynamics<D>::solveByBlockJacobiCg() {
+  Timers::Scope t(timers_, Region::kIterative);
+  refreshCsr();
+  if (!jacobi_->factorize(values_)) return false;  // a diagonal block not positive definite
+  sol_.resize(rhs_.size());
+  const PcgResult r = preconditionedCg(csr_, values_, *jacobi_, rhs_.data(), sol_.data(), 2, iterative_.tolerance,
+                                       iterative_.maxIterations, pcg_);
+  ++counts_.iterativeSolves;
+  counts_.iterations += r.iterations;
+  return r.converged;
+}
+
+template <int D>
 bool Dynamics<D>::solveVelocityColumns() {
-  if (reuse_.maxEvaluations > 1 && factorCurrent_ && factorAge_ < reuse_.maxEvaluations) {
+  if (iterative_.enabled) {
+    if (solveByBlockJacobiCg()) return true;
+    ++counts_.fallbacks;  // redo this evaluation's solve by Cholesky
+    if (!analysed_) analyseDirect();
+  } else if (reuse_.maxEvaluations > 1 && factorCurrent_ && factorAge_ < reuse_.maxEvaluations) {
     Timers::Scope t(timers_, Region::kIterative);
+    refreshCsr();
     sol_.resize(rhs_.size());
-    const PcgResult r = preconditionedCg(layout_.pattern, values_, *solver_, rhs_.data(), sol_.data(), 2,
+    const PcgResult r = preconditionedCg(csr_, values_, *solver_, rhs_.data(), sol_.data(), 2,
                                          reuse_.tolerance, reuse_.maxIterations, pcg_);
     ++counts_.iterativeSolves;
     counts_.iterations += r.iterations;
@@ -314,6 +348,7 @@ void Dynamics<D>::restoreState(DynamicsState s) {
     pairs_.scalars[k] = lub::geometricScalars(packing_.radius[pairs_.list.first[k]], packing_.radius[pairs_.list.second[k]]);
   layout_ = BlockLayout<D>::build(pairs_.list, n);
   analysed_ = false;
+  csrCurrent_ = false;
   factorCurrent_ = false;
   pendingFactor_ = std::move(s.factorValues);
   pendingAge_ = s.factorAge;

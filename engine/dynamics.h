@@ -33,6 +33,16 @@ struct FactorReuse {
   int maxIterations = 6;
 };
 
+// Conjugate gradients preconditioned by the diagonal blocks (solver.linear = "cg"; bench/README.md,
+// "Block-Jacobi conjugate gradients"): no factorisation at all while each solve meets the tolerance within
+// maxIterations; one that does not is redone by a Cholesky factorisation in the same evaluation. Stateless
+// from step to step, so a resumed run continues bit for bit without extra checkpoint data.
+struct IterativeSolve {
+  bool enabled = false;
+  double tolerance = 1e-10;  // ||b - R x|| / ||b|| per right-hand side
+  int maxIterations = 2000;
+};
+
 struct SolverCounts {
   long factorisations = 0, iterativeSolves = 0, iterations = 0, fallbacks = 0;
 };
@@ -73,6 +83,7 @@ class Dynamics {
   double factorNonzeros() const { return solver_->factorNonzeros(); }
   long rebuilds() const { return rebuilds_; }
   void setFactorReuse(const FactorReuse& r) { reuse_ = r; }
+  void setIterativeSolve(const IterativeSolve& s) { iterative_ = s; }
   const SolverCounts& solverCounts() const { return counts_; }
   double time() const { return time_; }
 
@@ -98,6 +109,9 @@ class Dynamics {
   double maxSlidingSpeed(double shearRate) const;
   bool factorizeValues(const std::vector<double>& values);
   bool solveVelocityColumns();  // R_FU sol = rhs for both columns, by a new factor or by PCG on the last one
+  bool solveByBlockJacobiCg();  // the same by solver.linear = "cg"; false: not converged
+  void analyseDirect();         // CHOLMOD's symbolic analysis of the current pattern
+  void refreshCsr();            // the full-storage copy of the pattern for the conjugate-gradient products
 
   Packing packing_;
   Model model_;
@@ -130,6 +144,10 @@ class Dynamics {
   long preEvalAge_ = 0;
   bool preEvalCaptured_ = false, movedSinceEvaluation_ = true;
   PcgScratch pcg_;
+  IterativeSolve iterative_;
+  std::unique_ptr<LinearSolver> jacobi_;
+  SymmetricCsr csr_;
+  bool csrCurrent_ = false;
   double strainSinceRebuild_ = 0, time_ = 0, listReach_ = 0;
   long analyses_ = 0, rebuilds_ = 0;
 };

@@ -7,10 +7,10 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
-#if defined(__SANITIZE_THREAD__)
 #include <algorithm>
-#include <thread>
 #include <vector>
+#if defined(__SANITIZE_THREAD__)
+#include <thread>
 #endif
 
 namespace thicket {
@@ -36,6 +36,30 @@ void parallelFor(int begin, int end, int grain, const Body& body) {
   tbb::parallel_for(tbb::blocked_range<int>(begin, end, grain),
                     [&](const tbb::blocked_range<int>& r) { body(IndexRange{r.begin(), r.end()}); });
 #endif
+}
+
+// A reduction with the same bits at any thread count: body(lo, hi) over the fixed chunks [c chunk,
+// (c + 1) chunk) of [0, n) in parallel, joined in chunk order (TBB's own reduce splits by the schedule).
+template <class T, class Body, class Join>
+T orderedReduce(int n, int chunk, T identity, const Body& body, const Join& join) {
+  const int chunks = n > 0 ? (n + chunk - 1) / chunk : 0;
+  std::vector<T> part(chunks, identity);
+  parallelFor(0, chunks, 1, [&](const IndexRange& r) {
+    for (int c = r.begin(); c != r.end(); ++c) part[c] = body(c * chunk, std::min(n, (c + 1) * chunk));
+  });
+  T total = identity;
+  for (const T& v : part) total = join(total, v);
+  return total;
+}
+
+template <class Body>
+double orderedSum(int n, int chunk, const Body& body) {
+  return orderedReduce(n, chunk, 0.0, body, [](double a, double b) { return a + b; });
+}
+
+template <class Body>
+double parallelMax(int n, int chunk, const Body& body) {  // max is exact in any order
+  return orderedReduce(n, chunk, 0.0, body, [](double a, double b) { return std::max(a, b); });
 }
 
 }  // namespace thicket

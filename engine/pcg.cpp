@@ -3,39 +3,93 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/parallel.h"
+
 namespace thicket {
 namespace {
 
+constexpr int kChunk = 2048;  // fixed reduction chunks (engine/parallel.h: orderedSum)
+constexpr int kGrain = 256;   // rows per task of the product
+
 double dot(const double* a, const double* b, int n) {
-  double s = 0;
-  for (int i = 0; i < n; ++i) s += a[i] * b[i];
-  return s;
+  return orderedSum(n, kChunk, [&](int lo, int hi) {
+    double s = 0;
+    for (int i = lo; i < hi; ++i) s += a[i] * b[i];
+    return s;
+  });
 }
 
 }  // namespace
 
-void symmetricUpperMultiply(const SparsePattern& pattern, const std::vector<double>& values, const double* x,
-                            double* y) {
-  const int n = pattern.n;
-  std::fill(y, y + n, 0.0);
-  for (int j = 0; j < n; ++j) {
-    double yj = 0;
-    const double xj = x[j];
+SymmetricCsr SymmetricCsr::fromUpper(const SparsePattern& pattern) {
+  SymmetricCsr a;
+  a.n = pattern.n;
+  a.rowptr.assign(a.n + 1, 0);
+  for (int j = 0; j < a.n; ++j)
     for (int p = pattern.colptr[j]; p < pattern.colptr[j + 1]; ++p) {
       const int i = pattern.rowidx[p];
-      const double v = values[p];
-      yj += v * x[i];
-      if (i != j) y[i] += v * xj;
+      ++a.rowptr[i + 1];
+      if (i != j) ++a.rowptr[j + 1];
     }
-    y[j] += yj;
-  }
+  for (int i = 0; i < a.n; ++i) a.rowptr[i + 1] += a.rowptr[i];
+  a.col.resize(a.nnz());
+  a.source.resize(a.nnz());
+  std::vector<int> next(a.rowptr.begin(), a.rowptr.end() - 1);
+  // column by column: row i receives its entries in ascending column order
+  for (int j = 0; j < a.n; ++j)
+    for (int p = pattern.colptr[j]; p < pattern.colptr[j + 1]; ++p) {
+      const int i = pattern.rowidx[p];
+      a.col[next[i]] = j;
+      a.source[next[i]++] = p;
+      if (i != j) {
+        a.col[next[j]] = i;
+        a.source[next[j]++] = p;
+      }
+    }
+  return a;
 }
 
-PcgResult preconditionedCg(const SparsePattern& pattern, const std::vector<double>& values,
+void symmetricMultiply(const SymmetricCsr& a, const std::vector<double>& full, const double* x, double* y,
+                       int ncols) {
+  const std::size_t n = a.n;
+  parallelFor(0, a.n, kGrain, [&](const IndexRange& r) {
+    int c = 0;
+    for (; c + 1 < ncols; c += 2) {  // two columns per pass over the values
+      const double *x0 = x + c * n, *x1 = x0 + n;
+      double *y0 = y + c * n, *y1 = y0 + n;
+      for (int i = r.begin(); i != r.end(); ++i) {
+        double s0 = 0, s1 = 0;
+        for (int e = a.rowptr[i]; e < a.rowptr[i + 1]; ++e) {
+          const double v = full[e];
+          const int j = a.col[e];
+          s0 += v * x0[j];
+          s1 += v * x1[j];
+        }
+        y0[i] = s0;
+        y1[i] = s1;
+      }
+    }
+    for (; c < ncols; ++c) {
+      const double* xc = x + c * n;
+      double* yc = y + c * n;
+      for (int i = r.begin(); i != r.end(); ++i) {
+        double s = 0;
+        for (int e = a.rowptr[i]; e < a.rowptr[i + 1]; ++e) s += full[e] * xc[a.col[e]];
+        yc[i] = s;
+      }
+    }
+  });
+}
+
+PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upperValues,
                            LinearSolver& preconditioner, const double* b, double* x, int ncols, double tolerance,
                            int maxIterations, PcgScratch& s) {
-  const int n = pattern.n;
+  const int n = a.n;
   const std::size_t total = static_cast<std::size_t>(n) * ncols;
+  s.full.resize(a.nnz());
+  parallelFor(0, a.nnz(), 4 * kChunk, [&](const IndexRange& r) {
+    for (int e = r.begin(); e != r.end(); ++e) s.full[e] = upperValues[a.source[e]];
+  });
   s.r.resize(total);
   s.z.resize(total);
   s.p.resize(total);
@@ -47,11 +101,12 @@ PcgResult preconditionedCg(const SparsePattern& pattern, const std::vector<doubl
   auto residuals = [&] {              // r = b - A x; true when every column meets its bound
     bool all = true;
     result.worstResidual = 0;
+    symmetricMultiply(a, s.full, x, s.r.data(), ncols);
+    parallelFor(0, static_cast<int>(total), 4 * kChunk, [&](const IndexRange& rg) {
+      for (int i = rg.begin(); i != rg.end(); ++i) s.r[i] = b[i] - s.r[i];
+    });
     for (int c = 0; c < ncols; ++c) {
-      double* r = s.r.data() + static_cast<std::size_t>(c) * n;
-      const double* bc = b + static_cast<std::size_t>(c) * n;
-      symmetricUpperMultiply(pattern, values, x + static_cast<std::size_t>(c) * n, r);
-      for (int i = 0; i < n; ++i) r[i] = bc[i] - r[i];
+      const double* r = s.r.data() + static_cast<std::size_t>(c) * n;
       const double norm = std::sqrt(dot(r, r, n));
       done[c] = norm <= bound[c];
       all = all && done[c];
@@ -69,23 +124,31 @@ PcgResult preconditionedCg(const SparsePattern& pattern, const std::vector<doubl
   }
   preconditioner.solve(s.r.data(), s.z.data(), ncols);
   s.p = s.z;
-  for (int c = 0; c < ncols; ++c) rz[c] = dot(s.r.data() + c * static_cast<std::size_t>(n), s.z.data() + c * static_cast<std::size_t>(n), n);
+  for (int c = 0; c < ncols; ++c) {
+    const std::size_t o = static_cast<std::size_t>(c) * n;
+    rz[c] = dot(s.r.data() + o, s.z.data() + o, n);
+  }
   for (int it = 1; it <= maxIterations; ++it) {
     result.iterations = it;
+    symmetricMultiply(a, s.full, s.p.data(), s.q.data(), ncols);  // columns already done are not used
     bool all = true;
     for (int c = 0; c < ncols; ++c) {
       if (done[c]) continue;
       const std::size_t o = static_cast<std::size_t>(c) * n;
       double *xc = x + o, *r = s.r.data() + o, *p = s.p.data() + o, *q = s.q.data() + o;
-      symmetricUpperMultiply(pattern, values, p, q);
       const double pq = dot(p, q, n);
       if (!(pq > 0)) return result;  // not positive definite along p: give up, the caller refactorises
       const double alpha = rz[c] / pq;
-      for (int i = 0; i < n; ++i) {
-        xc[i] += alpha * p[i];
-        r[i] -= alpha * q[i];
-      }
-      done[c] = std::sqrt(dot(r, r, n)) <= bound[c];
+      const double rr = orderedSum(n, kChunk, [&](int lo, int hi) {
+        double sum = 0;
+        for (int i = lo; i < hi; ++i) {
+          xc[i] += alpha * p[i];
+          r[i] -= alpha * q[i];
+          sum += r[i] * r[i];
+        }
+        return sum;
+      });
+      done[c] = std::sqrt(rr) <= bound[c];
       all = all && done[c];
     }
     if (all && residuals()) {  // confirmed with the true residual, not the recurrence
@@ -102,7 +165,9 @@ PcgResult preconditionedCg(const SparsePattern& pattern, const std::vector<doubl
       const double next = dot(s.r.data() + o, z, n);
       const double beta = next / rz[c];
       rz[c] = next;
-      for (int i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
+      parallelFor(0, n, 4 * kChunk, [&](const IndexRange& rg) {
+        for (int i = rg.begin(); i != rg.end(); ++i) p[i] = z[i] + beta * p[i];
+      });
     }
   }
   residuals();

@@ -1,7 +1,9 @@
-// Conjugate gradients preconditioned by an earlier Cholesky factor (physics.md §4.3 solves R_FU x = b by
-// Cholesky; the matrix changes little from step to step, so the factor of a few steps ago is a near-exact
-// preconditioner). All columns iterate in lockstep so that each preconditioner application is one
-// multi-column triangular solve. A column stops when ||b - A x||_2 <= tolerance ||b||_2.
+// Conjugate gradients for R_FU x = b (physics.md §4.3 solves it by Cholesky; here to a stated tolerance).
+// Two uses: the factor of a few steps ago as the preconditioner (solver.factor_reuse), and the 6 x 6
+// diagonal blocks alone (solver.linear = "cg", engine/block_jacobi.h), which in 3D needs about a hundred
+// iterations but no factorisation. All columns iterate in lockstep so that each preconditioner application
+// is one multi-column solve. A column stops when ||b - A x||_2 <= tolerance ||b||_2.
+// The products and sums run on TBB over fixed chunks added in chunk order: the same bits at any thread count.
 #pragma once
 #include <vector>
 
@@ -16,16 +18,27 @@ struct PcgResult {
   double worstResidual = 0;   // largest ||b - A x|| / ||b|| at the end
 };
 
+// Both triangles of a symmetric matrix stored as its upper triangle on a pattern (compressed columns), in
+// compressed rows: row i's entries, and for each the position of its value in the upper-triangle values.
+struct SymmetricCsr {
+  int n = 0;
+  std::vector<int> rowptr, col, source;
+  static SymmetricCsr fromUpper(const SparsePattern& pattern);
+  int nnz() const { return rowptr.empty() ? 0 : rowptr.back(); }
+};
+
 struct PcgScratch {
+  std::vector<double> full;  // the matrix values in SymmetricCsr order
   std::vector<double> r, z, p, q;
 };
 
-// y = A x for a symmetric A stored as its upper triangle on `pattern` (compressed columns).
-void symmetricUpperMultiply(const SparsePattern& pattern, const std::vector<double>& values, const double* x,
-                            double* y);
+// y = A x for ncols columns (n x ncols, column-major); `full` holds the values in SymmetricCsr order.
+void symmetricMultiply(const SymmetricCsr& a, const std::vector<double>& full, const double* x, double* y,
+                       int ncols);
 
-// Solves A x = b (n x ncols, column-major) with `preconditioner` holding the factor of a nearby matrix.
-PcgResult preconditionedCg(const SparsePattern& pattern, const std::vector<double>& values,
+// Solves A x = b (n x ncols, column-major), A given by its upper-triangle values on the pattern behind
+// `a`; `preconditioner` applies an approximate inverse (an earlier factor, or block Jacobi).
+PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upperValues,
                            LinearSolver& preconditioner, const double* b, double* x, int ncols, double tolerance,
                            int maxIterations, PcgScratch& scratch);
 

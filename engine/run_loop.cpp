@@ -32,16 +32,19 @@ std::atomic<int> gSignal{0};
 extern "C" void onSignal(int sig) { gSignal = sig; }
 
 std::string engineNotes(const Scene& s, const Model& m, int D, const RunOptions& o) {
-  char b[1024];
+  char b[1536];
   std::snprintf(b, sizeof b,
                 "\n# --- chosen by the engine (comments; not keys) ---\n"
                 "# unknowns per particle: %d\n# threads: %d (TBB kernels); CHOLMOD OpenMP limit %s, BLAS %s (--solver-threads)\n"
-                "# solver: CHOLMOD Cholesky (solver.method, solver.ordering), symbolic analysis reused while the pair list lasts\n"
+                "# solver: %s\n"
                 "# stiffness used: kn = %.10g F0/a (kn_scaling = \"%s\")\n"
                 "# friction machinery: %s\n"
                 "# out-of-plane unknowns: %s\n",
                 D, o.threads, std::getenv("OMP_THREAD_LIMIT") ? std::getenv("OMP_THREAD_LIMIT") : "unset",
-                std::getenv("OPENBLAS_NUM_THREADS") ? std::getenv("OPENBLAS_NUM_THREADS") : "unset", m.kn,
+                std::getenv("OPENBLAS_NUM_THREADS") ? std::getenv("OPENBLAS_NUM_THREADS") : "unset",
+                s.solver_linear == "cg" ? "block-Jacobi conjugate gradients (solver.linear), Cholesky when a solve misses solver.cg_tolerance"
+                                        : "CHOLMOD Cholesky (solver.method, solver.ordering), symbolic analysis reused while the pair list lasts",
+                m.kn,
                 s.kn_scaling.c_str(),
                 !m.friction ? "off (mu = 0: no tangential springs, all contacts state 1)"
                 : m.frictionLaw.law == friction::Law::kCriticalLoad
@@ -62,6 +65,7 @@ class RunLoop {
         flow_{s.control == "stress", s.stress / (6 * M_PI), s.rate},
         stiffness_{model.kn, s.target_overlap} {
     dyn_.setFactorReuse(FactorReuse{static_cast<int>(s.factor_reuse), s.pcg_tolerance, static_cast<int>(s.pcg_max_iterations)});
+    dyn_.setIterativeSolve(IterativeSolve{s.solver_linear == "cg", s.cg_tolerance, static_cast<int>(s.cg_max_iterations)});
     const std::string resolved = resolvedToml(s) + engineNotes(s, model, D, o);
     std::ofstream f(o.outDir + "/scene.resolved.toml");
     f << resolved;

@@ -64,6 +64,11 @@ void validateScene(Scene& s) {
   require(s, s.pcg_tolerance > 0 && s.pcg_tolerance <= 1e-2, "solver.pcg_tolerance", "must be in (0, 1e-2]");
   require(s, s.pcg_max_iterations >= 1 && s.pcg_max_iterations <= 200, "solver.pcg_max_iterations",
           "must be in [1, 200]");
+  require(s, s.cg_tolerance > 0 && s.cg_tolerance <= 1e-4, "solver.cg_tolerance", "must be in (0, 1e-4]");
+  require(s, s.cg_max_iterations >= 1 && s.cg_max_iterations <= 100000, "solver.cg_max_iterations",
+          "must be in [1, 100000]");
+  require(s, !(s.solver_linear == "cg" && s.factor_reuse > 1), "solver.factor_reuse",
+          "must be 1 with solver.linear = \"cg\" (factor reuse preconditions by an earlier Cholesky factor)");
   require(s, s.rigidity_interval >= 0, "analysis.rigidity_interval", "must be >= 0 (0: off)");
   require(s, s.snapshot_interval >= 0, "output.snapshot_interval", "must be >= 0 (0: no snapshots)");
 }

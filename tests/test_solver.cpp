@@ -1,11 +1,15 @@
 // The CHOLMOD doorway: OpenMP regions run inline (engine/openmp_inline.h) give the same factor, bit for
-// bit, as libgomp's; conjugate gradients on an earlier factor (engine/pcg.h) against direct solves.
+// bit, as libgomp's; conjugate gradients on an earlier factor and on the diagonal blocks (engine/pcg.h,
+// engine/block_jacobi.h) against direct solves, and the same bits at one and two threads.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <thread>
 
+#include <tbb/global_control.h>
+
+#include "engine/block_jacobi.h"
 #include "engine/dynamics.h"
 #include "engine/openmp_inline.h"
 #include "engine/pcg.h"
@@ -96,17 +100,22 @@ std::vector<double> dense(const Banded& m) {
 
 }  // namespace
 
-TEST(Pcg, SymmetricUpperMultiplyMatchesTheDenseProduct) {
+TEST(Pcg, SymmetricMultiplyMatchesTheDenseProduct) {
   const Banded m = banded(40, 0.5);
   const std::vector<double> a = dense(m);
-  std::vector<double> x(40), y(40);
-  for (int i = 0; i < 40; ++i) x[i] = 1.0 + 0.3 * i;
-  symmetricUpperMultiply(m.pattern, m.values, x.data(), y.data());
-  for (int i = 0; i < 40; ++i) {
-    double expect = 0;
-    for (int j = 0; j < 40; ++j) expect += a[i * 40 + j] * x[j];
-    EXPECT_NEAR(y[i], expect, 1e-12 * std::abs(expect));
-  }
+  const SymmetricCsr csr = SymmetricCsr::fromUpper(m.pattern);
+  EXPECT_EQ(csr.nnz(), 2 * m.pattern.nnz() - 40);
+  std::vector<double> full(csr.nnz());
+  for (int e = 0; e < csr.nnz(); ++e) full[e] = m.values[csr.source[e]];
+  std::vector<double> x(80), y(80);
+  for (int i = 0; i < 80; ++i) x[i] = 1.0 + 0.3 * i - 0.01 * i * i;
+  symmetricMultiply(csr, full, x.data(), y.data(), 2);
+  for (int c = 0; c < 2; ++c)
+    for (int i = 0; i < 40; ++i) {
+      double expect = 0;
+      for (int j = 0; j < 40; ++j) expect += a[i * 40 + j] * x[40 * c + j];
+      EXPECT_NEAR(y[40 * c + i], expect, 1e-12 * (1 + std::abs(expect))) << c << " " << i;
+    }
 }
 
 TEST(Pcg, ExactFactorNeedsNoIteration) {
@@ -117,7 +126,7 @@ TEST(Pcg, ExactFactorNeedsNoIteration) {
   std::vector<double> b(120), x(120);
   for (int i = 0; i < 120; ++i) b[i] = std::sin(0.7 * i);
   PcgScratch scratch;
-  const PcgResult r = preconditionedCg(m.pattern, m.values, *solver, b.data(), x.data(), 2, 1e-10, 5, scratch);
+  const PcgResult r = preconditionedCg(SymmetricCsr::fromUpper(m.pattern), m.values, *solver, b.data(), x.data(), 2, 1e-10, 5, scratch);
   EXPECT_TRUE(r.converged);
   EXPECT_EQ(r.iterations, 0);
   EXPECT_LT(r.worstResidual, 1e-12);
@@ -132,7 +141,7 @@ TEST(Pcg, EarlierFactorConvergesToTheNewMatrixsSolution) {
   for (int i = 0; i < 160; ++i) b[i] = (i < 80) ? 1.0 + 0.01 * i : std::cos(0.2 * i);
   b[10] = 0;  // a zero entry, and a zero column is handled too below
   PcgScratch scratch;
-  const PcgResult r = preconditionedCg(now.pattern, now.values, *solver, b.data(), x.data(), 2, 1e-10, 50, scratch);
+  const PcgResult r = preconditionedCg(SymmetricCsr::fromUpper(now.pattern), now.values, *solver, b.data(), x.data(), 2, 1e-10, 50, scratch);
   ASSERT_TRUE(r.converged);
   EXPECT_GT(r.iterations, 0);
   EXPECT_LE(r.worstResidual, 1e-10);
@@ -142,12 +151,12 @@ TEST(Pcg, EarlierFactorConvergesToTheNewMatrixsSolution) {
   exact->solve(b.data(), direct.data(), 2);
   for (int i = 0; i < 160; ++i) EXPECT_NEAR(x[i], direct[i], 1e-9 * (1 + std::abs(direct[i]))) << i;
   // too few iterations: reported, not hidden
-  const PcgResult capped = preconditionedCg(now.pattern, now.values, *solver, b.data(), x.data(), 2, 1e-14, 1, scratch);
+  const PcgResult capped = preconditionedCg(SymmetricCsr::fromUpper(now.pattern), now.values, *solver, b.data(), x.data(), 2, 1e-14, 1, scratch);
   EXPECT_FALSE(capped.converged);
   EXPECT_GT(capped.worstResidual, 1e-14);
   // a zero right-hand side gives zero, at once
   std::vector<double> zero(80, 0.0), x0(80, 1.0);
-  const PcgResult z = preconditionedCg(now.pattern, now.values, *solver, zero.data(), x0.data(), 1, 1e-10, 5, scratch);
+  const PcgResult z = preconditionedCg(SymmetricCsr::fromUpper(now.pattern), now.values, *solver, zero.data(), x0.data(), 1, 1e-10, 5, scratch);
   EXPECT_TRUE(z.converged);
   for (double v : x0) EXPECT_EQ(v, 0.0);
 }
@@ -175,4 +184,97 @@ TEST(Pcg, ReusedFactorGivesTheDirectVelocities) {
   EXPECT_EQ(reuse.solverCounts().factorisations, 1);
   EXPECT_EQ(reuse.solverCounts().iterativeSolves, 3);
   EXPECT_EQ(reuse.solverCounts().fallbacks, 0);
+}
+
+// Block Jacobi (engine/block_jacobi.h): exact on a block-diagonal matrix, refuses a block that is not
+// positive definite.
+TEST(BlockJacobi, InvertsABlockDiagonalMatrixExactly) {
+  SparsePattern pattern;  // two 3 x 3 blocks, upper triangle
+  pattern.n = 6;
+  pattern.colptr = {0, 1, 3, 6, 7, 9, 12};
+  pattern.rowidx = {0, 0, 1, 0, 1, 2, 3, 3, 4, 3, 4, 5};
+  std::vector<double> values = {4, 1, 5, 0.5, -1, 6, 3, 0.2, 2, 0.1, 0.3, 7};
+  auto bj = makeBlockJacobi(3), exact = makeDenseSolver();
+  bj->analyze(pattern);
+  exact->analyze(pattern);
+  ASSERT_TRUE(bj->factorize(values));
+  ASSERT_TRUE(exact->factorize(values));
+  const std::vector<double> b = {1, -2, 3, 0.5, 0.25, -4, 2, 2, 2, 1, 0, -1};
+  std::vector<double> x(12), y(12);
+  bj->solve(b.data(), x.data(), 2);
+  exact->solve(b.data(), y.data(), 2);
+  for (int i = 0; i < 12; ++i) EXPECT_NEAR(x[i], y[i], 1e-14 * (1 + std::abs(y[i]))) << i;
+  values[5] = -6;  // the first block is no longer positive definite
+  EXPECT_FALSE(bj->factorize(values));
+  EXPECT_THROW(makeBlockJacobi(4), std::logic_error);
+  SparsePattern odd = pattern;
+  odd.n = 5;
+  EXPECT_THROW(makeBlockJacobi(3)->analyze(odd), std::logic_error);
+}
+
+TEST(BlockJacobi, ConjugateGradientsReachTheDirectSolutionWithTheSameBitsAtAnyThreadCount) {
+  const int n = 6000;  // several reduction chunks
+  const Banded m = banded(n, 1.5);
+  const SymmetricCsr csr = SymmetricCsr::fromUpper(m.pattern);
+  std::vector<double> b(2 * n), direct(2 * n);
+  for (int i = 0; i < 2 * n; ++i) b[i] = std::sin(0.37 * i) + (i < n ? 0.5 : -0.2);
+  auto exact = makeCholmodSolver();
+  exact->analyze(m.pattern);
+  ASSERT_TRUE(exact->factorize(m.values));
+  exact->solve(b.data(), direct.data(), 2);
+  std::vector<double> x[2];
+  for (int threads : {1, 2}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    auto bj = makeBlockJacobi(1);
+    bj->analyze(m.pattern);
+    ASSERT_TRUE(bj->factorize(m.values));
+    PcgScratch scratch;
+    x[threads - 1].resize(2 * n);
+    const PcgResult r = preconditionedCg(csr, m.values, *bj, b.data(), x[threads - 1].data(), 2, 1e-12, 500, scratch);
+    ASSERT_TRUE(r.converged);
+    EXPECT_GT(r.iterations, 3);
+    EXPECT_LE(r.worstResidual, 1e-12);
+  }
+  for (int i = 0; i < 2 * n; ++i) {
+    ASSERT_EQ(x[0][i], x[1][i]) << "entry " << i << ": not the same bits at 1 and 2 threads";
+    EXPECT_NEAR(x[0][i], direct[i], 1e-10 * (1 + std::abs(direct[i]))) << i;
+  }
+}
+
+// In a 3D run: block-Jacobi conjugate gradients give the Cholesky velocities to the tolerance, without a
+// factorisation; a solve capped below its need is redone by Cholesky in the same evaluation.
+TEST(BlockJacobi, RunVelocitiesMatchCholeskyAndAMissedSolveFallsBack) {
+  const Packing p = fixture::squeezedPacking(3, 200, 0.56, 0.99);
+  Model m;
+  m.friction = true;
+  m.frictionLaw.mu = 1;
+  const FlowControl flow{true, 10.0 / (6 * M_PI), 0};
+  Dynamics<6> cg(p, m, makeCholmodSolver(), 0.1), capped(p, m, makeCholmodSolver(), 0.1),
+      direct(p, m, makeCholmodSolver(), 0.1);
+  cg.setIterativeSolve(IterativeSolve{true, 1e-12, 2000});
+  capped.setIterativeSolve(IterativeSolve{true, 1e-12, 2});
+  for (int step = 0; step < 3; ++step) {
+    const Evaluation a = cg.evaluate(flow), c = capped.evaluate(flow), b = direct.evaluate(flow);
+    ASSERT_TRUE(a.ok && b.ok && c.ok);
+    EXPECT_NEAR(a.shearRate, b.shearRate, 1e-9 * std::abs(b.shearRate)) << "step " << step;
+    EXPECT_NEAR(c.shearRate, b.shearRate, 1e-12 * std::abs(b.shearRate)) << "step " << step;
+    double worst = 0, fallbackWorst = 0, scale = 0;
+    for (int i = 0; i < p.size(); ++i) {
+      worst = std::max(worst, (cg.nonAffineVelocity()[i] - direct.nonAffineVelocity()[i]).norm());
+      fallbackWorst = std::max(fallbackWorst, (capped.nonAffineVelocity()[i] - direct.nonAffineVelocity()[i]).norm());
+      scale = std::max(scale, direct.nonAffineVelocity()[i].norm());
+    }
+    EXPECT_LT(worst, 1e-8 * scale) << "step " << step;
+    EXPECT_LT(fallbackWorst, 1e-12 * scale) << "step " << step;
+    const double dt = 1e-3 / std::max(b.maxSpeed, std::abs(b.shearRate));
+    cg.advance(dt, b.shearRate);  // the same trajectory for all three
+    capped.advance(dt, b.shearRate);
+    direct.advance(dt, b.shearRate);
+  }
+  EXPECT_EQ(cg.solverCounts().factorisations, 0);
+  EXPECT_EQ(cg.solverCounts().iterativeSolves, 3);
+  EXPECT_EQ(cg.solverCounts().fallbacks, 0);
+  EXPECT_GT(cg.solverCounts().iterations, 3 * 10);
+  EXPECT_EQ(capped.solverCounts().fallbacks, 3);
+  EXPECT_EQ(capped.solverCounts().factorisations, 3);
 }
