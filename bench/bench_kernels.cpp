@@ -1,7 +1,10 @@
 // Micro benchmarks per kernel and one whole step, on S2 and S3 (bench/scenes.h). Argument: dimension.
 #include <benchmark/benchmark.h>
 
+#include "engine/block_jacobi.h"
 #include "engine/dynamics.h"
+#include "engine/forces.h"
+#include "engine/pcg.h"
 #include "engine/neighbors.h"
 #include "scenes.h"
 
@@ -35,6 +38,32 @@ void PairUpdate(benchmark::State& st) {
   st.counters["pairs"] = s.size();
 }
 
+// Block-Jacobi conjugate gradients (solver.linear = "cg") on the scene's own two right-hand sides.
+template <int D>
+struct CgSolve {
+  std::vector<double> b, x;
+  SymmetricCsr csr;
+  std::unique_ptr<LinearSolver> jacobi = makeBlockJacobi(D);
+  PcgScratch scratch;
+
+  explicit CgSolve(const Dynamics<D>& dyn) {
+    const Packing& p = dyn.packing();
+    const int n = p.size(), m = D * n;
+    WrenchBuffer contact, rate;
+    pairWrenches(dyn.pairs(), p.box, p.position, p.radius, dyn.model(), contact, rate);
+    b.resize(2 * m);
+    x.resize(2 * m);
+    gatherRightHandSide<D>(dyn.pairs(), contact, n, b.data());
+    gatherRightHandSide<D>(dyn.pairs(), rate, n, b.data() + m);
+    csr = SymmetricCsr::fromUpper(dyn.layout().pattern);
+    jacobi->analyze(dyn.layout().pattern);
+  }
+  int run(const std::vector<double>& values) {
+    jacobi->factorize(values);
+    return preconditionedCg(csr, values, *jacobi, b.data(), x.data(), 2, 1e-10, 5000, scratch).iterations;
+  }
+};
+
 template <int D>
 void WithDynamics(benchmark::State& st, int what) {
   const Packing& p = bench::scenePacking(D == 3 ? 2 : 3);
@@ -42,8 +71,11 @@ void WithDynamics(benchmark::State& st, int what) {
   dyn.assemble();
   dyn.factorize();
   std::vector<double> rhs(2 * D * p.size(), 1.0), x;
+  std::unique_ptr<CgSolve<D>> cg;
+  if (what == 5) cg = std::make_unique<CgSolve<D>>(dyn);
   for (auto _ : st) {
     switch (what) {
+      case 5: st.counters["iterations"] = cg->run(dyn.matrixValues()); break;
       case 0: dyn.assemble(); break;
       case 1: makeCholmodSolver()->analyze(dyn.layout().pattern); break;
       case 2: dyn.factorize(); break;
@@ -65,6 +97,7 @@ void Assembly(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 0) 
 void CholmodAnalyse(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 1) : WithDynamics<6>(st, 1); }
 void CholmodFactorise(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 2) : WithDynamics<6>(st, 2); }
 void CholmodSolve(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 3) : WithDynamics<6>(st, 3); }
+void BlockJacobiCg(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 5) : WithDynamics<6>(st, 5); }
 void WholeStep(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 4) : WithDynamics<6>(st, 4); }
 
 #define SCENES ->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)
@@ -75,4 +108,5 @@ BENCHMARK(Assembly) SCENES;
 BENCHMARK(CholmodAnalyse) SCENES;
 BENCHMARK(CholmodFactorise) SCENES;
 BENCHMARK(CholmodSolve) SCENES;
+BENCHMARK(BlockJacobiCg) SCENES;
 BENCHMARK(WholeStep) SCENES;

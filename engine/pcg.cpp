@@ -8,7 +8,7 @@
 namespace thicket {
 namespace {
 
-constexpr int kChunk = 2048;  // fixed reduction chunks (engine/parallel.h: orderedSum)
+constexpr int kChunk = 512;  // fixed reduction chunks (engine/parallel.h: orderedSum); 3D runs from 86 particles have two
 constexpr int kGrain = 256;   // rows per task of the product
 
 double dot(const double* a, const double* b, int n) {
