@@ -5,6 +5,7 @@
 
 #include "engine/block_jacobi.h"
 #include "engine/dofs.h"
+#include "engine/parallel.h"
 
 namespace thicket {
 
@@ -51,8 +52,11 @@ template <int D>
 bool Dynamics<D>::needsRebuild() const {
   // A pair outside the list range can reach the cutoff only after relative non-affine motion of twice the
   // largest drift plus affine motion strain * reach (the list's skin is the budget).
-  double drift2 = 0;
-  for (const Vec3& d : drift_) drift2 = std::max(drift2, d.squaredNorm());
+  const double drift2 = parallelMax(static_cast<int>(drift_.size()), 2048, [&](int lo, int hi) {
+    double m = 0;
+    for (int i = lo; i < hi; ++i) m = std::max(m, drift_[i].squaredNorm());
+    return m;
+  });
   return 2 * std::sqrt(drift2) + strainSinceRebuild_ * listReach_ >= criterion_.skin;
 }
 
@@ -193,24 +197,31 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow) {
     return ev;
   }
   Timers::Scope t(timers_, Region::kStress);
-  for (int i = 0; i < n; ++i) {
-    Dofs<D>::get(sol_.data() + D * i, columns_.uC[i], columns_.wC[i]);
-    Dofs<D>::get(sol_.data() + m + D * i, columns_.uR[i], columns_.wR[i]);
-  }
+  parallelFor(0, n, 1024, [&](const IndexRange& r) {
+    for (int i = r.begin(); i != r.end(); ++i) {
+      Dofs<D>::get(sol_.data() + D * i, columns_.uC[i], columns_.wC[i]);
+      Dofs<D>::get(sol_.data() + m + D * i, columns_.uR[i], columns_.wR[i]);
+    }
+  });
   ev.split = stressSplit(pairs_, packing_.box, packing_.position, packing_.radius, model_, columns_,
                          packing_.fraction(), stressScratch_, &ev.parts);
   ev.shearRate = flow.stressControlled ? (flow.stress - ev.split.S0(0, 2)) / ev.split.S1(0, 2) : flow.rate;
   ev.stress = ev.split.at(ev.shearRate);
   const Vec3 w = unitShearVorticity();
-  double vmax2 = 0;
-  bool finite = std::isfinite(ev.shearRate);
-  for (int i = 0; i < n; ++i) {
-    u_[i] = columns_.uC[i] + ev.shearRate * columns_.uR[i];
-    U_[i] = u_[i] + ev.shearRate * unitAffineVelocity(packing_.position[i]);
-    W_[i] = columns_.wC[i] + ev.shearRate * (columns_.wR[i] + w);
-    vmax2 = std::max(vmax2, u_[i].squaredNorm());
-    finite = finite && U_[i].allFinite() && W_[i].allFinite();
-  }
+  const double rate = ev.shearRate;
+  // the largest squared speed, or infinity where a velocity is not finite (max is exact in any order)
+  const double vmax2 = parallelMax(n, 1024, [&](int lo, int hi) {
+    double v = 0;
+    for (int i = lo; i < hi; ++i) {
+      u_[i] = columns_.uC[i] + rate * columns_.uR[i];
+      U_[i] = u_[i] + rate * unitAffineVelocity(packing_.position[i]);
+      W_[i] = columns_.wC[i] + rate * (columns_.wR[i] + w);
+      v = std::max(v, u_[i].squaredNorm());
+      if (!U_[i].allFinite() || !W_[i].allFinite()) v = HUGE_VAL;
+    }
+    return v;
+  });
+  const bool finite = std::isfinite(ev.shearRate) && vmax2 < HUGE_VAL;
   ev.maxSpeed = std::sqrt(vmax2);
   if (model_.friction) ev.maxSliding = maxSlidingSpeed(ev.shearRate);
   if (!finite || !ev.stress.allFinite()) {
@@ -222,15 +233,17 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow) {
 
 template <int D>
 double Dynamics<D>::maxSlidingSpeed(double rate) const {
-  double v = 0;
   const auto& a = packing_.radius;
-  for (int k = 0; k < pairs_.size(); ++k) {
-    if (pairs_.kind[k] != PairKind::kContact) continue;
-    const int i = pairs_.list.first[k], j = pairs_.list.second[k];
-    const Vec3 uj = U_[j] + Vec3(pairs_.zOffset[k] * rate * packing_.box.lz, 0, 0);
-    v = std::max(v, friction::slidingVelocity(pairs_.normal[k], a[i], a[j], U_[i], W_[i], uj, W_[j]).norm());
-  }
-  return v;
+  return parallelMax(pairs_.size(), 2048, [&](int lo, int hi) {
+    double v = 0;
+    for (int k = lo; k < hi; ++k) {
+      if (pairs_.kind[k] != PairKind::kContact) continue;
+      const int i = pairs_.list.first[k], j = pairs_.list.second[k];
+      const Vec3 uj = U_[j] + Vec3(pairs_.zOffset[k] * rate * packing_.box.lz, 0, 0);
+      v = std::max(v, friction::slidingVelocity(pairs_.normal[k], a[i], a[j], U_[i], W_[i], uj, W_[j]).norm());
+    }
+    return v;
+  });
 }
 
 template <int D>
@@ -241,11 +254,13 @@ void Dynamics<D>::advance(double dt, double rate) {
   packing_.strain += rate * dt;
   packing_.box.shear(rate * dt);
   strainSinceRebuild_ += std::abs(rate * dt);
-  for (int i = 0; i < n; ++i) {
-    packing_.position[i] += U_[i] * dt;
-    packing_.box.wrap(packing_.position[i]);
-    drift_[i] += u_[i] * dt;
-  }
+  parallelFor(0, n, 1024, [&](const IndexRange& r) {
+    for (int i = r.begin(); i != r.end(); ++i) {
+      packing_.position[i] += U_[i] * dt;
+      packing_.box.wrap(packing_.position[i]);
+      drift_[i] += u_[i] * dt;
+    }
+  });
   if (needsRebuild()) relist();
   Timers::Scope t(timers_, Region::kPairs);
   const PairMotion motion{&U_, &W_, rate, dt, nullptr};

@@ -131,10 +131,12 @@ void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const s
 }
 
 double maxOverlap(const PairSet& p) {
-  double m = 0;
-  for (int k = 0; k < p.size(); ++k)
-    if (p.kind[k] == PairKind::kContact) m = std::max(m, -p.gap[k]);
-  return m;
+  return parallelMax(p.size(), 2048, [&](int lo, int hi) {
+    double m = 0;
+    for (int k = lo; k < hi; ++k)
+      if (p.kind[k] == PairKind::kContact) m = std::max(m, -p.gap[k]);
+    return m;
+  });
 }
 
 }  // namespace thicket

@@ -41,12 +41,25 @@ StressSplit stressSplit(const PairSet& p, const Box& box, const std::vector<Vec3
       part[k] = s;
     }
   });
-  StressSplit hydro, con;
-  for (int k = 0; k < p.size(); ++k) {
-    StressSplit& into = p.kind[k] == PairKind::kContact ? con : hydro;
-    into.S0 += part[k].S0;
-    into.S1 += part[k].S1;
-  }
+  struct ByOrigin {
+    StressSplit hydro, con;
+  };
+  const ByOrigin sum = orderedReduce(p.size(), 1024, ByOrigin{}, [&](int lo, int hi) {
+    ByOrigin c;
+    for (int k = lo; k < hi; ++k) {
+      StressSplit& into = p.kind[k] == PairKind::kContact ? c.con : c.hydro;
+      into.S0 += part[k].S0;
+      into.S1 += part[k].S1;
+    }
+    return c;
+  }, [](ByOrigin u, const ByOrigin& v) {
+    u.hydro.S0 += v.hydro.S0;
+    u.hydro.S1 += v.hydro.S1;
+    u.con.S0 += v.con.S0;
+    u.con.S1 += v.con.S1;
+    return u;
+  });
+  StressSplit hydro = sum.hydro, con = sum.con;
   const double V = box.volume();
   for (StressSplit* s : {&hydro, &con}) {
     s->S0 /= V;

@@ -27,7 +27,8 @@ struct ColumnVelocities {
   }
 };
 
-// Per-pair contributions computed in parallel, summed in pair order (deterministic).
+// Per-pair contributions computed in parallel, summed over fixed chunks of pairs joined in chunk order
+// (the same bits at any thread count).
 StressSplit stressSplit(const PairSet& pairs, const Box& box, const std::vector<Vec3>& x,
                         const std::vector<double>& a, const Model& m, const ColumnVelocities& v, double fraction,
                         std::vector<StressSplit>& scratch, StressParts* parts = nullptr);
