@@ -2,10 +2,12 @@
 """Speed-accuracy frontier (issue 6): a converged reference for a 2D N = 500 frictional scene (phi = 0.76,
 mu = 1, sigma/sigma0 = 10; Euler with disp_max 2.5e-4) and runs that trade accuracy for speed: the step
 (disp_max), the integrator, the lubrication cutoff xi_max, the contact stiffness, the h_min regularisation,
-factor reuse (PCG on the last factor) and an exact change (supernode setting) whose difference is chaos only. For each: steady-state eta_r and chi with block error
+factor reuse (PCG on the last factor), the tolerance of block-Jacobi conjugate gradients (solver.linear = "cg",
+the 3D default) and an exact change (supernode setting) whose difference is chaos only. For each: steady-state eta_r and chi with block error
 bars against the reference, and CPU seconds per unit strain (the process's user + system time, less
 sensitive than wall time to a shared machine). Writes OUT/frontier.csv and OUT/frontier.png.
     /usr/bin/python3 bench/frontier.py THICKET OUT [-j 2] [--strain 3] [--runs 1,3,8]   (3 strain: ~30 CPU minutes)
+    /usr/bin/python3 bench/frontier.py THICKET OUT --add 13,14 (run these only; add or replace their rows)
     /usr/bin/python3 bench/frontier.py --plot OUT             (the chart again from frontier.csv)"""
 import argparse
 import concurrent.futures
@@ -47,6 +49,8 @@ RUNS = [  # name, --set overrides; the first is the reference
     ("h_min (regularization) 1e-2", ["lubrication.regularization=1e-2"]),
     ("supernode_relax 3 (exact: the chaos yardstick)", ["solver.supernode_relax=3.0"]),
     ("factor reuse 4, pcg 1e-6", ["solver.factor_reuse=4", "solver.pcg_tolerance=1e-6", "solver.pcg_max_iterations=20"]),
+    ("block-Jacobi cg, tolerance 1e-10 (3D default)", ["solver.linear=\"cg\""]),
+    ("block-Jacobi cg, tolerance 1e-5", ["solver.linear=\"cg\"", "solver.cg_tolerance=1e-5"]),
 ]
 
 
@@ -107,6 +111,8 @@ def main():
     ap.add_argument("--speed", metavar="PACKING",
                     help="time the runs in OUT/frontier.csv again, one at a time, for --strain from PACKING (a steady "
                          "state: tools/packing_from_run.py OUT/r00 FILE), and put those CPU s/strain on the chart")
+    ap.add_argument("--add", default="", help="comma-separated indices into RUNS: run only these and add (or replace) "
+                    "their rows in OUT/frontier.csv, keeping the reference and the other rows")
     ap.add_argument("--runs", default="", help="comma-separated indices into RUNS (default all; 0, the reference, is always run)")
     a = ap.parse_args()
     path = os.path.join(a.out, "frontier.csv")
@@ -138,9 +144,21 @@ def main():
         os.makedirs(a.out, exist_ok=True)
         with open(os.path.join(a.out, "scene.toml"), "w") as f:
             f.write(SCENE)
+        old = list(csv.DictReader(open(path))) if a.add and os.path.exists(path) else []
+        if a.add and not old:
+            raise SystemExit(f"--add: {path} does not exist (run the whole frontier first)")
         with concurrent.futures.ThreadPoolExecutor(a.j) as pool:
-            picked = sorted({0} | {int(k) for k in a.runs.split(",") if k}) if a.runs else range(len(RUNS))
+            if a.add:
+                picked = sorted({int(k) for k in a.add.split(",") if k})
+            else:
+                picked = sorted({0} | {int(k) for k in a.runs.split(",") if k}) if a.runs else range(len(RUNS))
             rows = list(pool.map(lambda k: one(a.thicket, a.out, k, *RUNS[k], a.strain), picked))
+        if a.add:
+            new = {r["name"]: r for r in rows}
+            rows = [new.pop(r["name"], r) for r in old] + list(new.values())
+            for r in rows:  # rows read back from the csv lack the columns only --speed adds
+                for key in old[0]:
+                    r.setdefault(key, "")
         with open(path, "w") as f:
             w = csv.DictWriter(f, fieldnames=list(rows[0]))
             w.writeheader()
