@@ -101,12 +101,13 @@ with tempfile.TemporaryDirectory() as tmp:
     diff = same(ref3, half3)
     check(diff is None, f"factor reuse: half + resume equals the uninterrupted run bit for bit ({diff or 'identical'})")
 
-    # 3D, solved by block-Jacobi conjugate gradients (the 3D default): stateless between steps, so it resumes
+    # 3D, solved by block-Jacobi conjugate gradients (the 3D default from N = 1000): stateless between steps, so it resumes
     # bit for bit with no extra checkpoint data.
     scene3 = f"{tmp}/restart3d.toml"
     with open(scene3, "w") as f:
         f.write("[system]\ndimension = 3\nn = 400\nphi = 0.55\n[flow]\nstress = 10.0\n[contact]\nmu = 1.0\n"
-                "[run]\nstrain_end = 0.04\n[output]\nprogress_seconds = 0\nsnapshot_interval = 0.01\n")
+                "[run]\nstrain_end = 0.04\n[solver]\nlinear = \"cg\"\n[output]\nprogress_seconds = 0\n"
+                "snapshot_interval = 0.01\n")
     ref_cg, half_cg = f"{tmp}/ref_cg", f"{tmp}/half_cg"
     check(run(scene3, "--out", ref_cg).returncode == 0, "uninterrupted 3D run (conjugate gradients)")
     check(run(scene3, "--out", half_cg, "--set", "run.strain_end=0.02").returncode == 0, "first half, 3D")

@@ -116,6 +116,27 @@ TEST(Run, StrainEndZeroEvaluatesTheInitialStateOnce) {
   EXPECT_EQ(jsonNumber(slurp(dir + "/summary.json"), "steps"), 0);
 }
 
+// solver.linear = "auto" resolves to conjugate gradients in 3D from N = 1000, to Cholesky below and in 2D;
+// the choice is written into scene.resolved.toml and the evaluation counts follow it.
+TEST(Run, AutoSolverIsConjugateGradientsIn3DFromAThousandParticles) {
+  struct Case {
+    const char* dimension;
+    const char* n;
+    const char* expect;
+  };
+  for (const Case& c : {Case{"system.dimension=3", "system.n=1000", "linear = 'cg'"},
+                        Case{"system.dimension=3", "system.n=300", "linear = 'cholesky'"},
+                        Case{"system.dimension=2", "system.n=1000", "linear = 'cholesky'"}}) {
+    const std::string dir = freshDir("auto_solver");
+    ASSERT_EQ(run({c.dimension, c.n, "system.phi=0.5", "run.strain_end=0", "output.progress_seconds=0"}, dir), 0);
+    EXPECT_NE(slurp(dir + "/scene.resolved.toml").find(c.expect), std::string::npos) << c.dimension << " " << c.n;
+    const std::string summary = slurp(dir + "/summary.json");
+    const bool cg = std::string(c.expect) == "linear = 'cg'";
+    EXPECT_EQ(jsonNumber(summary, "pcg_solves") > 0, cg) << summary;
+    EXPECT_EQ(jsonNumber(summary, "factorisations") > 0, !cg) << summary;
+  }
+}
+
 TEST(Run, OverlapBeyondTheLimitStopsWithStatusTwoAndKeepsTheFiles) {
   const std::string dir = freshDir("overlap");
   const int code = run({"system.n=150", "system.phi=0.78", "flow.stress=50", "contact.kn=20", "run.strain_end=2",
