@@ -1,11 +1,11 @@
 // Google Benchmark main that first caps TBB, CHOLMOD's OpenMP and BLAS threads with --threads N.
 #include <benchmark/benchmark.h>
-#include <tbb/global_control.h>
 
 #include <cstring>
 #include <vector>
 
 #include "engine/allocator.h"
+#include "engine/parallel.h"
 #include "engine/threads.h"
 
 int main(int argc, char** argv) {
@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
     rest.push_back(argv[k]);
   }
   int n = static_cast<int>(rest.size());
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  const thicket::ThreadLimit limit(threads);
   benchmark::AddCustomContext("threads", std::to_string(threads));
   benchmark::Initialize(&n, rest.data());
   benchmark::RunSpecifiedBenchmarks();

@@ -1,6 +1,5 @@
 // The command line (the doorway to CLI11): run, init, --version.
 #include <CLI/CLI.hpp>
-#include <tbb/global_control.h>
 #include <tbb/version.h>
 
 #include <dlfcn.h>
@@ -12,6 +11,7 @@
 
 #include "engine/checkpoint.h"
 #include "engine/allocator.h"
+#include "engine/parallel.h"
 #include "engine/commands.h"
 #include "engine/config.h"
 #include "engine/run_loop.h"
@@ -151,7 +151,7 @@ int appMain(int argc, char** argv) {
     std::cout << versionText();
     return 0;
   }
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  const ThreadLimit limit(threads);
   try {
     if (*run) {
       if (seed >= 0) sets.push_back("system.seed=" + std::to_string(seed));

@@ -21,6 +21,15 @@ struct IndexRange {
   int end() const { return hi; }
 };
 
+// Caps the threads of every parallel loop while it lives (the command line's --threads, tests).
+class ThreadLimit {
+ public:
+  explicit ThreadLimit(int threads) : control_(tbb::global_control::max_allowed_parallelism, threads) {}
+
+ private:
+  tbb::global_control control_;
+};
+
 template <class Body>
 void parallelFor(int begin, int end, int grain, const Body& body) {
 #if defined(__SANITIZE_THREAD__)

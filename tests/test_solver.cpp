@@ -7,11 +7,10 @@
 #include <cmath>
 #include <thread>
 
-#include <tbb/global_control.h>
-
 #include "engine/block_jacobi.h"
 #include "engine/dynamics.h"
 #include "engine/openmp_inline.h"
+#include "engine/parallel.h"
 #include "engine/pcg.h"
 #include "fixtures.h"
 
@@ -224,7 +223,7 @@ TEST(BlockJacobi, ConjugateGradientsReachTheDirectSolutionWithTheSameBitsAtAnyTh
   exact->solve(b.data(), direct.data(), 2);
   std::vector<double> x[2];
   for (int threads : {1, 2}) {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    const ThreadLimit limit(threads);
     auto bj = makeBlockJacobi(1);
     bj->analyze(m.pattern);
     ASSERT_TRUE(bj->factorize(m.values));
