@@ -26,7 +26,7 @@ class BlockJacobi final : public LinearSolver {
 
   bool factorize(const std::vector<double>& values) override {
     inverse_.resize(entry_.size());
-    const int bad = static_cast<int>(orderedReduce(blocks_, 256, 0, [&](int lo, int hi) {
+    const int bad = orderedReduce(blocks_, 256, 0, [&](int lo, int hi) {
       int failed = 0;
       for (int j = lo; j < hi; ++j) {
         Eigen::Matrix<double, B, B> m = Eigen::Matrix<double, B, B>::Zero();
@@ -44,7 +44,7 @@ class BlockJacobi final : public LinearSolver {
             llt.solve(Eigen::Matrix<double, B, B>::Identity());
       }
       return failed;
-    }, [](int a, int b) { return a + b; }));
+    }, [](int a, int b) { return a + b; });
     return bad == 0;
   }
 

@@ -34,7 +34,7 @@ struct FactorReuse {
 };
 
 // Conjugate gradients preconditioned by the diagonal blocks (solver.linear = "cg"; bench/README.md,
-// "Block-Jacobi conjugate gradients"): no factorisation at all while each solve meets the tolerance within
+// "third pass"): no factorisation at all while each solve meets the tolerance within
 // maxIterations; one that does not is redone by a Cholesky factorisation in the same evaluation. Stateless
 // from step to step, so a resumed run continues bit for bit without extra checkpoint data.
 struct IterativeSolve {
