@@ -55,7 +55,7 @@ struct CgSolve {
     x.resize(2 * m);
     gatherRightHandSide<D>(dyn.pairs(), contact, n, b.data());
     gatherRightHandSide<D>(dyn.pairs(), rate, n, b.data() + m);
-    csr = SymmetricCsr::fromUpper(dyn.layout().pattern);
+    csr = SymmetricCsr::fromUpper(dyn.layout().pattern, D);
     jacobi->analyze(dyn.layout().pattern);
   }
   int run(const std::vector<double>& values) {

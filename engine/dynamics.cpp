@@ -87,7 +87,7 @@ void Dynamics<D>::analyseDirect() {
 template <int D>
 void Dynamics<D>::refreshCsr() {
   if (csrCurrent_) return;
-  csr_ = SymmetricCsr::fromUpper(layout_.pattern);
+  csr_ = SymmetricCsr::fromUpper(layout_.pattern, D);
   if (iterative_.enabled) {
     if (!jacobi_) jacobi_ = makeBlockJacobi(D);
     jacobi_->analyze(layout_.pattern);

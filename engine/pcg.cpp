@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "engine/parallel.h"
 
@@ -21,64 +22,107 @@ double dot(const double* a, const double* b, int n) {
 
 }  // namespace
 
-SymmetricCsr SymmetricCsr::fromUpper(const SparsePattern& pattern) {
-  SymmetricCsr a;
-  a.n = pattern.n;
-  a.rowptr.assign(a.n + 1, 0);
-  for (int j = 0; j < a.n; ++j)
+SymmetricCsr SymmetricCsr::fromUpper(const SparsePattern& pattern, int block) {
+  if (block < 1 || pattern.n % block != 0)
+    throw std::logic_error("symmetric CSR: the pattern is not made of whole blocks");
+  // the scalar rows of both triangles first, each in ascending column order
+  const int n = pattern.n;
+  std::vector<int> rowptr(n + 1, 0);
+  for (int j = 0; j < n; ++j)
     for (int p = pattern.colptr[j]; p < pattern.colptr[j + 1]; ++p) {
       const int i = pattern.rowidx[p];
-      ++a.rowptr[i + 1];
-      if (i != j) ++a.rowptr[j + 1];
+      ++rowptr[i + 1];
+      if (i != j) ++rowptr[j + 1];
     }
-  for (int i = 0; i < a.n; ++i) a.rowptr[i + 1] += a.rowptr[i];
-  a.col.resize(a.nnz());
-  a.source.resize(a.nnz());
-  std::vector<int> next(a.rowptr.begin(), a.rowptr.end() - 1);
-  // column by column: row i receives its entries in ascending column order
-  for (int j = 0; j < a.n; ++j)
+  for (int i = 0; i < n; ++i) rowptr[i + 1] += rowptr[i];
+  std::vector<int> col(rowptr.back()), source(rowptr.back());
+  std::vector<int> next(rowptr.begin(), rowptr.end() - 1);
+  for (int j = 0; j < n; ++j)  // column by column: row i receives its entries in ascending column order
     for (int p = pattern.colptr[j]; p < pattern.colptr[j + 1]; ++p) {
       const int i = pattern.rowidx[p];
-      a.col[next[i]] = j;
-      a.source[next[i]++] = p;
+      col[next[i]] = j;
+      source[next[i]++] = p;
       if (i != j) {
-        a.col[next[j]] = i;
-        a.source[next[j]++] = p;
+        col[next[j]] = i;
+        source[next[j]++] = p;
       }
     }
+  // then whole blocks: the first row of a block row names its block columns, the others must match
+  SymmetricCsr a;
+  a.n = n;
+  a.block = block;
+  const int rows = n / block;
+  a.rowptr.assign(rows + 1, 0);
+  a.source.resize(col.size());
+  for (int i = 0; i < rows; ++i) {
+    const int first = block * i, width = rowptr[first + 1] - rowptr[first];
+    if (width % block != 0) throw std::logic_error("symmetric CSR: the pattern is not made of whole blocks");
+    const int base = static_cast<int>(a.col.size());
+    for (int e = rowptr[first]; e < rowptr[first + 1]; e += block) {
+      if (col[e] % block != 0) throw std::logic_error("symmetric CSR: the pattern is not made of whole blocks");
+      a.col.push_back(col[e] / block);
+    }
+    a.rowptr[i + 1] = static_cast<int>(a.col.size());
+    for (int r = 0; r < block; ++r) {
+      const int row = first + r;
+      if (rowptr[row + 1] - rowptr[row] != width)
+        throw std::logic_error("symmetric CSR: the pattern is not made of whole blocks");
+      for (int k = 0; k < width; ++k) {
+        const int e = rowptr[row] + k, b = base + k / block, c = k % block;
+        if (col[e] != block * a.col[b] + c)
+          throw std::logic_error("symmetric CSR: the pattern is not made of whole blocks");
+        a.source[(static_cast<std::size_t>(b) * block + c) * block + r] = source[e];
+      }
+    }
+  }
   return a;
 }
 
+namespace {
+
+// y = A x over block rows [lo, hi), columns c and c + 1 of x and y when two, else column c alone.
+template <int B, int Cols>
+void multiplyBlockRows(const SymmetricCsr& a, const double* v, const double* x, double* y, int lo, int hi) {
+  const std::size_t n = a.n;
+  for (int i = lo; i < hi; ++i) {
+    double s[Cols][B] = {};
+    for (int e = a.rowptr[i]; e < a.rowptr[i + 1]; ++e) {
+      const double* blockValues = v + static_cast<std::size_t>(e) * B * B;
+      const double* xj = x + static_cast<std::size_t>(B) * a.col[e];
+      for (int c = 0; c < B; ++c) {
+        double xc[Cols];
+        for (int k = 0; k < Cols; ++k) xc[k] = xj[k * n + c];
+        for (int r = 0; r < B; ++r)
+          for (int k = 0; k < Cols; ++k) s[k][r] += blockValues[c * B + r] * xc[k];
+      }
+    }
+    for (int k = 0; k < Cols; ++k)
+      for (int r = 0; r < B; ++r) y[k * n + static_cast<std::size_t>(B) * i + r] = s[k][r];
+  }
+}
+
+template <int B>
+void multiplyBlocks(const SymmetricCsr& a, const double* v, const double* x, double* y, int ncols) {
+  const std::size_t n = a.n;
+  const int rows = a.n / B;
+  parallelFor(0, rows, std::max(1, kGrain / B), [&](const IndexRange& r) {
+    int c = 0;
+    for (; c + 1 < ncols; c += 2)  // two columns per pass over the values
+      multiplyBlockRows<B, 2>(a, v, x + c * n, y + c * n, r.begin(), r.end());
+    for (; c < ncols; ++c) multiplyBlockRows<B, 1>(a, v, x + c * n, y + c * n, r.begin(), r.end());
+  });
+}
+
+}  // namespace
+
 void symmetricMultiply(const SymmetricCsr& a, const std::vector<double>& full, const double* x, double* y,
                        int ncols) {
-  const std::size_t n = a.n;
-  parallelFor(0, a.n, kGrain, [&](const IndexRange& r) {
-    int c = 0;
-    for (; c + 1 < ncols; c += 2) {  // two columns per pass over the values
-      const double *x0 = x + c * n, *x1 = x0 + n;
-      double *y0 = y + c * n, *y1 = y0 + n;
-      for (int i = r.begin(); i != r.end(); ++i) {
-        double s0 = 0, s1 = 0;
-        for (int e = a.rowptr[i]; e < a.rowptr[i + 1]; ++e) {
-          const double v = full[e];
-          const int j = a.col[e];
-          s0 += v * x0[j];
-          s1 += v * x1[j];
-        }
-        y0[i] = s0;
-        y1[i] = s1;
-      }
-    }
-    for (; c < ncols; ++c) {
-      const double* xc = x + c * n;
-      double* yc = y + c * n;
-      for (int i = r.begin(); i != r.end(); ++i) {
-        double s = 0;
-        for (int e = a.rowptr[i]; e < a.rowptr[i + 1]; ++e) s += full[e] * xc[a.col[e]];
-        yc[i] = s;
-      }
-    }
-  });
+  switch (a.block) {
+    case 1: return multiplyBlocks<1>(a, full.data(), x, y, ncols);
+    case 3: return multiplyBlocks<3>(a, full.data(), x, y, ncols);
+    case 6: return multiplyBlocks<6>(a, full.data(), x, y, ncols);
+    default: throw std::logic_error("symmetric CSR: block size must be 1, 3 or 6");
+  }
 }
 
 PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upperValues,

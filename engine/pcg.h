@@ -19,12 +19,17 @@ struct PcgResult {
 };
 
 // Both triangles of a symmetric matrix stored as its upper triangle on a pattern (compressed columns), in
-// compressed rows: row i's entries, and for each the position of its value in the upper-triangle values.
+// compressed block rows of `block` x `block` blocks (a particle's unknowns): block row i lists its block
+// columns in ascending order, and `source` gives, for each value in that order (blocks one after another,
+// each column-major), its position in the upper-triangle values. One column index serves a whole block,
+// and the product sums each row in ascending column order, as a scalar row-by-row product would.
 struct SymmetricCsr {
-  int n = 0;
-  std::vector<int> rowptr, col, source;
-  static SymmetricCsr fromUpper(const SparsePattern& pattern);
-  int nnz() const { return rowptr.empty() ? 0 : rowptr.back(); }
+  int n = 0;      // scalar rows
+  int block = 1;  // rows and columns per block
+  std::vector<int> rowptr, col, source;  // rowptr and col count blocks; source counts values
+  // Throws std::logic_error when the rows of one block row do not share whole blocks of columns.
+  static SymmetricCsr fromUpper(const SparsePattern& pattern, int block = 1);
+  int nnz() const { return static_cast<int>(source.size()); }
 };
 
 struct PcgScratch {

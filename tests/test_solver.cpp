@@ -117,6 +117,58 @@ TEST(Pcg, SymmetricMultiplyMatchesTheDenseProduct) {
     }
 }
 
+// The block-row product on a real resistance pattern (D x D blocks per particle): against the dense
+// product, and the same bits as the scalar-row product on the same pattern (same order of sums).
+template <int D>
+void blockProductMatchesScalarAndDense(const Packing& p) {
+  Dynamics<D> dyn(p, Model{}, makeCholmodSolver(), 0.3);
+  dyn.assemble();
+  const SparsePattern& pattern = dyn.layout().pattern;
+  const std::vector<double>& values = dyn.matrixValues();
+  const int n = pattern.n;
+  const SymmetricCsr blocks = SymmetricCsr::fromUpper(pattern, D), scalars = SymmetricCsr::fromUpper(pattern);
+  EXPECT_EQ(blocks.block, D);
+  EXPECT_EQ(blocks.nnz(), scalars.nnz());
+  EXPECT_EQ(static_cast<int>(blocks.rowptr.size()), n / D + 1);
+  std::vector<double> fullBlocks(blocks.nnz()), fullScalars(scalars.nnz());
+  for (int e = 0; e < blocks.nnz(); ++e) fullBlocks[e] = values[blocks.source[e]];
+  for (int e = 0; e < scalars.nnz(); ++e) fullScalars[e] = values[scalars.source[e]];
+  for (int ncols : {1, 2, 3}) {
+    std::vector<double> x(n * ncols), yb(n * ncols), ys(n * ncols);
+    for (int k = 0; k < n * ncols; ++k) x[k] = std::sin(0.37 * k) + 0.1 * (k % 7);
+    symmetricMultiply(blocks, fullBlocks, x.data(), yb.data(), ncols);
+    symmetricMultiply(scalars, fullScalars, x.data(), ys.data(), ncols);
+    for (int k = 0; k < n * ncols; ++k) ASSERT_EQ(yb[k], ys[k]) << ncols << " columns, entry " << k;
+  }
+  std::vector<double> dense(static_cast<std::size_t>(n) * n, 0.0), x(n), y(n);
+  for (int j = 0; j < n; ++j)
+    for (int q = pattern.colptr[j]; q < pattern.colptr[j + 1]; ++q)
+      dense[pattern.rowidx[q] * n + j] = dense[j * n + pattern.rowidx[q]] = values[q];
+  for (int k = 0; k < n; ++k) x[k] = std::cos(0.11 * k);
+  symmetricMultiply(blocks, fullBlocks, x.data(), y.data(), 1);
+  for (int i = 0; i < n; ++i) {
+    double expect = 0, scale = 0;
+    for (int j = 0; j < n; ++j) {
+      expect += dense[i * n + j] * x[j];
+      scale += std::abs(dense[i * n + j] * x[j]);
+    }
+    EXPECT_NEAR(y[i], expect, 1e-13 * (1 + scale)) << "row " << i;
+  }
+}
+
+TEST(Pcg, BlockRowProductMatchesTheScalarOneAndTheDenseProduct) {
+  blockProductMatchesScalarAndDense<3>(fixture::squeezedPacking(2, 120, 0.78, 0.985));
+  blockProductMatchesScalarAndDense<6>(fixture::squeezedPacking(3, 80, 0.55, 0.985));
+}
+
+TEST(Pcg, BlockRowsNeedWholeBlocks) {
+  const Banded m = banded(12, 0.5);  // bandwidth 3: its rows do not share blocks of 3 columns
+  EXPECT_THROW(SymmetricCsr::fromUpper(m.pattern, 3), std::logic_error);
+  EXPECT_THROW(SymmetricCsr::fromUpper(m.pattern, 5), std::logic_error);  // 12 is not a multiple of 5
+  EXPECT_THROW(SymmetricCsr::fromUpper(m.pattern, 0), std::logic_error);
+  EXPECT_EQ(SymmetricCsr::fromUpper(m.pattern, 1).nnz(), 2 * m.pattern.nnz() - 12);
+}
+
 TEST(Pcg, ExactFactorNeedsNoIteration) {
   const Banded m = banded(60, 0.5);
   auto solver = makeCholmodSolver();
