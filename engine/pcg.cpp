@@ -9,16 +9,10 @@
 namespace thicket {
 namespace {
 
-constexpr int kChunk = 512;  // fixed reduction chunks (engine/parallel.h: orderedSum); 3D runs from 86 particles have two
-constexpr int kGrain = 256;   // rows per task of the product
-
-double dot(const double* a, const double* b, int n) {
-  return orderedSum(n, kChunk, [&](int lo, int hi) {
-    double s = 0;
-    for (int i = lo; i < hi; ++i) s += a[i] * b[i];
-    return s;
-  });
-}
+// Sums run over fixed chunks of whole block rows, about kChunk values each (engine/parallel.h:
+// orderedReduce); 3D runs from 86 particles have two.
+constexpr int kChunk = 512;
+constexpr int kGrain = 256;  // rows per task of the product
 
 }  // namespace
 
@@ -81,8 +75,11 @@ SymmetricCsr SymmetricCsr::fromUpper(const SparsePattern& pattern, int block) {
 namespace {
 
 // y = A x over block rows [lo, hi), columns c and c + 1 of x and y when two, else column c alone.
+// Each row's sum runs in ascending column order; there are no fused multiply-adds, so a vector
+// instruction set gives the same bits.
 template <int B, int Cols>
-void multiplyBlockRows(const SymmetricCsr& a, const double* v, const double* x, double* y, int lo, int hi) {
+[[gnu::always_inline]] inline void multiplyBlockRows(const SymmetricCsr& a, const double* v, const double* x,
+                                                    double* y, int lo, int hi) {
   const std::size_t n = a.n;
   for (int i = lo; i < hi; ++i) {
     double s[Cols][B] = {};
@@ -101,34 +98,85 @@ void multiplyBlockRows(const SymmetricCsr& a, const double* v, const double* x, 
   }
 }
 
+// y = A x over block rows [lo, hi), every column.
 template <int B>
-void multiplyBlocks(const SymmetricCsr& a, const double* v, const double* x, double* y, int ncols) {
+[[gnu::always_inline]] inline void multiplyRowsBody(const SymmetricCsr& a, const double* v, const double* x,
+                                                   double* y, int ncols, int lo, int hi) {
   const std::size_t n = a.n;
-  const int rows = a.n / B;
-  parallelFor(0, rows, std::max(1, kGrain / B), [&](const IndexRange& r) {
-    int c = 0;
-    for (; c + 1 < ncols; c += 2)  // two columns per pass over the values
-      multiplyBlockRows<B, 2>(a, v, x + c * n, y + c * n, r.begin(), r.end());
-    for (; c < ncols; ++c) multiplyBlockRows<B, 1>(a, v, x + c * n, y + c * n, r.begin(), r.end());
-  });
+  int c = 0;
+  for (; c + 1 < ncols; c += 2)  // two columns per pass over the values
+    multiplyBlockRows<B, 2>(a, v, x + c * n, y + c * n, lo, hi);
+  for (; c < ncols; ++c) multiplyBlockRows<B, 1>(a, v, x + c * n, y + c * n, lo, hi);
+}
+
+template <int B>
+void multiplyRows(const SymmetricCsr& a, const double* v, const double* x, double* y, int ncols, int lo, int hi) {
+  multiplyRowsBody<B>(a, v, x, y, ncols, lo, hi);
+}
+
+using RowProduct = void (*)(const SymmetricCsr&, const double*, const double*, double*, int, int, int);
+
+#if defined(__GNUC__) && defined(__x86_64__)
+// The same product compiled for AVX2 (without FMA), taken where the processor has it: 4 doubles per
+// instruction instead of SSE2's 2.
+template <int B>
+__attribute__((target("avx2"))) void multiplyRowsAvx2(const SymmetricCsr& a, const double* v, const double* x,
+                                                      double* y, int ncols, int lo, int hi) {
+  multiplyRowsBody<B>(a, v, x, y, ncols, lo, hi);
+}
+bool hasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
+
+RowProduct rowProduct(int block) {
+#if defined(__GNUC__) && defined(__x86_64__)
+  if (hasAvx2()) switch (block) {
+      case 1: return multiplyRowsAvx2<1>;
+      case 3: return multiplyRowsAvx2<3>;
+      case 6: return multiplyRowsAvx2<6>;
+      default: break;
+    }
+#endif
+  switch (block) {
+    case 1: return multiplyRows<1>;
+    case 3: return multiplyRows<3>;
+    case 6: return multiplyRows<6>;
+    default: throw std::logic_error("symmetric CSR: block size must be 1, 3 or 6");
+  }
+}
+
+// Per-column sums of one reduction (at most kMaxColumns columns).
+constexpr int kMaxColumns = 4;
+struct Sums {
+  double v[kMaxColumns] = {};
+};
+Sums add(const Sums& a, const Sums& b) {
+  Sums s;
+  for (int c = 0; c < kMaxColumns; ++c) s.v[c] = a.v[c] + b.v[c];
+  return s;
 }
 
 }  // namespace
 
 void symmetricMultiply(const SymmetricCsr& a, const std::vector<double>& full, const double* x, double* y,
                        int ncols) {
-  switch (a.block) {
-    case 1: return multiplyBlocks<1>(a, full.data(), x, y, ncols);
-    case 3: return multiplyBlocks<3>(a, full.data(), x, y, ncols);
-    case 6: return multiplyBlocks<6>(a, full.data(), x, y, ncols);
-    default: throw std::logic_error("symmetric CSR: block size must be 1, 3 or 6");
-  }
+  const RowProduct product = rowProduct(a.block);
+  parallelFor(0, a.n / a.block, std::max(1, kGrain / a.block),
+              [&](const IndexRange& r) { product(a, full.data(), x, y, ncols, r.begin(), r.end()); });
 }
 
+// Each iteration is five parallel passes over both columns together: q = A p with p.q, the update of x and
+// r with r.r, the preconditioner, r.z, and the new direction. Every sum runs over fixed chunks of whole
+// block rows, joined in chunk order.
 PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upperValues,
                            LinearSolver& preconditioner, const double* b, double* x, int ncols, double tolerance,
                            int maxIterations, PcgScratch& s) {
-  const int n = a.n;
+  if (ncols < 1 || ncols > kMaxColumns) throw std::logic_error("conjugate gradients: 1 to 4 columns");
+  const int n = a.n, block = a.block, rows = n / block;
+  const int chunkRows = std::max(1, kChunk / block), chunk = chunkRows * block;
+  const RowProduct product = rowProduct(block);
   const std::size_t total = static_cast<std::size_t>(n) * ncols;
   s.full.resize(a.nnz());
   parallelFor(0, a.nnz(), 4 * kChunk, [&](const IndexRange& r) {
@@ -138,61 +186,81 @@ PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upp
   s.z.resize(total);
   s.p.resize(total);
   s.q.resize(total);
-  std::vector<double> bound(ncols), rz(ncols);
-  std::vector<char> done(ncols, 0);
+  double *r = s.r.data(), *z = s.z.data(), *p = s.p.data(), *q = s.q.data();
+  auto at = [n](int c, int i) { return static_cast<std::size_t>(c) * n + i; };
+  auto columnDots = [&](const double* u, const double* w) {  // u.w per column
+    return orderedReduce(n, chunk, Sums{}, [&](int lo, int hi) {
+      Sums d;
+      for (int c = 0; c < ncols; ++c)
+        for (int i = lo; i < hi; ++i) d.v[c] += u[at(c, i)] * w[at(c, i)];
+      return d;
+    }, add);
+  };
+  double bound[kMaxColumns] = {}, rz[kMaxColumns] = {}, alpha[kMaxColumns] = {}, beta[kMaxColumns] = {};
+  bool done[kMaxColumns] = {};
   PcgResult result;
+  const Sums bb = columnDots(b, b);
+  for (int c = 0; c < ncols; ++c) bound[c] = tolerance * std::sqrt(bb.v[c]);
   preconditioner.solve(b, x, ncols);  // x0 = M^-1 b
   auto residuals = [&] {              // r = b - A x; true when every column meets its bound
+    const Sums rr = orderedReduce(rows, chunkRows, Sums{}, [&](int lo, int hi) {
+      product(a, s.full.data(), x, r, ncols, lo, hi);
+      Sums d;
+      for (int c = 0; c < ncols; ++c)
+        for (int i = lo * block; i < hi * block; ++i) {
+          r[at(c, i)] = b[at(c, i)] - r[at(c, i)];
+          d.v[c] += r[at(c, i)] * r[at(c, i)];
+        }
+      return d;
+    }, add);
     bool all = true;
     result.worstResidual = 0;
-    symmetricMultiply(a, s.full, x, s.r.data(), ncols);
-    parallelFor(0, static_cast<int>(total), 4 * kChunk, [&](const IndexRange& rg) {
-      for (int i = rg.begin(); i != rg.end(); ++i) s.r[i] = b[i] - s.r[i];
-    });
     for (int c = 0; c < ncols; ++c) {
-      const double* r = s.r.data() + static_cast<std::size_t>(c) * n;
-      const double norm = std::sqrt(dot(r, r, n));
+      const double norm = std::sqrt(rr.v[c]);
       done[c] = norm <= bound[c];
       all = all && done[c];
       if (bound[c] > 0) result.worstResidual = std::max(result.worstResidual, norm * tolerance / bound[c]);
     }
     return all;
   };
-  for (int c = 0; c < ncols; ++c) {
-    const double* bc = b + static_cast<std::size_t>(c) * n;
-    bound[c] = tolerance * std::sqrt(dot(bc, bc, n));
-  }
   if (residuals()) {
     result.converged = true;
     return result;
   }
-  preconditioner.solve(s.r.data(), s.z.data(), ncols);
+  preconditioner.solve(r, z, ncols);
   s.p = s.z;
-  for (int c = 0; c < ncols; ++c) {
-    const std::size_t o = static_cast<std::size_t>(c) * n;
-    rz[c] = dot(s.r.data() + o, s.z.data() + o, n);
-  }
+  p = s.p.data();
+  const Sums rz0 = columnDots(r, z);
+  for (int c = 0; c < ncols; ++c) rz[c] = rz0.v[c];
   for (int it = 1; it <= maxIterations; ++it) {
     result.iterations = it;
-    symmetricMultiply(a, s.full, s.p.data(), s.q.data(), ncols);  // columns already done are not used
-    bool all = true;
+    const Sums pq = orderedReduce(rows, chunkRows, Sums{}, [&](int lo, int hi) {  // q = A p, and p.q
+      product(a, s.full.data(), p, q, ncols, lo, hi);
+      Sums d;
+      for (int c = 0; c < ncols; ++c)
+        for (int i = lo * block; i < hi * block; ++i) d.v[c] += p[at(c, i)] * q[at(c, i)];
+      return d;
+    }, add);
     for (int c = 0; c < ncols; ++c) {
       if (done[c]) continue;
-      const std::size_t o = static_cast<std::size_t>(c) * n;
-      double *xc = x + o, *r = s.r.data() + o, *p = s.p.data() + o, *q = s.q.data() + o;
-      const double pq = dot(p, q, n);
-      if (!(pq > 0)) return result;  // not positive definite along p: give up, the caller refactorises
-      const double alpha = rz[c] / pq;
-      const double rr = orderedSum(n, kChunk, [&](int lo, int hi) {
-        double sum = 0;
+      if (!(pq.v[c] > 0)) return result;  // not positive definite along p: give up, the caller refactorises
+      alpha[c] = rz[c] / pq.v[c];
+    }
+    const Sums rr = orderedReduce(n, chunk, Sums{}, [&](int lo, int hi) {
+      Sums d;
+      for (int c = 0; c < ncols; ++c) {
+        if (done[c]) continue;
         for (int i = lo; i < hi; ++i) {
-          xc[i] += alpha * p[i];
-          r[i] -= alpha * q[i];
-          sum += r[i] * r[i];
+          x[at(c, i)] += alpha[c] * p[at(c, i)];
+          r[at(c, i)] -= alpha[c] * q[at(c, i)];
+          d.v[c] += r[at(c, i)] * r[at(c, i)];
         }
-        return sum;
-      });
-      done[c] = std::sqrt(rr) <= bound[c];
+      }
+      return d;
+    }, add);
+    bool all = true;
+    for (int c = 0; c < ncols; ++c) {
+      if (!done[c]) done[c] = std::sqrt(rr.v[c]) <= bound[c];
       all = all && done[c];
     }
     if (all && residuals()) {  // confirmed with the true residual, not the recurrence
@@ -200,19 +268,19 @@ PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upp
       return result;
     }
     if (it == maxIterations) break;
-    preconditioner.solve(s.r.data(), s.z.data(), ncols);
+    preconditioner.solve(r, z, ncols);
+    const Sums next = columnDots(r, z);
     for (int c = 0; c < ncols; ++c) {
       if (done[c]) continue;
-      const std::size_t o = static_cast<std::size_t>(c) * n;
-      const double* z = s.z.data() + o;
-      double* p = s.p.data() + o;
-      const double next = dot(s.r.data() + o, z, n);
-      const double beta = next / rz[c];
-      rz[c] = next;
-      parallelFor(0, n, 4 * kChunk, [&](const IndexRange& rg) {
-        for (int i = rg.begin(); i != rg.end(); ++i) p[i] = z[i] + beta * p[i];
-      });
+      beta[c] = next.v[c] / rz[c];
+      rz[c] = next.v[c];
     }
+    parallelFor(0, n, 4 * kChunk, [&](const IndexRange& rg) {
+      for (int c = 0; c < ncols; ++c) {
+        if (done[c]) continue;
+        for (int i = rg.begin(); i != rg.end(); ++i) p[at(c, i)] = z[at(c, i)] + beta[c] * p[at(c, i)];
+      }
+    });
   }
   residuals();
   return result;

@@ -118,7 +118,8 @@ TEST(Pcg, SymmetricMultiplyMatchesTheDenseProduct) {
 }
 
 // The block-row product on a real resistance pattern (D x D blocks per particle): against the dense
-// product, and the same bits as the scalar-row product on the same pattern (same order of sums).
+// product, and the same bits as a plain serial loop over scalar rows (the same order of sums; the product
+// takes AVX2 where the processor has it, without fused multiply-adds).
 template <int D>
 void blockProductMatchesScalarAndDense(const Packing& p) {
   Dynamics<D> dyn(p, Model{}, makeCholmodSolver(), 0.3);
@@ -137,8 +138,18 @@ void blockProductMatchesScalarAndDense(const Packing& p) {
     std::vector<double> x(n * ncols), yb(n * ncols), ys(n * ncols);
     for (int k = 0; k < n * ncols; ++k) x[k] = std::sin(0.37 * k) + 0.1 * (k % 7);
     symmetricMultiply(blocks, fullBlocks, x.data(), yb.data(), ncols);
-    symmetricMultiply(scalars, fullScalars, x.data(), ys.data(), ncols);
-    for (int k = 0; k < n * ncols; ++k) ASSERT_EQ(yb[k], ys[k]) << ncols << " columns, entry " << k;
+    for (int c = 0; c < ncols; ++c)  // the serial reference: scalar rows, ascending columns
+      for (int i = 0; i < n; ++i) {
+        double sum = 0;
+        for (int e = scalars.rowptr[i]; e < scalars.rowptr[i + 1]; ++e) sum += fullScalars[e] * x[c * n + scalars.col[e]];
+        ys[c * n + i] = sum;
+      }
+    std::vector<double> y1(n * ncols);
+    symmetricMultiply(scalars, fullScalars, x.data(), y1.data(), ncols);
+    for (int k = 0; k < n * ncols; ++k) {
+      ASSERT_EQ(yb[k], ys[k]) << ncols << " columns, entry " << k;
+      ASSERT_EQ(y1[k], ys[k]) << ncols << " columns, entry " << k;
+    }
   }
   std::vector<double> dense(static_cast<std::size_t>(n) * n, 0.0), x(n), y(n);
   for (int j = 0; j < n; ++j)
