@@ -51,13 +51,16 @@ class BlockJacobi final : public LinearSolver {
   void solve(const double* rhs, double* x, int ncols) override {
     const std::size_t n = static_cast<std::size_t>(blocks_) * B;
     parallelFor(0, blocks_, 256, [&](const IndexRange& rg) {
-      for (int c = 0; c < ncols; ++c)
-        for (int j = rg.begin(); j != rg.end(); ++j) {
-          const Eigen::Map<const Eigen::Matrix<double, B, B>> inv(inverse_.data() + index(j, 0, 0));
-          Eigen::Map<Eigen::Matrix<double, B, 1>>(x + c * n + B * j) =
-              inv * Eigen::Map<const Eigen::Matrix<double, B, 1>>(rhs + c * n + B * j);
-        }
+      for (int c = 0; c < ncols; ++c) solveRows(rhs + c * n, x + c * n, B * rg.begin(), B * rg.end());
     });
+  }
+
+  int localBlock() const override { return B; }
+  void solveRows(const double* rhs, double* x, int lo, int hi) const override {
+    for (int j = lo / B; j < hi / B; ++j) {
+      const Eigen::Map<const Eigen::Matrix<double, B, B>> inv(inverse_.data() + index(j, 0, 0));
+      Eigen::Map<Eigen::Matrix<double, B, 1>>(x + B * j) = inv * Eigen::Map<const Eigen::Matrix<double, B, 1>>(rhs + B * j);
+    }
   }
 
   std::string name() const override { return "block-jacobi"; }

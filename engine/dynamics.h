@@ -39,7 +39,7 @@ struct FactorReuse {
 // from step to step, so a resumed run continues bit for bit without extra checkpoint data.
 struct IterativeSolve {
   bool enabled = false;
-  double tolerance = 1e-10;  // ||b - R x|| / ||b|| per right-hand side
+  double tolerance = 1e-8;  // ||b - R x|| / ||b|| per right-hand side (bench/README.md, "fourth pass")
   int maxIterations = 2000;
 };
 

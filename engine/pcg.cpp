@@ -147,14 +147,14 @@ RowProduct rowProduct(int block) {
   }
 }
 
-// Per-column sums of one reduction (at most kMaxColumns columns).
+// Per-column sums of one reduction (at most kMaxColumns columns; two sums per column at most).
 constexpr int kMaxColumns = 4;
 struct Sums {
-  double v[kMaxColumns] = {};
+  double v[2 * kMaxColumns] = {};
 };
 Sums add(const Sums& a, const Sums& b) {
   Sums s;
-  for (int c = 0; c < kMaxColumns; ++c) s.v[c] = a.v[c] + b.v[c];
+  for (int c = 0; c < 2 * kMaxColumns; ++c) s.v[c] = a.v[c] + b.v[c];
   return s;
 }
 
@@ -167,8 +167,9 @@ void symmetricMultiply(const SymmetricCsr& a, const std::vector<double>& full, c
               [&](const IndexRange& r) { product(a, full.data(), x, y, ncols, r.begin(), r.end()); });
 }
 
-// Each iteration is five parallel passes over both columns together: q = A p with p.q, the update of x and
-// r with r.r, the preconditioner, r.z, and the new direction. Every sum runs over fixed chunks of whole
+// Each iteration is three parallel passes over both columns together: q = A p with p.q; the update of x and
+// r with r.r, and for a block-local preconditioner z = M^-1 r with r.z (otherwise two more passes); the new
+// direction. Every sum runs over fixed chunks of whole
 // block rows, joined in chunk order.
 PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upperValues,
                            LinearSolver& preconditioner, const double* b, double* x, int ncols, double tolerance,
@@ -177,6 +178,7 @@ PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upp
   const int n = a.n, block = a.block, rows = n / block;
   const int chunkRows = std::max(1, kChunk / block), chunk = chunkRows * block;
   const RowProduct product = rowProduct(block);
+  const bool local = preconditioner.localBlock() > 0 && block % preconditioner.localBlock() == 0;
   const std::size_t total = static_cast<std::size_t>(n) * ncols;
   s.full.resize(a.nnz());
   parallelFor(0, a.nnz(), 4 * kChunk, [&](const IndexRange& r) {
@@ -246,6 +248,7 @@ PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upp
       if (!(pq.v[c] > 0)) return result;  // not positive definite along p: give up, the caller refactorises
       alpha[c] = rz[c] / pq.v[c];
     }
+    // x and r, with r.r; a block-local preconditioner (block Jacobi) also gives z = M^-1 r and r.z here
     const Sums rr = orderedReduce(n, chunk, Sums{}, [&](int lo, int hi) {
       Sums d;
       for (int c = 0; c < ncols; ++c) {
@@ -255,6 +258,9 @@ PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upp
           r[at(c, i)] -= alpha[c] * q[at(c, i)];
           d.v[c] += r[at(c, i)] * r[at(c, i)];
         }
+        if (!local) continue;
+        preconditioner.solveRows(r + at(c, 0), z + at(c, 0), lo, hi);
+        for (int i = lo; i < hi; ++i) d.v[kMaxColumns + c] += r[at(c, i)] * z[at(c, i)];
       }
       return d;
     }, add);
@@ -263,13 +269,22 @@ PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upp
       if (!done[c]) done[c] = std::sqrt(rr.v[c]) <= bound[c];
       all = all && done[c];
     }
-    if (all && residuals()) {  // confirmed with the true residual, not the recurrence
-      result.converged = true;
-      return result;
+    bool fresh = local;  // z and r.z belong to the r now held
+    if (all) {
+      if (residuals()) {  // confirmed with the true residual, not the recurrence
+        result.converged = true;
+        return result;
+      }
+      fresh = false;  // r is now the true residual
     }
     if (it == maxIterations) break;
-    preconditioner.solve(r, z, ncols);
-    const Sums next = columnDots(r, z);
+    Sums next;
+    if (fresh) {
+      for (int c = 0; c < ncols; ++c) next.v[c] = rr.v[kMaxColumns + c];
+    } else {
+      preconditioner.solve(r, z, ncols);
+      next = columnDots(r, z);
+    }
     for (int c = 0; c < ncols; ++c) {
       if (done[c]) continue;
       beta[c] = next.v[c] / rz[c];

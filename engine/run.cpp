@@ -128,12 +128,9 @@ int runScene(Scene s, const RunOptions& o) {
   // more fill-in than the saved analyses (bench/README.md), so the default is narrower there.
   if (s.pair_skin < 0) s.pair_skin = p.dimension == 2 ? 0.5 : 0.1;
   s.pair_skin = std::min(s.pair_skin, 0.999 * (0.5 * lmin - cut));
-  // The factorisation's cost grows about as N^2 in 3D, conjugate gradients' as N: from N = 1000 in 3D they
-  // win at every setting measured (S3, N = 3000: 5.6x); at N = 500 either is up to 1.3x faster depending on
-  // the dashpot and the threads; in 2D Cholesky is 3x faster (bench/README.md, "third pass").
-  constexpr int kCgFromParticles = 1000;
-  if (s.solver_linear == "auto")
-    s.solver_linear = p.dimension == 3 && p.size() >= kCgFromParticles && s.factor_reuse == 1 ? "cg" : "cholesky";
+  // In 3D conjugate gradients beat the factorisation at every size and setting measured (N = 200 fresh to
+  // S3, 1 and 2 threads: 2.6-15x); in 2D Cholesky stays faster (S2 1.2x; bench/README.md, "fourth pass").
+  if (s.solver_linear == "auto") s.solver_linear = p.dimension == 3 && s.factor_reuse == 1 ? "cg" : "cholesky";
   const ChiWeights weights = chiWeightsOf(s);  // reads the jamming table: bad input stops here
   if (!o.resume && !o.overwrite && fs::exists(fs::path(o.outDir) / "rheo.h5"))
     throw InputError(o.outDir + ": holds an earlier run (rheo.h5): continue it with --resume " + o.outDir +

@@ -56,8 +56,8 @@ struct Scene {
   long factor_reuse = 1;        // evaluations one factor serves; > 1: PCG on the last factor between (bench/README.md)
   double pcg_tolerance = 1e-8;  // relative residual of those solves
   long pcg_max_iterations = 6;  // past this, refactorise
-  std::string solver_linear = "auto";  // "cholesky", "cg" (block-Jacobi conjugate gradients), "auto": cg in 3D from N = 1000
-  double cg_tolerance = 1e-10;         // ||b - R x|| / ||b|| of those solves
+  std::string solver_linear = "auto";  // "cholesky", "cg" (block-Jacobi conjugate gradients), "auto": cg in 3D, cholesky in 2D
+  double cg_tolerance = 1e-8;          // ||b - R x|| / ||b|| of those solves (bench/README.md, fourth pass)
   long cg_max_iterations = 2000;       // past this, that evaluation is solved by Cholesky
   // [analysis]
   std::string jamming_table;       // Z_J(mu) table for beta = 1/Z_J(mu); "" = the built-in copy of

@@ -2,6 +2,7 @@
 // solver_cholmod.cpp) for runs, Eigen's dense Cholesky for tests.
 #pragma once
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,13 @@ class LinearSolver {
   virtual std::string name() const = 0;
   // Entries of the last factor (CHOLMOD's nnz(L); 0 when unknown) and the symbolic analyses' fill choice.
   virtual double factorNonzeros() const { return 0; }
+  // A preconditioner that acts on each block of rows alone (block Jacobi) gives its block size, and then
+  // solveRows applies it to the scalar rows [lo, hi) (whole blocks) of one column, as solve does. 0: the
+  // solve couples all rows (a factor), and solveRows is not available.
+  virtual int localBlock() const { return 0; }
+  virtual void solveRows(const double* rhs, double* x, int lo, int hi) const {
+    throw std::logic_error(name() + ": not a block-local preconditioner");
+  }
 };
 
 struct CholmodOptions {

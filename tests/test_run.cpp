@@ -116,20 +116,20 @@ TEST(Run, StrainEndZeroEvaluatesTheInitialStateOnce) {
   EXPECT_EQ(jsonNumber(slurp(dir + "/summary.json"), "steps"), 0);
 }
 
-// solver.linear = "auto" resolves to conjugate gradients in 3D from N = 1000, to Cholesky below and in 2D;
-// the choice is written into scene.resolved.toml and the evaluation counts follow it.
-TEST(Run, AutoSolverIsConjugateGradientsIn3DFromAThousandParticles) {
+// solver.linear = "auto" resolves to conjugate gradients in 3D (unless factor reuse asks for a factor), to
+// Cholesky in 2D; the choice is written into scene.resolved.toml and the evaluation counts follow it.
+TEST(Run, AutoSolverIsConjugateGradientsIn3DAndCholeskyIn2D) {
   struct Case {
     const char* dimension;
-    const char* n;
+    const char* reuse;
     const char* expect;
   };
-  for (const Case& c : {Case{"system.dimension=3", "system.n=1000", "linear = 'cg'"},
-                        Case{"system.dimension=3", "system.n=300", "linear = 'cholesky'"},
-                        Case{"system.dimension=2", "system.n=1000", "linear = 'cholesky'"}}) {
+  for (const Case& c : {Case{"system.dimension=3", "solver.factor_reuse=1", "linear = 'cg'"},
+                        Case{"system.dimension=3", "solver.factor_reuse=2", "linear = 'cholesky'"},
+                        Case{"system.dimension=2", "solver.factor_reuse=1", "linear = 'cholesky'"}}) {
     const std::string dir = freshDir("auto_solver");
-    ASSERT_EQ(run({c.dimension, c.n, "system.phi=0.5", "run.strain_end=0", "output.progress_seconds=0"}, dir), 0);
-    EXPECT_NE(slurp(dir + "/scene.resolved.toml").find(c.expect), std::string::npos) << c.dimension << " " << c.n;
+    ASSERT_EQ(run({c.dimension, c.reuse, "system.n=300", "system.phi=0.5", "run.strain_end=0", "output.progress_seconds=0"}, dir), 0);
+    EXPECT_NE(slurp(dir + "/scene.resolved.toml").find(c.expect), std::string::npos) << c.dimension << " " << c.reuse;
     const std::string summary = slurp(dir + "/summary.json");
     const bool cg = std::string(c.expect) == "linear = 'cg'";
     EXPECT_EQ(jsonNumber(summary, "pcg_solves") > 0, cg) << summary;

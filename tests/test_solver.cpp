@@ -274,6 +274,53 @@ TEST(BlockJacobi, InvertsABlockDiagonalMatrixExactly) {
   EXPECT_THROW(makeBlockJacobi(3)->analyze(odd), std::logic_error);
 }
 
+namespace {
+// Block Jacobi seen as a preconditioner that couples all rows: conjugate gradients take the unfused path.
+class Opaque final : public LinearSolver {
+ public:
+  explicit Opaque(std::unique_ptr<LinearSolver> inner) : inner_(std::move(inner)) {}
+  void analyze(const SparsePattern& p) override { inner_->analyze(p); }
+  bool factorize(const std::vector<double>& v) override { return inner_->factorize(v); }
+  void solve(const double* rhs, double* x, int ncols) override { inner_->solve(rhs, x, ncols); }
+  std::string name() const override { return "opaque"; }
+
+ private:
+  std::unique_ptr<LinearSolver> inner_;
+};
+}  // namespace
+
+// The block-local path (z = M^-1 r inside the update pass) and the general one (a whole solve, then r.z)
+// give the same bits, on a 3D resistance matrix with its 6 x 6 blocks; CHOLMOD offers no row solve.
+TEST(BlockJacobi, FusedPreconditionerGivesTheSameBitsAsTheGeneralPath) {
+  Dynamics<6> dyn(fixture::squeezedPacking(3, 120, 0.55, 0.985), Model{}, makeCholmodSolver(), 0.3);
+  dyn.assemble();
+  const SparsePattern& pattern = dyn.layout().pattern;
+  const SymmetricCsr csr = SymmetricCsr::fromUpper(pattern, 6);
+  const int n = pattern.n;
+  std::vector<double> b(2 * n);
+  for (int i = 0; i < 2 * n; ++i) b[i] = std::cos(0.21 * i) + (i < n ? 0.3 : -0.1);
+  auto fused = makeBlockJacobi(6);
+  Opaque general(makeBlockJacobi(6));
+  EXPECT_EQ(fused->localBlock(), 6);
+  EXPECT_EQ(general.localBlock(), 0);
+  EXPECT_THROW(general.solveRows(b.data(), b.data(), 0, 6), std::logic_error);
+  std::vector<double> x[2];
+  int iterations[2];
+  LinearSolver* which[2] = {fused.get(), &general};
+  for (int k = 0; k < 2; ++k) {
+    which[k]->analyze(pattern);
+    ASSERT_TRUE(which[k]->factorize(dyn.matrixValues()));
+    PcgScratch scratch;
+    x[k].resize(2 * n);
+    const PcgResult r = preconditionedCg(csr, dyn.matrixValues(), *which[k], b.data(), x[k].data(), 2, 1e-10, 2000, scratch);
+    ASSERT_TRUE(r.converged);
+    EXPECT_GT(r.iterations, 10);
+    iterations[k] = r.iterations;
+  }
+  EXPECT_EQ(iterations[0], iterations[1]);
+  for (int i = 0; i < 2 * n; ++i) ASSERT_EQ(x[0][i], x[1][i]) << i;
+}
+
 TEST(BlockJacobi, ConjugateGradientsReachTheDirectSolutionWithTheSameBitsAtAnyThreadCount) {
   const int n = 6000;  // several reduction chunks
   const Banded m = banded(n, 1.5);
