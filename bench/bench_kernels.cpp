@@ -38,7 +38,8 @@ void PairUpdate(benchmark::State& st) {
   st.counters["pairs"] = s.size();
 }
 
-// Block-Jacobi conjugate gradients (solver.linear = "cg") on the scene's own two right-hand sides.
+// Block-Jacobi conjugate gradients (solver.linear = "cg", at the run default tolerance) on the scene's own two
+// right-hand sides.
 template <int D>
 struct CgSolve {
   std::vector<double> b, x;
@@ -60,7 +61,7 @@ struct CgSolve {
   }
   int run(const std::vector<double>& values) {
     jacobi->factorize(values);
-    return preconditionedCg(csr, values, *jacobi, b.data(), x.data(), 2, 1e-10, 5000, scratch).iterations;
+    return preconditionedCg(csr, values, *jacobi, b.data(), x.data(), 2, IterativeSolve{}.tolerance, 5000, scratch).iterations;
   }
 };
 
