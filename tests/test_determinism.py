@@ -13,7 +13,7 @@ import numpy as np
 thicket = sys.argv[1]
 failures, passed = [], []
 with tempfile.TemporaryDirectory() as tmp:
-    for d, n, phi, linear in ((2, 200, 0.77, "auto"), (3, 120, 0.55, "auto"), (3, 120, 0.55, "cg")):
+    for d, n, phi, linear in ((2, 200, 0.77, "auto"), (3, 120, 0.55, "cholesky"), (3, 120, 0.55, "cg")):
         scene = f"{tmp}/d{d}_{linear}.toml"
         with open(scene, "w") as f:
             f.write(f"[system]\ndimension = {d}\nn = {n}\nphi = {phi}\n[flow]\nstress = 10.0\n[run]\n"
@@ -35,7 +35,7 @@ with tempfile.TemporaryDirectory() as tmp:
                     ok = ok and np.array_equal(a["dynamics/position"][:], b["dynamics/position"][:])
         if ok and linear == "cg":  # the case is about conjugate gradients: they must have run
             ok = json.load(open(f"{runs[0][0]}/summary.json"))["pcg_solves"] > 0
-        solver = "conjugate gradients" if linear == "cg" else "Cholesky"
+        solver = "conjugate gradients" if linear == "cg" else "Cholesky"  # 2D "auto" is Cholesky
         print(("ok   " if ok else "FAIL ") + f"{d}D, {solver}: 1, 2 and 3 threads give bit-identical streams and final state")
         (passed if ok else failures).append(f"{d}D {linear}")
 print(f"determinism: {len(passed)} passed, {len(failures)} failed")

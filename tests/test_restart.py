@@ -101,7 +101,7 @@ with tempfile.TemporaryDirectory() as tmp:
     diff = same(ref3, half3)
     check(diff is None, f"factor reuse: half + resume equals the uninterrupted run bit for bit ({diff or 'identical'})")
 
-    # 3D, solved by block-Jacobi conjugate gradients (the 3D default from N = 1000): stateless between steps, so it resumes
+    # 3D, solved by block-Jacobi conjugate gradients (the 3D default): stateless between steps, so it resumes
     # bit for bit with no extra checkpoint data.
     scene3 = f"{tmp}/restart3d.toml"
     with open(scene3, "w") as f:
