@@ -129,7 +129,8 @@ int runScene(Scene s, const RunOptions& o) {
   if (s.pair_skin < 0) s.pair_skin = p.dimension == 2 ? 0.5 : 0.1;
   s.pair_skin = std::min(s.pair_skin, 0.999 * (0.5 * lmin - cut));
   // In 3D conjugate gradients beat the factorisation at every size and setting measured (N = 200 fresh to
-  // S3, 1 and 2 threads: 2.6-15x); in 2D Cholesky stays faster (S2 1.2x; bench/README.md, "fourth pass").
+  // S3, 1 and 2 threads: 2.1-6.2x up to N = 500, 11-13x on S3); in 2D Cholesky stays faster (S2 1.2x;
+  // bench/README.md, "fourth pass").
   if (s.solver_linear == "auto") s.solver_linear = p.dimension == 3 && s.factor_reuse == 1 ? "cg" : "cholesky";
   const ChiWeights weights = chiWeightsOf(s);  // reads the jamming table: bad input stops here
   if (!o.resume && !o.overwrite && fs::exists(fs::path(o.outDir) / "rheo.h5"))
