@@ -14,11 +14,21 @@ namespace {
 constexpr int kChunk = 512;
 constexpr int kGrain = 256;  // rows per task of the product
 
+void requireWholeBlocks(bool ok) {
+  if (!ok) throw std::logic_error("symmetric CSR: the pattern is not made of whole blocks");
+}
+
+// u.w over [lo, hi), in ascending order.
+double dotRange(const double* u, const double* w, int lo, int hi) {
+  double sum = 0;
+  for (int i = lo; i < hi; ++i) sum += u[i] * w[i];
+  return sum;
+}
+
 }  // namespace
 
 SymmetricCsr SymmetricCsr::fromUpper(const SparsePattern& pattern, int block) {
-  if (block < 1 || pattern.n % block != 0)
-    throw std::logic_error("symmetric CSR: the pattern is not made of whole blocks");
+  requireWholeBlocks(block >= 1 && pattern.n % block == 0);
   // the scalar rows of both triangles first, each in ascending column order
   const int n = pattern.n;
   std::vector<int> rowptr(n + 1, 0);
@@ -50,21 +60,19 @@ SymmetricCsr SymmetricCsr::fromUpper(const SparsePattern& pattern, int block) {
   a.source.resize(col.size());
   for (int i = 0; i < rows; ++i) {
     const int first = block * i, width = rowptr[first + 1] - rowptr[first];
-    if (width % block != 0) throw std::logic_error("symmetric CSR: the pattern is not made of whole blocks");
+    requireWholeBlocks(width % block == 0);
     const int base = static_cast<int>(a.col.size());
     for (int e = rowptr[first]; e < rowptr[first + 1]; e += block) {
-      if (col[e] % block != 0) throw std::logic_error("symmetric CSR: the pattern is not made of whole blocks");
+      requireWholeBlocks(col[e] % block == 0);
       a.col.push_back(col[e] / block);
     }
     a.rowptr[i + 1] = static_cast<int>(a.col.size());
     for (int r = 0; r < block; ++r) {
       const int row = first + r;
-      if (rowptr[row + 1] - rowptr[row] != width)
-        throw std::logic_error("symmetric CSR: the pattern is not made of whole blocks");
+      requireWholeBlocks(rowptr[row + 1] - rowptr[row] == width);
       for (int k = 0; k < width; ++k) {
         const int e = rowptr[row] + k, b = base + k / block, c = k % block;
-        if (col[e] != block * a.col[b] + c)
-          throw std::logic_error("symmetric CSR: the pattern is not made of whole blocks");
+        requireWholeBlocks(col[e] == block * a.col[b] + c);
         a.source[(static_cast<std::size_t>(b) * block + c) * block + r] = source[e];
       }
     }
@@ -169,8 +177,7 @@ void symmetricMultiply(const SymmetricCsr& a, const std::vector<double>& full, c
 
 // Each iteration is three parallel passes over both columns together: q = A p with p.q; the update of x and
 // r with r.r, and for a block-local preconditioner z = M^-1 r with r.z (otherwise two more passes); the new
-// direction. Every sum runs over fixed chunks of whole
-// block rows, joined in chunk order.
+// direction. Every sum runs over fixed chunks of whole block rows, joined in chunk order.
 PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upperValues,
                            LinearSolver& preconditioner, const double* b, double* x, int ncols, double tolerance,
                            int maxIterations, PcgScratch& s) {
@@ -193,8 +200,7 @@ PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upp
   auto columnDots = [&](const double* u, const double* w) {  // u.w per column
     return orderedReduce(n, chunk, Sums{}, [&](int lo, int hi) {
       Sums d;
-      for (int c = 0; c < ncols; ++c)
-        for (int i = lo; i < hi; ++i) d.v[c] += u[at(c, i)] * w[at(c, i)];
+      for (int c = 0; c < ncols; ++c) d.v[c] = dotRange(u + at(c, 0), w + at(c, 0), lo, hi);
       return d;
     }, add);
   };
@@ -239,8 +245,7 @@ PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upp
     const Sums pq = orderedReduce(rows, chunkRows, Sums{}, [&](int lo, int hi) {  // q = A p, and p.q
       product(a, s.full.data(), p, q, ncols, lo, hi);
       Sums d;
-      for (int c = 0; c < ncols; ++c)
-        for (int i = lo * block; i < hi * block; ++i) d.v[c] += p[at(c, i)] * q[at(c, i)];
+      for (int c = 0; c < ncols; ++c) d.v[c] = dotRange(p + at(c, 0), q + at(c, 0), lo * block, hi * block);
       return d;
     }, add);
     for (int c = 0; c < ncols; ++c) {
@@ -260,7 +265,7 @@ PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upp
         }
         if (!local) continue;
         preconditioner.solveRows(r + at(c, 0), z + at(c, 0), lo, hi);
-        for (int i = lo; i < hi; ++i) d.v[kMaxColumns + c] += r[at(c, i)] * z[at(c, i)];
+        d.v[kMaxColumns + c] = dotRange(r + at(c, 0), z + at(c, 0), lo, hi);
       }
       return d;
     }, add);
