@@ -2,7 +2,7 @@
 """Speed-accuracy frontier (issue 6): a converged reference for a 2D N = 500 frictional scene (phi = 0.76,
 mu = 1, sigma/sigma0 = 10; Euler with disp_max 2.5e-4) and runs that trade accuracy for speed: the step
 (disp_max), the integrator, the lubrication cutoff xi_max, the contact stiffness, the h_min regularisation,
-factor reuse (PCG on the last factor), the tolerance of block-Jacobi conjugate gradients (solver.linear = "cg",
+factor reuse (PCG on the last factor), implicit contact springs (contact.springs), the tolerance of block-Jacobi conjugate gradients (solver.linear = "cg",
 the 3D default) and an exact change (supernode setting) whose difference is chaos only. For each: steady-state eta_r and chi with block error
 bars against the reference, and CPU seconds per unit strain (the process's user + system time, less
 sensitive than wall time to a shared machine). Writes OUT/frontier.csv and OUT/frontier.png.
@@ -53,6 +53,9 @@ RUNS = [  # name, --set overrides; the first is the reference
     ("block-Jacobi cg, tolerance 1e-5", ["solver.linear=\"cg\"", "solver.cg_tolerance=1e-5"]),
     ("block-Jacobi cg, tolerance 1e-6", ["solver.linear=\"cg\"", "solver.cg_tolerance=1e-6"]),
     ("block-Jacobi cg, tolerance 1e-8 (3D default)", ["solver.linear=\"cg\""]),
+    ("implicit springs, disp_max 1e-3", ["contact.springs=\"implicit\""]),
+    ("implicit springs, disp_max 2e-3", ["contact.springs=\"implicit\"", "run.disp_max=2e-3"]),
+    ("implicit springs, disp_max 4e-3", ["contact.springs=\"implicit\"", "run.disp_max=4e-3"]),
 ]
 
 

@@ -128,7 +128,7 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
     putL(lg, "rigidity_records", L.rigidityRecords);
     for (auto [n, v] : {std::pair{"strain0", L.strain0}, {"next_out", L.nextOut}, {"next_snapshot", L.nextSnapshot}, {"next_rigidity", L.nextRigidity},
                         {"disp_max", L.dispMax}, {"last_dt", L.lastDt}, {"last_record_strain", L.lastRecordStrain},
-                        {"stiffness_average", L.stiffnessAverage}, {"scene_disp_max", L.sceneDispMax}})
+                        {"stiffness_average", L.stiffnessAverage}, {"scene_disp_max", L.sceneDispMax}, {"spring_dt", L.springDt}})
       putS(lg, n, v);
     History h = L.hist;
     for (int k = 0; k < kHistorySeries; ++k) putD(lg, kHistory[k], *historySeries(h, k));
@@ -197,8 +197,8 @@ Checkpoint readCheckpoint(const std::string& path) {
   tDigest = 0;
   try {
     const long version = r.l(f, "format_version");
-    if (version != kCheckpointVersion && version != 2)
-      throw InputError(path + ": checkpoint format version " + std::to_string(version) + ", this thicket reads 2 and " +
+    if (version < 2 || version > kCheckpointVersion)
+      throw InputError(path + ": checkpoint format version " + std::to_string(version) + ", this thicket reads 2 to " +
                        std::to_string(kCheckpointVersion));
     const auto scene = r.i(f, "scene");
     c.scene.assign(scene.begin(), scene.end());
@@ -219,6 +219,7 @@ Checkpoint readCheckpoint(const std::string& path) {
     L.lastRecordStrain = r.s(lg, "last_record_strain");
     L.stiffnessAverage = r.s(lg, "stiffness_average");
     L.sceneDispMax = r.s(lg, "scene_disp_max");
+    if (version >= 4) L.springDt = r.s(lg, "spring_dt");  // older runs had explicit springs
     for (int k = 0; k < kHistorySeries; ++k) *historySeries(L.hist, k) = r.d(lg, kHistory[k]);
     DynamicsState& D = c.dyn;
     D.packing.dimension = static_cast<int>(r.l(dg, "dimension"));

@@ -11,13 +11,14 @@
 
 namespace thicket {
 
-constexpr int kCheckpointVersion = 3;  // 2: rigidity records; 3: the reused factor's matrix (2 still read)
+constexpr int kCheckpointVersion = 4;  // 2: rigidity records; 3: the reused factor's matrix; 4: spring_dt (2, 3 still read)
 
 struct LoopState {
   long step = 0;
   double strain0 = 0, nextOut = 0, nextSnapshot = 0, dispMax = 0, lastDt = 0, lastRecordStrain = 0;
   double stiffnessAverage = -1;
   double sceneDispMax = 0;  // run.disp_max the run was started or last continued with
+  double springDt = 0;       // contact.springs = "implicit": the step the next evaluation linearises over
   long records = 0, snapshots = 0, rigidityRecords = 0;
   double nextRigidity = -1;  // < 0: at the first record
   History hist;

@@ -42,6 +42,7 @@ const std::vector<KeyInfo>& keyTable() {
       {"contact.target_overlap", &Scene::target_overlap, {}},
       {"contact.kt_ratio", &Scene::kt_ratio, {}},
       {"contact.relaxation_time", &Scene::relaxation_time, {}},
+      {"contact.springs", &Scene::springs, {"explicit", "implicit"}},
       {"lubrication.model", &Scene::model, {"tangential", "normal", "none"}},
       {"lubrication.max_gap", &Scene::max_gap, {}},
       {"lubrication.regularization", &Scene::regularization, {}},

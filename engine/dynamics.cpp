@@ -64,7 +64,7 @@ template <int D>
 void Dynamics<D>::assemble() {
   {
     Timers::Scope t(timers_, Region::kAssembly);
-    assembleResistance<D>(layout_, pairs_, packing_.radius, model_.drag, values_, scratch_);
+    assembleResistance<D>(layout_, pairs_, packing_.radius, model_, values_, scratch_);
   }
   if (!analysed_ && !iterative_.enabled) analyseDirect();  // conjugate gradients analyse only to fall back
 }

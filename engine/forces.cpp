@@ -3,6 +3,7 @@
 
 
 #include "engine/dofs.h"
+#include "engine/hydro.h"
 #include "kernels/friction.h"
 
 namespace thicket {
@@ -27,9 +28,10 @@ void pairWrenches(const PairSet& p, const Box& box, const std::vector<Vec3>& x, 
         c.Fi = -fn * n + p.tangential[k];  // tangential: zero unless state >= 2 (physics.md §3.5)
         c.Fj = -c.Fi;
         if (p.state[k] >= contact::kLocked) friction::contactTorques(n, a[i], a[j], p.tangential[k], c.Ti, c.Tj);
-        // -R^d U_inf with total affine velocities of i and of j's image (physics.md §3.6)
+        // -R^d U_inf with total affine velocities of i and of j's image (physics.md §3.6); an implicit spring
+        // (kernels/contact.h) resists the total motion in the same way, with these torques exactly
         const Vec3 uj = unitAffineVelocity(x[j]) + Vec3(p.zOffset[k] * box.lz, 0, 0);
-        const Vec3 fd = contact::dashpotForceOnI(p.resistance[k], n, unitAffineVelocity(x[i]), w, uj, w);
+        const Vec3 fd = contact::dashpotForceOnI(pairResistance(p, k, a, m), n, unitAffineVelocity(x[i]), w, uj, w);
         h.Fi = fd;
         h.Fj = -fd;
         if (m.tangential() || m.friction) {  // c_t > 0: contact-point torque approximation

@@ -29,9 +29,16 @@ BlockLayout<D> BlockLayout<D>::build(const PairList& pairs, int n) {
   return L;
 }
 
+lub::ResistanceScalars pairResistance(const PairSet& pairs, int k, const std::vector<double>& radius, const Model& m) {
+  if (m.springStep <= 0 || pairs.kind[k] != PairKind::kContact) return pairs.resistance[k];
+  const double ai = radius[pairs.list.first[k]], aj = radius[pairs.list.second[k]];
+  return contact::withSpringStep(pairs.resistance[k], springStepOf(m, pairs.state[k], 0.5 * (ai + aj)), ai, aj);
+}
+
 template <int D>
 void assembleResistance(const BlockLayout<D>& L, const PairSet& pairs, const std::vector<double>& radius,
-                        double drag, std::vector<double>& values, AssemblyScratch<D>& s) {
+                        const Model& m, std::vector<double>& values, AssemblyScratch<D>& s) {
+  const double drag = m.drag;
   const int np = pairs.size(), n = static_cast<int>(radius.size());
   values.resize(L.pattern.nnz());
   s.diagFirst.resize(np);
@@ -41,7 +48,7 @@ void assembleResistance(const BlockLayout<D>& L, const PairSet& pairs, const std
       const int j = pairs.list.second[p];
       Block<D> off = Block<D>::Zero();
       if (pairs.kind[p] != PairKind::kIdle) {
-        const auto& res = pairs.resistance[p];
+        const lub::ResistanceScalars res = pairResistance(pairs, p, radius, m);
         const Vec3& nv = pairs.normal[p];
         off = lub::subBlock<D>(res, nv, 0, 1);  // rows of i, columns of j
         s.diagFirst[p] = lub::subBlock<D>(res, nv, 0, 0);
@@ -69,7 +76,8 @@ void assembleResistance(const BlockLayout<D>& L, const PairSet& pairs, const std
 }
 
 template <int D>
-Eigen::MatrixXd denseResistance(const PairSet& pairs, const std::vector<double>& radius, double drag) {
+Eigen::MatrixXd denseResistance(const PairSet& pairs, const std::vector<double>& radius, const Model& m) {
+  const double drag = m.drag;
   const int n = static_cast<int>(radius.size());
   Eigen::MatrixXd R = Eigen::MatrixXd::Zero(D * n, D * n);
   for (int i = 0; i < n; ++i)
@@ -79,18 +87,18 @@ Eigen::MatrixXd denseResistance(const PairSet& pairs, const std::vector<double>&
     const int ij[2] = {pairs.list.first[p], pairs.list.second[p]};
     for (int al = 0; al < 2; ++al)
       for (int be = 0; be < 2; ++be)
-        R.block<D, D>(D * ij[al], D * ij[be]) += lub::subBlock<D>(pairs.resistance[p], pairs.normal[p], al, be);
+        R.block<D, D>(D * ij[al], D * ij[be]) += lub::subBlock<D>(pairResistance(pairs, p, radius, m), pairs.normal[p], al, be);
   }
   return R;
 }
 
 template struct BlockLayout<3>;
 template struct BlockLayout<6>;
-template void assembleResistance<3>(const BlockLayout<3>&, const PairSet&, const std::vector<double>&, double,
+template void assembleResistance<3>(const BlockLayout<3>&, const PairSet&, const std::vector<double>&, const Model&,
                                     std::vector<double>&, AssemblyScratch<3>&);
-template void assembleResistance<6>(const BlockLayout<6>&, const PairSet&, const std::vector<double>&, double,
+template void assembleResistance<6>(const BlockLayout<6>&, const PairSet&, const std::vector<double>&, const Model&,
                                     std::vector<double>&, AssemblyScratch<6>&);
-template Eigen::MatrixXd denseResistance<3>(const PairSet&, const std::vector<double>&, double);
-template Eigen::MatrixXd denseResistance<6>(const PairSet&, const std::vector<double>&, double);
+template Eigen::MatrixXd denseResistance<3>(const PairSet&, const std::vector<double>&, const Model&);
+template Eigen::MatrixXd denseResistance<6>(const PairSet&, const std::vector<double>&, const Model&);
 
 }  // namespace thicket

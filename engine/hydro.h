@@ -42,13 +42,17 @@ struct AssemblyScratch {
   std::vector<Block<D>> diagFirst, diagSecond;
 };
 
-// R_FU values for the layout's pattern (TBB: pair blocks in parallel, then per-particle gathers).
+// R_FU values for the layout's pattern (TBB: pair blocks in parallel, then per-particle gathers): the one-body
+// drag (m.drag), lubrication and dashpots from the pair set, and the implicit springs of m.springStep.
 template <int D>
 void assembleResistance(const BlockLayout<D>& layout, const PairSet& pairs, const std::vector<double>& radius,
-                        double drag, std::vector<double>& values, AssemblyScratch<D>& scratch);
+                        const Model& m, std::vector<double>& values, AssemblyScratch<D>& scratch);
 
 // The dense R_FU built serially from the same pair set (test oracle).
 template <int D>
-Eigen::MatrixXd denseResistance(const PairSet& pairs, const std::vector<double>& radius, double drag);
+Eigen::MatrixXd denseResistance(const PairSet& pairs, const std::vector<double>& radius, const Model& m);
+
+// The R_FU scalars of listed pair k: its lubrication or dashpot, plus a contact's implicit spring.
+lub::ResistanceScalars pairResistance(const PairSet& pairs, int k, const std::vector<double>& radius, const Model& m);
 
 }  // namespace thicket

@@ -17,9 +17,19 @@ struct Model {
   friction::Parameters frictionLaw;  // law, cap, mu, kt, F0 (physics.md §3.3-§3.4)
   bool einstein = true;      // (1 + 5 phi/2) on the solvent stress (§5.3)
   bool rotationalYH = true;  // Y^H (paper) or Y^M (LF_DEM) in the rotational stresslet (§2.7)
+  // contact.springs = "implicit": the step dt over which the springs are taken implicitly in the next
+  // evaluation (kernels/contact.h, SpringStep); 0: explicit springs, as LF_DEM
+  double springStep = 0;
 
   bool tangential() const { return lubrication == LubricationModel::kTangential; }
   double rangeFactor() const { return 2.0 + maxGap; }
 };
+
+// The implicit-spring coefficients of a contact in the given state (zero with explicit springs).
+inline contact::SpringStep springStepOf(const Model& m, int state, double abar) {
+  if (m.springStep <= 0) return {};
+  const double ct = state == contact::kLocked ? m.frictionLaw.kt * abar * m.springStep : 0.0;
+  return {m.kn * abar * m.springStep, ct};
+}
 
 }  // namespace thicket

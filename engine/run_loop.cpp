@@ -121,6 +121,7 @@ class RunLoop {
     while (true) {
       periodicCheckpoint(firstStep);
       if (!rollback_.valid || L_.step - rollback_.loop.step >= kRollbackSteps) keepRollback();
+      if (s_.springs == "implicit") dyn_.setSpringStep(L_.springDt);
       const Evaluation ev = dyn_.evaluate(flow_);
       if (!ev.ok) {
         stop(ev.failure.rfind("factorisation", 0) == 0 ? "factorisation_failed" : "diverged", ev.failure);
@@ -231,6 +232,13 @@ class RunLoop {
     }
     double dt = adaptiveStep(L_.dispMax, ev.maxSpeed, ev.maxSliding, ev.shearRate);
     if (s_.dt_max > 0) dt = std::min(dt, s_.dt_max);
+    if (s_.springs == "implicit") {
+      // The springs of this evaluation were linearised over L_.springDt (0 at the start: explicit). Never
+      // step further than that; the next evaluation linearises over this one's adaptive step.
+      const double rule = dt;
+      if (L_.springDt > 0) dt = std::min(dt, L_.springDt);
+      L_.springDt = rule;
+    }
     if (s_.dt_min > 0 && dt < s_.dt_min) {
       stop("timestep_collapse", "the time step " + std::to_string(dt) + " fell below run.dt_min");
       return false;

@@ -31,6 +31,7 @@ struct Scene {
   double target_overlap = 0.03;    // for "adaptive"
   double kt_ratio = 0.5;           // kt/kn
   double relaxation_time = 1e-3;   // contact dashpot t_r in t*; <= 0: lubrication value at contact
+  std::string springs = "explicit";  // "explicit" (LF_DEM) or "implicit" (linearised backward Euler, Euler only)
   // [lubrication]
   std::string model = "tangential";  // "tangential" (squeeze+shear+pump), "normal" (squeeze only), "none"
   double max_gap = 0.5;            // xi_max

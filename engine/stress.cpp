@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "engine/forces.h"
+#include "engine/hydro.h"
 #include "kernels/stresslet.h"
 
 namespace thicket {
@@ -28,7 +29,7 @@ StressSplit stressSplit(const PairSet& p, const Box& box, const std::vector<Vec3
         s.S1 = stresslet::strainStresslet(g, f, n, E, tan) +
                stresslet::velocityStresslet(g, f, n, v.uR[i], v.wR[i], v.uR[j], v.wR[j], tan, m.rotationalYH);
       } else if (p.kind[k] == PairKind::kContact) {
-        const auto& d = p.resistance[k];
+        const lub::ResistanceScalars d = pairResistance(p, k, a, m);  // dashpot, and an implicit spring
         const double abar = 0.5 * (a[i] + a[j]);
         const Vec3 spring = -contact::normalSpringForce(m.kn, abar, p.gap[k]) * n + p.tangential[k];
         const Vec3 dash0 = contact::dashpotForceOnI(d, n, v.uC[i], v.wC[i], v.uC[j], v.wC[j]);

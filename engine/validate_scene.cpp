@@ -36,6 +36,8 @@ void validateScene(Scene& s) {
           "= \"stress\" needs flow.control = \"stress\"");
   require(s, s.target_overlap > 0 && s.target_overlap < 0.5, "contact.target_overlap", "must be in (0, 0.5)");
   require(s, s.kt_ratio > 0, "contact.kt_ratio", "must be > 0");
+  require(s, s.springs == "explicit" || s.integrator == "euler", "contact.springs",
+          "= \"implicit\" needs run.integrator = \"euler\" (the springs are linearised over one Euler step)");
   if (s.model == "tangential")
     require(s, s.max_gap > 0 && s.max_gap < 1, "lubrication.max_gap",
             "must be in (0, 1) with the tangential model (the log terms turn negative at 1)");

@@ -37,4 +37,46 @@ inline Vec3 dashpotForceOnI(const lub::ResistanceScalars& d, const Vec3& n, cons
   return -apply(0, Ui) - apply(1, Uj) - d.YB[0] * n.cross(Wi) - d.YB[2] * n.cross(Wj);
 }
 
+// Linearised backward-Euler springs (contact.springs = "implicit"). Over a step dt the normal spring force
+// changes by -kn abar dt times the normal relative velocity and a locked tangential spring by kt abar dt
+// times the contact-point sliding velocity (kernels/friction.h), both of the total motion. Moved to the
+// left-hand side this is a dashpot of coefficients
+//   c_n = kn abar dt,   c_t = kt abar dt (locked contacts only; 0 otherwise)
+// on the relative velocity at the contact point, whose exact 12x12 block has the lubrication layout
+// (physics.md §2.4, index(alpha, beta) order 11, 12, 21, 22):
+//   XA = c_n (1, -1, -1, 1),  YA = c_t (1, -1, -1, 1),  YB = c_t (-a_i, a_i, -a_j, a_j),
+//   YC = c_t (a_i^2, a_i a_j, a_i a_j, a_j^2).
+// Its force on i is dashpotForceOnI with these scalars, and its torques are exactly a_i n x F_i, a_j n x F_i.
+struct SpringStep {
+  double cn = 0, ct = 0;
+};
+inline lub::ResistanceScalars springStepResistance(const SpringStep& s, double ai, double aj) {
+  lub::ResistanceScalars r{};
+  const double sign[4] = {1.0, -1.0, -1.0, 1.0};
+  for (int k = 0; k < 4; ++k) {
+    r.XA[k] = s.cn * sign[k];
+    r.YA[k] = s.ct * sign[k];
+  }
+  r.YB[0] = -s.ct * ai;
+  r.YB[1] = s.ct * ai;
+  r.YB[2] = -s.ct * aj;
+  r.YB[3] = s.ct * aj;
+  r.YC[0] = s.ct * ai * ai;
+  r.YC[1] = r.YC[2] = s.ct * ai * aj;
+  r.YC[3] = s.ct * aj * aj;
+  return r;
+}
+// A contact's resistance scalars with its spring step added.
+inline lub::ResistanceScalars withSpringStep(lub::ResistanceScalars r, const SpringStep& s, double ai, double aj) {
+  if (s.cn == 0.0 && s.ct == 0.0) return r;
+  const lub::ResistanceScalars k = springStepResistance(s, ai, aj);
+  for (int c = 0; c < 4; ++c) {
+    r.XA[c] += k.XA[c];
+    r.YA[c] += k.YA[c];
+    r.YB[c] += k.YB[c];
+    r.YC[c] += k.YC[c];
+  }
+  return r;
+}
+
 }  // namespace thicket::contact

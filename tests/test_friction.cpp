@@ -3,6 +3,7 @@
 // contact history across rebuilds and the sheared boundary.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <random>
 
 #include "engine/dynamics.h"
@@ -136,6 +137,77 @@ TEST(Friction, OverlapRelaxationTime) {
     EXPECT_NEAR(-d.pairs().gap[0], overlap, 1e-9);
     EXPECT_NEAR(-d.pairs().gap[0], delta0 * std::exp(-1.0), 0.01 * delta0 * std::exp(-1.0));
   }
+}
+
+// contact.springs = "implicit" (kernels/contact.h): the spring step's 12x12 block is the exact linearisation
+// of the springs over dt. R u = -(F_i, T_i, F_j, T_j) with F_i = c_n (n.(U_j - U_i)) n + c_t v_t (v_t the
+// contact-point sliding velocity), F_j = -F_i, T = a n x F_i; dashpotForceOnI with its scalars gives the same
+// F_i; the block is symmetric positive semi-definite; the monolayer block is its in-plane part.
+TEST(Friction, ImplicitSpringBlockIsTheLinearisedSpring) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::normal_distribution<double> g;
+  auto vec = [&] { return Vec3(g(rng), g(rng), g(rng)); };
+  for (int trial = 0; trial < 20; ++trial) {
+    const bool monolayer = trial % 2 == 1;
+    Vec3 n = vec();
+    if (monolayer) n.y() = 0;
+    n.normalize();
+    const double ai = 0.8 + 0.6 * u01(rng), aj = 0.8 + 0.6 * u01(rng);
+    const contact::SpringStep k{1 + 9 * u01(rng), trial % 5 == 0 ? 0.0 : 1 + 4 * u01(rng)};
+    const lub::ResistanceScalars r = contact::springStepResistance(k, ai, aj);
+    Eigen::Matrix<double, 12, 12> R;
+    for (int al = 0; al < 2; ++al)
+      for (int be = 0; be < 2; ++be) R.block<6, 6>(6 * al, 6 * be) = lub::subBlock6(r, n, al, be);
+    Vec3 Ui = vec(), Wi = vec(), Uj = vec(), Wj = vec();
+    if (monolayer) {
+      Ui.y() = Uj.y() = 0;
+      Wi.x() = Wi.z() = Wj.x() = Wj.z() = 0;
+    }
+    Eigen::Matrix<double, 12, 1> x;
+    x << Ui, Wi, Uj, Wj;
+    const Vec3 Fi = k.cn * n.dot(Uj - Ui) * n + k.ct * friction::slidingVelocity(n, ai, aj, Ui, Wi, Uj, Wj);
+    Eigen::Matrix<double, 12, 1> f;
+    f << Fi, ai * n.cross(Fi), -Fi, aj * n.cross(Fi);
+    const double scale = (k.cn + k.ct) * x.norm();
+    EXPECT_LT((R * x + f).norm(), 1e-12 * scale) << "trial " << trial;
+    EXPECT_LT((contact::dashpotForceOnI(r, n, Ui, Wi, Uj, Wj) - Fi).norm(), 1e-12 * scale);
+    EXPECT_LT((R - R.transpose()).cwiseAbs().maxCoeff(), 1e-14 * (k.cn + k.ct));
+    using Solver = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>>;
+    EXPECT_GT(Solver(R).eigenvalues().minCoeff(), -1e-12 * (k.cn + k.ct));
+    if (monolayer) {  // (u_x, u_z, omega_y) of each particle
+      Eigen::Matrix<double, 6, 6> R3;
+      for (int al = 0; al < 2; ++al)
+        for (int be = 0; be < 2; ++be) R3.block<3, 3>(3 * al, 3 * be) = lub::subBlock3(r, n, al, be);
+      Eigen::Matrix<double, 6, 1> x3, f3;
+      x3 << Ui.x(), Ui.z(), Wi.y(), Uj.x(), Uj.z(), Wj.y();
+      f3 << f(0), f(2), f(4), f(6), f(8), f(10);
+      EXPECT_LT((R3 * x3 + f3).norm(), 1e-12 * scale) << "trial " << trial;
+    }
+  }
+}
+
+// The same pressed pair with implicit springs: over each step the spring acts as a dashpot of kn abar dt, so
+// an Euler step multiplies the overlap by exactly tau/(tau + dt), stable at any step. Explicit Euler at
+// dt = 5 tau multiplies it by 1 - 5 = -4: the pair jumps apart to a gap of 4 delta0.
+TEST(Friction, ImplicitSpringsRelaxThePressedPairAtAnyStep) {
+  Model m = frictionalModel(2000.0);
+  const double tau = m.relaxationTime + 1.0 / (2 * m.kn), delta0 = 0.01;
+  for (double dt : {tau / 100, 5 * tau}) {
+    Dynamics<3> d(pair2D(Vec3(10, 0, 15), Vec3(12 - delta0, 0, 15)), m, makeCholmodSolver(), 0.0);
+    double overlap = delta0;
+    for (int k = 0; k < 4; ++k) {
+      d.setSpringStep(dt);
+      ASSERT_TRUE(d.evaluate(FlowControl{false, 0, 0.0}).ok);
+      d.advance(dt, 0.0);
+      overlap *= tau / (tau + dt);
+      EXPECT_NEAR(-d.pairs().gap[0], overlap, 1e-12) << "dt/tau " << dt / tau << " step " << k;
+    }
+  }
+  Dynamics<3> d(pair2D(Vec3(10, 0, 15), Vec3(12 - delta0, 0, 15)), m, makeCholmodSolver(), 0.0);
+  ASSERT_TRUE(d.evaluate(FlowControl{false, 0, 0.0}).ok);
+  d.advance(5 * tau, 0.0);
+  EXPECT_NEAR(d.pairs().gap[0], 4 * delta0, 1e-12);
 }
 
 // Pressed and sheared: a 3D pair along the vorticity axis under shear (rate control) relaxes with the same

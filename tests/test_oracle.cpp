@@ -37,8 +37,7 @@ Eigen::MatrixXd denseFromSparse(const BlockLayout<D>& L, const std::vector<doubl
 }
 
 template <int D>
-void checkAssemblyAndSolve(const Packing& p) {
-  Model m;
+void checkAssemblyAndSolve(const Packing& p, const Model& m = Model{}) {
   const PairSet pairs = pairSetFor(p, m);
   ASSERT_GT(countKind(pairs, PairKind::kContact), 0);
   ASSERT_GT(countKind(pairs, PairKind::kLubrication), 0);
@@ -46,9 +45,9 @@ void checkAssemblyAndSolve(const Packing& p) {
   const auto L = BlockLayout<D>::build(pairs.list, p.size());
   std::vector<double> values;
   AssemblyScratch<D> scratch;
-  assembleResistance<D>(L, pairs, p.radius, m.drag, values, scratch);
+  assembleResistance<D>(L, pairs, p.radius, m, values, scratch);
   const Eigen::MatrixXd sparse = denseFromSparse(L, values);
-  const Eigen::MatrixXd dense = denseResistance<D>(pairs, p.radius, m.drag);
+  const Eigen::MatrixXd dense = denseResistance<D>(pairs, p.radius, m);
   EXPECT_LT((sparse - dense).cwiseAbs().maxCoeff(), 1e-10 * dense.cwiseAbs().maxCoeff());
   EXPECT_LT((dense - dense.transpose()).cwiseAbs().maxCoeff(), 1e-12 * dense.cwiseAbs().maxCoeff());
   Eigen::LLT<Eigen::MatrixXd> llt(dense);
@@ -111,25 +110,46 @@ TEST(Oracle, AssemblyAndCholmodSolve3D) {
     if (c.dimension == 3) checkAssemblyAndSolve<6>(squeezedPacking(3, c.n, c.phi, 0.985));
 }
 
-// The 3-unknown monolayer solve equals the 6-unknown solve of the same packing (physics.md §2.8).
+// The same with friction and implicit springs (contact.springs = "implicit"): their blocks are assembled in
+// parallel as in the dense build, and the matrix stays positive definite.
+Model frictionalImplicitSprings() {
+  Model m;
+  m.friction = true;
+  m.frictionLaw.kt = 0.5 * m.kn;
+  m.springStep = 2e-3;
+  return m;
+}
+
+TEST(Oracle, AssemblyAndCholmodSolveWithImplicitSprings) {
+  const Model m = frictionalImplicitSprings();
+  const Packing p2 = squeezedPacking(2, 100, 0.75, 0.985), p3 = squeezedPacking(3, 100, 0.5, 0.985);
+  const PairSet s2 = pairSetFor(p2, m);
+  ASSERT_GT(std::count(s2.state.begin(), s2.state.end(), contact::kLocked), 0);  // tangential springs too
+  checkAssemblyAndSolve<3>(p2, m);
+  checkAssemblyAndSolve<6>(p3, m);
+}
+
+// The 3-unknown monolayer solve equals the 6-unknown solve of the same packing (physics.md §2.8), also with
+// friction and implicit springs.
 TEST(Oracle, MonolayerThreeUnknownsEqualSix) {
   const Packing p = squeezedPacking(2, 100, 0.75, 0.985);
-  Model m;
-  Dynamics<3> d3(p, m, makeCholmodSolver(), 0.3);
-  Dynamics<6> d6(p, m, makeCholmodSolver(), 0.3);
-  FlowControl flow{true, 1.0 / (6 * M_PI), 0};
-  const Evaluation e3 = d3.evaluate(flow), e6 = d6.evaluate(flow);
-  ASSERT_TRUE(e3.ok && e6.ok);
-  EXPECT_NEAR(e3.shearRate, e6.shearRate, 1e-10 * std::abs(e6.shearRate));
-  EXPECT_LT((e3.stress - e6.stress).norm(), 1e-10 * e6.stress.norm());
-  double scale = 0, diff = 0, outOfPlane = 0;
-  for (int i = 0; i < p.size(); ++i) {
-    scale = std::max(scale, d6.velocity()[i].norm() + d6.angularVelocity()[i].norm());
-    diff = std::max(diff, (d3.velocity()[i] - d6.velocity()[i]).norm() +
-                              (d3.angularVelocity()[i] - d6.angularVelocity()[i]).norm());
-    outOfPlane = std::max({outOfPlane, std::abs(d6.velocity()[i].y()), std::abs(d6.angularVelocity()[i].x()),
-                           std::abs(d6.angularVelocity()[i].z())});
+  for (const Model& m : {Model{}, frictionalImplicitSprings()}) {
+    Dynamics<3> d3(p, m, makeCholmodSolver(), 0.3);
+    Dynamics<6> d6(p, m, makeCholmodSolver(), 0.3);
+    FlowControl flow{true, 1.0 / (6 * M_PI), 0};
+    const Evaluation e3 = d3.evaluate(flow), e6 = d6.evaluate(flow);
+    ASSERT_TRUE(e3.ok && e6.ok);
+    EXPECT_NEAR(e3.shearRate, e6.shearRate, 1e-10 * std::abs(e6.shearRate));
+    EXPECT_LT((e3.stress - e6.stress).norm(), 1e-10 * e6.stress.norm());
+    double scale = 0, diff = 0, outOfPlane = 0;
+    for (int i = 0; i < p.size(); ++i) {
+      scale = std::max(scale, d6.velocity()[i].norm() + d6.angularVelocity()[i].norm());
+      diff = std::max(diff, (d3.velocity()[i] - d6.velocity()[i]).norm() +
+                                (d3.angularVelocity()[i] - d6.angularVelocity()[i]).norm());
+      outOfPlane = std::max({outOfPlane, std::abs(d6.velocity()[i].y()), std::abs(d6.angularVelocity()[i].x()),
+                             std::abs(d6.angularVelocity()[i].z())});
+    }
+    EXPECT_LT(diff, 1e-10 * scale);
+    EXPECT_LT(outOfPlane, 1e-12 * scale);
   }
-  EXPECT_LT(diff, 1e-10 * scale);
-  EXPECT_LT(outOfPlane, 1e-12 * scale);
 }

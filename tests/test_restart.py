@@ -101,6 +101,20 @@ with tempfile.TemporaryDirectory() as tmp:
     diff = same(ref3, half3)
     check(diff is None, f"factor reuse: half + resume equals the uninterrupted run bit for bit ({diff or 'identical'})")
 
+    # Implicit springs: the checkpoint carries the step the next evaluation linearises the springs over
+    # (loop/spring_dt), so the resumed run continues bit for bit.
+    imp = ("--set", 'contact.springs="implicit"', "--set", "run.disp_max=2e-3")
+    ref_imp, half_imp = f"{tmp}/ref_implicit", f"{tmp}/half_implicit"
+    check(run(scene, "--out", ref_imp, *imp).returncode == 0, "uninterrupted run with implicit springs")
+    check(run(scene, "--out", half_imp, *imp, "--set", "run.strain_end=0.15").returncode == 0, "first half, implicit springs")
+    with h5py.File(f"{half_imp}/checkpoint.h5") as h:
+        check(h["loop/spring_dt"][()][0] > 0, "the checkpoint keeps the spring step")
+    check(run("--resume", half_imp, "--set", "run.strain_end=0.3").returncode == 0, "resume, implicit springs")
+    diff = same(ref_imp, half_imp)
+    check(diff is None, f"implicit springs: half + resume equals the uninterrupted run bit for bit ({diff or 'identical'})")
+    steps = [json.load(open(f"{d}/summary.json"))["steps"] for d in (ref, ref_imp)]
+    check(steps[0] != steps[1], f"implicit springs take other steps than explicit ones ({steps[1]} against {steps[0]})")
+
     # 3D, solved by block-Jacobi conjugate gradients (the 3D default): stateless between steps, so it resumes
     # bit for bit with no extra checkpoint data.
     scene3 = f"{tmp}/restart3d.toml"
