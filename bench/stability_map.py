@@ -1,10 +1,12 @@
 #!/usr/bin/python3
-"""Stability map (issue 6): which (disp_max, kn) pairs stay stable, for Euler and predictor-corrector, on a
+"""Stability map (issue 6): which (disp_max, kn) pairs stay stable, for Euler, predictor-corrector and Euler
+with implicit contact springs (contact.springs = "implicit"), on a
 small frictional 2D scene (N = 200, phi = 0.76, mu = 1, sigma/sigma0 = 10, 0.3 strain from a fresh packing,
 or --strain S from a steady-state packing given with --packing: the harder test, since the contact network
 is already loaded), and how the others fail (the engine's guards: overlap beyond run.overlap_limit, jammed, step collapse,
 diverged). Runs the grid with a process pool, writes OUT/stability.csv and OUT/stability_map.png.
     /usr/bin/python3 bench/stability_map.py THICKET OUT [-j 2] [--packing FILE.dat --strain 1]
+    ... --integrators "euler, implicit springs"   (run these columns only; their rows replace those in OUT/stability.csv)
 A steady packing: run the scene for 2 strain, then tools/packing_from_run.py RUN_DIR FILE.dat."""
 import argparse
 import concurrent.futures
@@ -33,15 +35,22 @@ snapshot_interval = 0
 """
 DISP = [1e-3, 3e-3, 1e-2, 3e-2, 1e-1]
 KN = [50.0, 200.0, 800.0]
-INTEGRATORS = ["euler", "predictor-corrector"]
+SETTINGS = {  # column of the map: --set overrides
+    "euler": ['run.integrator="euler"'],
+    "predictor-corrector": ['run.integrator="predictor-corrector"'],
+    "euler, implicit springs": ['run.integrator="euler"', 'contact.springs="implicit"'],
+}
+INTEGRATORS = list(SETTINGS)
 
 
 def one(thicket, out, disp, kn, integ, strain):
     d = os.path.join(out, f"{integ}_kn{kn:g}_disp{disp:g}")
-    subprocess.run([thicket, "run", os.path.join(out, "scene.toml"), "--out", d, "--overwrite", "--threads", "1",
-                    "--set", f"run.strain_end={strain}",
-                    "--set", f"run.disp_max={disp}", "--set", f"contact.kn={kn}", "--set", f"run.integrator=\"{integ}\""],
-                   capture_output=True, text=True)
+    d = d.replace(", ", "_").replace(" ", "_")
+    args = [thicket, "run", os.path.join(out, "scene.toml"), "--out", d, "--overwrite", "--threads", "1",
+            "--set", f"run.strain_end={strain}", "--set", f"run.disp_max={disp}", "--set", f"contact.kn={kn}"]
+    for x in SETTINGS[integ]:
+        args += ["--set", x]
+    subprocess.run(args, capture_output=True, text=True)
     try:
         s = json.load(open(os.path.join(d, "summary.json")))
     except (OSError, ValueError):
@@ -56,7 +65,7 @@ def plot(out, rows, title):
     import matplotlib.pyplot as plt
     colors = {"completed": "tab:green", "overlap": "tab:red", "jammed": "tab:orange", "timestep_collapse": "tab:purple",
               "diverged": "black", "factorisation_failed": "tab:brown"}
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    fig, axes = plt.subplots(1, len(INTEGRATORS), figsize=(5 * len(INTEGRATORS), 4), sharey=True)
     for ax, integ in zip(axes, INTEGRATORS):
         for r in rows:
             if r["integrator"] != integ:
@@ -71,8 +80,8 @@ def plot(out, rows, title):
         ax.set_title(integ)
     axes[0].set_ylabel("contact.kn (F0/a per unit σ/σ0)")
     for st, c in colors.items():
-        axes[1].scatter([], [], color=c, marker="s", label=st)
-    axes[1].legend(fontsize=7, loc="lower left")
+        axes[-1].scatter([], [], color=c, marker="s", label=st)
+    axes[-1].legend(fontsize=7, loc="lower left")
     fig.suptitle(f"2D N = 200, φ = 0.76, μ = 1, σ/σ0 = 10, {title}\nstatus (strain reached above each point)")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "stability_map.png"), dpi=110)
@@ -86,6 +95,8 @@ def main():
     ap.add_argument("--packing", help="start from this packing (system.configuration) instead of a fresh one")
     ap.add_argument("--strain", type=float, default=0.3)
     ap.add_argument("--plot", action="store_true", help="draw OUT/stability.csv again")
+    ap.add_argument("--integrators", default="", help="the columns to run, separated by ';' (default all); "
+                    "their rows replace those of OUT/stability.csv, the others are kept")
     a = ap.parse_args()
     title = f"{a.strain:g} strain from " + ("a steady-state packing" if a.packing else "a fresh packing")
     if a.plot:
@@ -97,9 +108,17 @@ def main():
         scene = from_packing(scene, a.packing)
     with open(os.path.join(a.out, "scene.toml"), "w") as f:
         f.write(scene)
-    jobs = [(d, k, i, a.strain) for i in INTEGRATORS for k in KN for d in DISP]
+    picked = [i.strip() for i in a.integrators.split(";") if i.strip()] or INTEGRATORS
+    for i in picked:
+        if i not in SETTINGS:
+            raise SystemExit(f"--integrators: unknown column '{i}' (known: {'; '.join(INTEGRATORS)})")
+    jobs = [(d, k, i, a.strain) for i in picked for k in KN for d in DISP]
     with concurrent.futures.ThreadPoolExecutor(a.j) as pool:
         rows = list(pool.map(lambda x: one(a.thicket, a.out, *x), jobs))
+    path = os.path.join(a.out, "stability.csv")
+    if picked != INTEGRATORS and os.path.exists(path):
+        kept = [r for r in csv.DictReader(open(path)) if r["integrator"] not in picked]
+        rows = kept + rows
     with open(os.path.join(a.out, "stability.csv"), "w") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 #include "engine/solver.h"
 
@@ -37,6 +38,10 @@ class CholmodSolver final : public LinearSolver {
     cholmod_finish(&c_);
   }
 
+  // Supernodal (the default): CHOLMOD's ordering is computed once per pattern, and the matrix is handed over
+  // already permuted, as the lower triangle, with the natural ordering. cholmod_factorize then factorises it
+  // as it is; given the upper triangle and an ordering it forms A(p,p) by two transposes at every
+  // factorisation (5 % of an S2 step). Same factor, bit for bit (tests/test_solver.cpp).
   void analyze(const SparsePattern& p) override {
     release();
     a_ = cholmod_allocate_sparse(p.n, p.n, p.nnz(), 1, 1, 1, CHOLMOD_REAL, &c_);  // upper triangle
@@ -46,11 +51,62 @@ class CholmodSolver final : public LinearSolver {
     std::memset(a_->x, 0, sizeof(double) * p.nnz());
     l_ = cholmod_analyze(a_, &c_);
     if (!l_) throw std::runtime_error("CHOLMOD symbolic analysis failed");
+    if (!l_->is_super || !options_.permuteOnce) return;  // simplicial: CHOLMOD's own path
+    const int n = p.n;
+    const int* perm = static_cast<const int*>(l_->Perm);
+    perm_.assign(perm, perm + n);
+    std::vector<int> inv(n);
+    for (int k = 0; k < n; ++k) inv[perm_[k]] = k;
+    // entry e = (r, c), r <= c, goes to (max, min) of (inv[r], inv[c]) in the permuted lower triangle
+    std::vector<int> colOf(p.nnz()), rowOf(p.nnz()), count(n + 1, 0);
+    for (int c = 0; c < n; ++c)
+      for (int e = p.colptr[c]; e < p.colptr[c + 1]; ++e) {
+        const int a = inv[p.rowidx[e]], b = inv[c];
+        colOf[e] = std::min(a, b);
+        rowOf[e] = std::max(a, b);
+        ++count[colOf[e] + 1];
+      }
+    for (int c = 0; c < n; ++c) count[c + 1] += count[c];
+    std::vector<int> order(p.nnz()), fill(count.begin(), count.end() - 1);
+    for (int e = 0; e < p.nnz(); ++e) order[fill[colOf[e]]++] = e;
+    slot_.assign(p.nnz(), 0);
+    lower_ = cholmod_allocate_sparse(n, n, p.nnz(), 1, 1, -1, CHOLMOD_REAL, &c_);
+    if (!lower_) throw std::runtime_error("CHOLMOD could not allocate the matrix");
+    int* lp = static_cast<int*>(lower_->p);
+    int* li = static_cast<int*>(lower_->i);
+    std::memcpy(lp, count.data(), sizeof(int) * (n + 1));
+    for (int c = 0; c < n; ++c) {
+      std::sort(order.begin() + count[c], order.begin() + count[c + 1],
+                [&](int x, int y) { return rowOf[x] < rowOf[y]; });
+      for (int q = count[c]; q < count[c + 1]; ++q) {
+        li[q] = rowOf[order[q]];
+        slot_[order[q]] = q;
+      }
+    }
+    std::memset(lower_->x, 0, sizeof(double) * p.nnz());
+    cholmod_free_factor(&l_, &c_);
+    // the same supernode settings, no reordering (the workspace stays c_'s own)
+    const int nmethods = c_.nmethods, ordering = c_.method[0].ordering, postorder = c_.postorder;
+    c_.nmethods = 1;
+    c_.method[0].ordering = CHOLMOD_NATURAL;
+    c_.postorder = 0;
+    l_ = cholmod_analyze(lower_, &c_);
+    c_.nmethods = nmethods;
+    c_.method[0].ordering = ordering;
+    c_.postorder = postorder;
+    if (!l_) throw std::runtime_error("CHOLMOD symbolic analysis failed");
   }
 
   bool factorize(const std::vector<double>& values) override {
-    std::memcpy(a_->x, values.data(), sizeof(double) * values.size());
-    const int ok = cholmod_factorize(a_, l_, &c_);
+    cholmod_sparse* m = a_;
+    if (lower_) {
+      double* x = static_cast<double*>(lower_->x);
+      for (std::size_t e = 0; e < values.size(); ++e) x[slot_[e]] = values[e];
+      m = lower_;
+    } else {
+      std::memcpy(a_->x, values.data(), sizeof(double) * values.size());
+    }
+    const int ok = cholmod_factorize(m, l_, &c_);
     return ok && c_.status == CHOLMOD_OK && l_->minor == l_->n;
   }
 
@@ -60,10 +116,22 @@ class CholmodSolver final : public LinearSolver {
       if (b_) cholmod_free_dense(&b_, &c_);
       b_ = cholmod_allocate_dense(n, ncols, n, CHOLMOD_REAL, &c_);
     }
-    std::memcpy(b_->x, rhs, sizeof(double) * n * ncols);
+    double* b = static_cast<double*>(b_->x);
+    if (lower_) {  // C y = b(p) with C = A(p,p); x(p) = y
+      for (int c = 0; c < ncols; ++c)
+        for (int k = 0; k < n; ++k) b[c * n + k] = rhs[c * n + perm_[k]];
+    } else {
+      std::memcpy(b, rhs, sizeof(double) * n * ncols);
+    }
     if (!cholmod_solve2(CHOLMOD_A, l_, b_, nullptr, &x_, nullptr, &y_, &e_, &c_))
       throw std::runtime_error("CHOLMOD solve failed");
-    std::memcpy(x, x_->x, sizeof(double) * n * ncols);
+    const double* y = static_cast<const double*>(x_->x);
+    if (lower_) {
+      for (int c = 0; c < ncols; ++c)
+        for (int k = 0; k < n; ++k) x[c * n + perm_[k]] = y[c * n + k];
+    } else {
+      std::memcpy(x, y, sizeof(double) * n * ncols);
+    }
   }
 
   std::string name() const override { return "cholmod-" + options_.method + "-" + options_.ordering; }
@@ -79,6 +147,9 @@ class CholmodSolver final : public LinearSolver {
   void release() {
     if (l_) cholmod_free_factor(&l_, &c_);
     if (a_) cholmod_free_sparse(&a_, &c_);
+    if (lower_) cholmod_free_sparse(&lower_, &c_);
+    perm_.clear();
+    slot_.clear();
     if (b_) cholmod_free_dense(&b_, &c_);
     if (x_) cholmod_free_dense(&x_, &c_);
     if (y_) cholmod_free_dense(&y_, &c_);
@@ -88,6 +159,8 @@ class CholmodSolver final : public LinearSolver {
   CholmodOptions options_;
   cholmod_common c_{};
   cholmod_sparse* a_ = nullptr;
+  cholmod_sparse* lower_ = nullptr;  // supernodal: A(p,p), lower triangle (analyze)
+  std::vector<int> perm_, slot_;     // CHOLMOD's ordering p; position of each upper entry in lower_
   cholmod_factor* l_ = nullptr;
   cholmod_dense *b_ = nullptr, *x_ = nullptr, *y_ = nullptr, *e_ = nullptr;
 };

@@ -1,5 +1,5 @@
 // The CHOLMOD doorway: OpenMP regions run inline (engine/openmp_inline.h) give the same factor, bit for
-// bit, as libgomp's; conjugate gradients on an earlier factor and on the diagonal blocks (engine/pcg.h,
+// bit, as libgomp's, and so does the matrix permuted once per pattern; conjugate gradients on an earlier factor and on the diagonal blocks (engine/pcg.h,
 // engine/block_jacobi.h) against direct solves, and the same bits at one and two threads.
 #include <gtest/gtest.h>
 
@@ -61,6 +61,43 @@ TEST(OpenmpInline, FactorIsBitIdenticalToLibgomps) {
   ASSERT_EQ(viaLibgomp.size(), inlined.size());
   ASSERT_GT(inlined.size(), 1000u);
   for (std::size_t k = 0; k < inlined.size(); ++k) ASSERT_EQ(inlined[k], viaLibgomp[k]) << "entry " << k;
+}
+
+// The supernodal matrix handed to CHOLMOD already permuted, as the lower triangle (CholmodOptions::permuteOnce),
+// gives the factor of CHOLMOD's own path (upper triangle, its ordering, two transposes) bit for bit, in 2D
+// and 3D, over a few steps with pattern changes, and the same factor size.
+TEST(CholmodDoorway, PermutedOnceGivesCholmodsOwnFactorBitForBit) {
+  for (int dim : {2, 3}) {
+    auto run = [&](bool once) {
+      CholmodOptions o;
+      o.permuteOnce = once;
+      std::vector<double> all;
+      double nnz = 0;
+      auto go = [&](auto dyn) {
+        for (int step = 0; step < 3; ++step) {
+          const Evaluation e = dyn.evaluate(FlowControl{true, 1.0 / (6 * M_PI), 0});
+          EXPECT_TRUE(e.ok);
+          for (const Vec3& u : dyn.velocity()) all.insert(all.end(), u.data(), u.data() + 3);
+          dyn.advance(2e-2, e.shearRate);
+        }
+        nnz = dyn.factorNonzeros();
+        EXPECT_GT(dyn.analyses(), 1) << "the pattern changed";
+      };
+      const Packing p = fixture::squeezedPacking(dim, 300, dim == 2 ? 0.78 : 0.55, 0.985);
+      if (dim == 2) {
+        go(Dynamics<3>(p, Model{}, makeCholmodSolver(o), 0.0));
+      } else {
+        go(Dynamics<6>(p, Model{}, makeCholmodSolver(o), 0.0));
+      }
+      return std::pair{all, nnz};
+    };
+    const auto [own, ownNnz] = run(false);
+    const auto [once, onceNnz] = run(true);
+    ASSERT_EQ(own.size(), once.size());
+    ASSERT_GT(once.size(), 2000u);
+    EXPECT_EQ(ownNnz, onceNnz);
+    for (std::size_t k = 0; k < once.size(); ++k) ASSERT_EQ(once[k], own[k]) << dim << "D, entry " << k;
+  }
 }
 
 // Conjugate gradients on an earlier factor (engine/pcg.h).
