@@ -210,6 +210,24 @@ TEST(Friction, ImplicitSpringsRelaxThePressedPairAtAnyStep) {
   EXPECT_NEAR(d.pairs().gap[0], 4 * delta0, 1e-12);
 }
 
+// The stress of a step with implicit springs is its time average: the spring at mid-step plus the dashpot.
+// For the pressed pair along x (unit spheres, abar = 1, volume 30 x 30), with overlaps d0 before and d1 after
+// the step: sigma_xx V = r_x F_x, F_x = -kn (d0 + d1)/2 + kn t_r (d0 - d1)/dt (the dashpot of c_n = 4 kn t_r).
+TEST(Friction, ImplicitSpringStressIsTheMidStepForce) {
+  Model m = frictionalModel(2000.0);
+  const double tau = m.relaxationTime + 1.0 / (2 * m.kn), delta0 = 0.01, dt = 5 * tau;
+  Dynamics<3> d(pair2D(Vec3(10, 0, 15), Vec3(12 - delta0, 0, 15)), m, makeCholmodSolver(), 0.0);
+  d.setSpringStep(dt);
+  const Evaluation e = d.evaluate(FlowControl{false, 0, 0.0});
+  ASSERT_TRUE(e.ok);
+  const double d0 = -d.pairs().gap[0], rx = d.pairs().rij[0].x();
+  d.advance(dt, 0.0);
+  const double d1 = -d.pairs().gap[0];
+  const double fx = -m.kn * 0.5 * (d0 + d1) + m.kn * m.relaxationTime * (d0 - d1) / dt;
+  EXPECT_NEAR(e.stress(0, 0) * 900.0, rx * fx, 1e-12 * std::abs(rx * fx));
+  EXPECT_NEAR(d1, d0 * tau / (tau + dt), 1e-12);
+}
+
 // Pressed and sheared: a 3D pair along the vorticity axis under shear (rate control) relaxes with the same
 // tau, since the imposed flow moves both spheres alike; friction is on and its state stays consistent.
 TEST(Friction, OverlapRelaxationUnderShear) {
