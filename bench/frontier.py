@@ -8,6 +8,7 @@ bars against the reference, and CPU seconds per unit strain (the process's user 
 sensitive than wall time to a shared machine). Writes OUT/frontier.csv and OUT/frontier.png.
     /usr/bin/python3 bench/frontier.py THICKET OUT [-j 2] [--strain 3] [--runs 1,3,8]   (3 strain: ~30 CPU minutes)
     /usr/bin/python3 bench/frontier.py THICKET OUT --add 13,14 (run these only; add or replace their rows)
+    /usr/bin/python3 bench/frontier.py THICKET OUT --speed PACKING --strain 0.5 [--add 1,17]  (time again, one at a time)
     /usr/bin/python3 bench/frontier.py --plot OUT             (the chart again from frontier.csv)"""
 import argparse
 import concurrent.futures
@@ -128,7 +129,10 @@ def main():
         with open(os.path.join(a.out, "speed.toml"), "w") as f:
             f.write(from_packing(SCENE, a.speed).replace("transient = 1.0", "transient = 0.0"))
         names = [r[0] for r in RUNS]
+        only = {RUNS[int(k)][0] for k in a.add.split(",") if k}  # --add with --speed: time only these rows
         for r in rows:
+            if only and r["name"] not in only:
+                continue
             k = names.index(r["name"])
             d = os.path.join(a.out, f"speed{k:02d}")
             args = ["/usr/bin/time", "-f", "%U %S", "-o", f"{d}.time", a.thicket, "run", os.path.join(a.out, "speed.toml"),

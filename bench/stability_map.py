@@ -72,17 +72,17 @@ def plot(out, rows, title):
                 continue
             c = colors.get(r["status"], "0.5")
             ax.scatter(float(r["disp_max"]), float(r["kn"]), s=220, color=c, marker="s")
-            ax.annotate(f"{float(r['strain']):.2f}", (float(r["disp_max"]), float(r["kn"])), textcoords="offset points",
-                        xytext=(0, 12), ha="center", fontsize=7)
+            ax.annotate(f"{float(r['strain']):.2f}\n{int(r['steps'])}", (float(r["disp_max"]), float(r["kn"])),
+                        textcoords="offset points", xytext=(0, 10), ha="center", fontsize=6)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("run.disp_max (a)")
-        ax.set_title(integ)
+        ax.set_title(integ, pad=24)
     axes[0].set_ylabel("contact.kn (F0/a per unit σ/σ0)")
     for st, c in colors.items():
         axes[-1].scatter([], [], color=c, marker="s", label=st)
-    axes[-1].legend(fontsize=7, loc="lower left")
-    fig.suptitle(f"2D N = 200, φ = 0.76, μ = 1, σ/σ0 = 10, {title}\nstatus (strain reached above each point)")
+    axes[-1].legend(fontsize=7, loc="center left", bbox_to_anchor=(1.02, 0.5))
+    fig.suptitle(f"2D N = 200, φ = 0.76, μ = 1, σ/σ0 = 10, {title}\nstatus (strain reached and steps taken above each point)")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "stability_map.png"), dpi=110)
 
@@ -124,8 +124,8 @@ def main():
         w.writeheader()
         w.writerows(rows)
     for r in rows:
-        print(f"{r['integrator']:<20} kn {r['kn']:>5g} disp_max {r['disp_max']:>6g}: {r['status']:<18} strain "
-              f"{float(r['strain']):.3f} steps {r['steps']:>6} {float(r['wall_seconds']):6.1f} s  {r['reason'][:70]}")
+        print(f"{r['integrator']:<24} kn {float(r['kn']):>5g} disp_max {float(r['disp_max']):>6g}: {r['status']:<18} strain "
+              f"{float(r['strain']):.3f} steps {int(r['steps']):>6} {float(r['wall_seconds']):6.1f} s  {r['reason'][:70]}")
     plot(a.out, rows, title)
     print(f"wrote {a.out}/stability.csv and {a.out}/stability_map.png")
 
