@@ -97,9 +97,9 @@ class Dynamics {
   // Everything that determines the continuation (checkpoint.h5); restoreState continues bit for bit.
   DynamicsState saveState() const;
   void restoreState(DynamicsState state);
-  // Contact stiffness during the run (adaptive stiffness); pairs pick it up at their next update.
   // contact.springs = "implicit": the step the next evaluation takes the springs over (0: explicit).
   void setSpringStep(double dt) { model_.springStep = dt; }
+  // Contact stiffness during the run (adaptive stiffness); pairs pick it up at their next update.
   void setStiffness(double kn, double kt) {
     model_.kn = kn;
     model_.frictionLaw.kt = kt;

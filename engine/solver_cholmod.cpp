@@ -12,6 +12,42 @@
 namespace thicket {
 namespace {
 
+// The lower triangle of A(p,p) for an upper-triangle pattern of A and an ordering p (A(p,p)_kl = A_p[k]p[l]),
+// rows sorted in each column, and where each of A's entries lands in it.
+struct PermutedLower {
+  std::vector<int> colptr, rowidx, slot;
+};
+PermutedLower permutedLower(const SparsePattern& p, const std::vector<int>& perm) {
+  const int n = p.n, nnz = p.nnz();
+  std::vector<int> inv(n);
+  for (int k = 0; k < n; ++k) inv[perm[k]] = k;
+  // entry e = (r, c), r <= c, goes to row max, column min of (inv[r], inv[c])
+  std::vector<int> colOf(nnz), rowOf(nnz);
+  PermutedLower m;
+  m.colptr.assign(n + 1, 0);
+  for (int c = 0; c < n; ++c)
+    for (int e = p.colptr[c]; e < p.colptr[c + 1]; ++e) {
+      const int a = inv[p.rowidx[e]], b = inv[c];
+      colOf[e] = std::min(a, b);
+      rowOf[e] = std::max(a, b);
+      ++m.colptr[colOf[e] + 1];
+    }
+  for (int c = 0; c < n; ++c) m.colptr[c + 1] += m.colptr[c];
+  std::vector<int> order(nnz), fill(m.colptr.begin(), m.colptr.end() - 1);
+  for (int e = 0; e < nnz; ++e) order[fill[colOf[e]]++] = e;
+  m.rowidx.resize(nnz);
+  m.slot.resize(nnz);
+  for (int c = 0; c < n; ++c) {
+    std::sort(order.begin() + m.colptr[c], order.begin() + m.colptr[c + 1],
+              [&](int x, int y) { return rowOf[x] < rowOf[y]; });
+    for (int q = m.colptr[c]; q < m.colptr[c + 1]; ++q) {
+      m.rowidx[q] = rowOf[order[q]];
+      m.slot[order[q]] = q;
+    }
+  }
+  return m;
+}
+
 class CholmodSolver final : public LinearSolver {
  public:
   explicit CholmodSolver(const CholmodOptions& o) : options_(o) {
@@ -55,34 +91,12 @@ class CholmodSolver final : public LinearSolver {
     const int n = p.n;
     const int* perm = static_cast<const int*>(l_->Perm);
     perm_.assign(perm, perm + n);
-    std::vector<int> inv(n);
-    for (int k = 0; k < n; ++k) inv[perm_[k]] = k;
-    // entry e = (r, c), r <= c, goes to (max, min) of (inv[r], inv[c]) in the permuted lower triangle
-    std::vector<int> colOf(p.nnz()), rowOf(p.nnz()), count(n + 1, 0);
-    for (int c = 0; c < n; ++c)
-      for (int e = p.colptr[c]; e < p.colptr[c + 1]; ++e) {
-        const int a = inv[p.rowidx[e]], b = inv[c];
-        colOf[e] = std::min(a, b);
-        rowOf[e] = std::max(a, b);
-        ++count[colOf[e] + 1];
-      }
-    for (int c = 0; c < n; ++c) count[c + 1] += count[c];
-    std::vector<int> order(p.nnz()), fill(count.begin(), count.end() - 1);
-    for (int e = 0; e < p.nnz(); ++e) order[fill[colOf[e]]++] = e;
-    slot_.assign(p.nnz(), 0);
+    const PermutedLower c = permutedLower(p, perm_);
+    slot_ = c.slot;
     lower_ = cholmod_allocate_sparse(n, n, p.nnz(), 1, 1, -1, CHOLMOD_REAL, &c_);
     if (!lower_) throw std::runtime_error("CHOLMOD could not allocate the matrix");
-    int* lp = static_cast<int*>(lower_->p);
-    int* li = static_cast<int*>(lower_->i);
-    std::memcpy(lp, count.data(), sizeof(int) * (n + 1));
-    for (int c = 0; c < n; ++c) {
-      std::sort(order.begin() + count[c], order.begin() + count[c + 1],
-                [&](int x, int y) { return rowOf[x] < rowOf[y]; });
-      for (int q = count[c]; q < count[c + 1]; ++q) {
-        li[q] = rowOf[order[q]];
-        slot_[order[q]] = q;
-      }
-    }
+    std::memcpy(lower_->p, c.colptr.data(), sizeof(int) * (n + 1));
+    std::memcpy(lower_->i, c.rowidx.data(), sizeof(int) * p.nnz());
     std::memset(lower_->x, 0, sizeof(double) * p.nnz());
     cholmod_free_factor(&l_, &c_);
     // the same supernode settings, no reordering (the workspace stays c_'s own)
