@@ -79,7 +79,12 @@ try:
     for trial in range(10):
         d = f"{work}/k{trial}"
         p = subprocess.Popen([thicket, "run", scene, "--out", d], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        time.sleep(rng.uniform(0.1, 0.9) * duration)
+        if trial % 2:  # after the first checkpoint, wherever it lands on a loaded machine
+            while not os.path.exists(f"{d}/checkpoint.h5") and p.poll() is None:
+                time.sleep(0.005)
+            time.sleep(rng.uniform(0.0, 0.4) * duration)
+        else:
+            time.sleep(rng.uniform(0.1, 0.9) * duration)
         p.send_signal(signal.SIGKILL)
         p.wait()
         if os.path.exists(f"{d}/checkpoint.h5"):
