@@ -147,7 +147,11 @@ bool Dynamics<D>::solveVelocityColumns() {
     }
     ++counts_.fallbacks;
   }
-  if (!factorize()) return false;
+  return factorize() && solveOnNewFactor();
+}
+
+template <int D>
+bool Dynamics<D>::solveOnNewFactor() {
   solve(rhs_, sol_, 2);
   factorAge_ = 1;
   return true;
@@ -178,12 +182,21 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow) {
     }
   }
   assemble();
-  {
+  auto rightHandSides = [&] {
     Timers::Scope t(timers_, Region::kContacts);  // contact and lubrication forces, gathered per particle
     pairWrenches(pairs_, packing_.box, packing_.position, packing_.radius, model_, contactCol_, rateCol_);
     rhs_.resize(2 * m);
     gatherRightHandSide<D>(pairs_, contactCol_, n, rhs_.data());
     gatherRightHandSide<D>(pairs_, rateCol_, n, rhs_.data() + m);
+  };
+  // A new factor at every evaluation (the 2D default): the right-hand sides do not depend on it, so they
+  // are computed beside the serial factorisation (the same bits; bench/README.md, "fifth pass").
+  const bool factorEveryEvaluation = !iterative_.enabled && reuse_.maxEvaluations == 1;
+  bool factored = false;
+  if (factorEveryEvaluation) {
+    parallelPair([&] { factored = factorize(); }, rightHandSides);
+  } else {
+    rightHandSides();
   }
   for (double f : rhs_)
     if (!std::isfinite(f)) {
@@ -191,7 +204,8 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow) {
       ev.failure = "non-finite force (contact or lubrication)";
       return ev;
     }
-  if (!solveVelocityColumns()) {
+  const bool solved = factorEveryEvaluation ? factored && solveOnNewFactor() : solveVelocityColumns();
+  if (!solved) {
     ev.ok = false;
     ev.failure = "factorisation failed: the resistance matrix is not positive definite";
     return ev;

@@ -112,6 +112,7 @@ class Dynamics {
   bool factorizeValues(const std::vector<double>& values);
   bool solveVelocityColumns();  // R_FU sol = rhs for both columns, by a new factor or by PCG on the last one
   bool solveByBlockJacobiCg();  // the same by solver.linear = "cg"; false: not converged
+  bool solveOnNewFactor();      // both columns on the factor just made
   void analyseDirect();         // CHOLMOD's symbolic analysis of the current pattern
   void refreshCsr();            // the full-storage copy of the pattern for the conjugate-gradient products
 

@@ -6,6 +6,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <vector>
@@ -29,6 +30,18 @@ class ThreadLimit {
  private:
   tbb::global_control control_;
 };
+
+// Two independent jobs side by side (tbb::parallel_invoke; one std::thread more under TSan, see above).
+template <class F, class G>
+void parallelPair(const F& f, const G& g) {
+#if defined(__SANITIZE_THREAD__)
+  std::thread other(f);
+  g();
+  other.join();
+#else
+  tbb::parallel_invoke(f, g);
+#endif
+}
 
 template <class Body>
 void parallelFor(int begin, int end, int grain, const Body& body) {
