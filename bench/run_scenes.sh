@@ -1,11 +1,17 @@
 #!/usr/bin/env bash
 # Whole-run benchmark: wall seconds per unit strain and steps per strain of the S2 and S3 scenes at 1 and 2
 # TBB threads, measured back to back in one invocation (compare ratios, not absolute numbers).
-#   bench/run_scenes.sh [build/engine/thicket] [scenes...]
+#   bench/run_scenes.sh [build/engine/thicket] [scenes...] [-- thicket run options]
+# e.g. implicit springs at twice the step (bench/README.md, "fifth pass"):
+#   bench/run_scenes.sh build/engine/thicket bench/scenes/s2_steady.toml -- \
+#     --set 'contact.springs="implicit"' --set run.disp_max=2e-3 --set run.strain_end=0.03
 set -euo pipefail
 bin=${1:-build/engine/thicket}
 shift || true
-scenes=("$@")
+scenes=()
+while (($#)) && [[ $1 != -- ]]; do scenes+=("$1"); shift; done
+[[ ${1:-} == -- ]] && shift
+extra=("$@")
 ((${#scenes[@]})) || scenes=(bench/scenes/s2.toml bench/scenes/s3.toml)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -13,7 +19,7 @@ printf '%-10s %7s %10s %14s %14s %12s\n' scene threads strain steps/strain s/str
 for scene in "${scenes[@]}"; do
   for t in 1 2; do
     name=$(basename "$scene" .toml)
-    "$bin" run "$scene" --out "$work/$name-$t" --threads "$t" >"$work/$name-$t.log" 2>&1 || true
+    "$bin" run "$scene" --out "$work/$name-$t" --threads "$t" "${extra[@]}" >"$work/$name-$t.log" 2>&1 || true
     /usr/bin/python3 - "$work/$name-$t/summary.json" "$name" "$t" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
