@@ -29,10 +29,14 @@ BlockLayout<D> BlockLayout<D>::build(const PairList& pairs, int n) {
   return L;
 }
 
-lub::ResistanceScalars pairResistance(const PairSet& pairs, int k, const std::vector<double>& radius, const Model& m) {
+lub::ResistanceScalars pairResistance(const PairSet& pairs, int k, const std::vector<double>& radius, const Model& m,
+                                      double springShare) {
   if (m.springStep <= 0 || pairs.kind[k] != PairKind::kContact) return pairs.resistance[k];
   const double ai = radius[pairs.list.first[k]], aj = radius[pairs.list.second[k]];
-  return contact::withSpringStep(pairs.resistance[k], springStepOf(m, pairs.state[k], 0.5 * (ai + aj)), ai, aj);
+  contact::SpringStep spring = springStepOf(m, pairs.state[k], 0.5 * (ai + aj));
+  spring.cn *= springShare;
+  spring.ct *= springShare;
+  return contact::withSpringStep(pairs.resistance[k], spring, ai, aj);
 }
 
 template <int D>

@@ -52,7 +52,9 @@ void assembleResistance(const BlockLayout<D>& layout, const PairSet& pairs, cons
 template <int D>
 Eigen::MatrixXd denseResistance(const PairSet& pairs, const std::vector<double>& radius, const Model& m);
 
-// The R_FU scalars of listed pair k: its lubrication or dashpot, plus a contact's implicit spring.
-lub::ResistanceScalars pairResistance(const PairSet& pairs, int k, const std::vector<double>& radius, const Model& m);
+// The R_FU scalars of listed pair k: its lubrication or dashpot, plus a contact's implicit spring
+// (springShare of it: the stress takes half, the springs at mid-step).
+lub::ResistanceScalars pairResistance(const PairSet& pairs, int k, const std::vector<double>& radius, const Model& m,
+                                      double springShare = 1.0);
 
 }  // namespace thicket

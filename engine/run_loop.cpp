@@ -121,7 +121,7 @@ class RunLoop {
     while (true) {
       periodicCheckpoint(firstStep);
       if (!rollback_.valid || L_.step - rollback_.loop.step >= kRollbackSteps) keepRollback();
-      if (s_.springs == "implicit") dyn_.setSpringStep(L_.springDt);
+      if (implicitSprings_) dyn_.setSpringStep(L_.springDt);
       const Evaluation ev = dyn_.evaluate(flow_);
       if (!ev.ok) {
         stop(ev.failure.rfind("factorisation", 0) == 0 ? "factorisation_failed" : "diverged", ev.failure);
@@ -232,7 +232,7 @@ class RunLoop {
     }
     double dt = adaptiveStep(L_.dispMax, ev.maxSpeed, ev.maxSliding, ev.shearRate);
     if (s_.dt_max > 0) dt = std::min(dt, s_.dt_max);
-    if (s_.springs == "implicit") {
+    if (implicitSprings_) {
       // The springs of this evaluation were linearised over L_.springDt (0 at the start: explicit). Never
       // step further than that; the next evaluation linearises over this one's adaptive step.
       const double rule = dt;
@@ -401,6 +401,7 @@ class RunLoop {
   }
 
   const Scene& s_;
+  const bool implicitSprings_ = s_.springs == "implicit";  // contact.springs, read once
   ChiWeights weights_;
   RunOptions o_;
   Clock::time_point t0_;

@@ -14,10 +14,6 @@ StressSplit stressSplit(const PairSet& p, const Box& box, const std::vector<Vec3
                         const Model& m, const ColumnVelocities& v, double fraction,
                         std::vector<StressSplit>& part, StressParts* parts) {
   part.resize(p.size());
-  // Implicit springs (kernels/contact.h) change over the step by -K dt (relative motion); the stress of the
-  // step is its time average, i.e. the springs at mid-step: half of that change.
-  Model midStep = m;
-  midStep.springStep = 0.5 * m.springStep;
   const Mat3 E = unitShearStrain();
   const Vec3 w = unitShearVorticity();
   parallelFor(0, p.size(), 512, [&](const IndexRange& r) {
@@ -33,7 +29,9 @@ StressSplit stressSplit(const PairSet& p, const Box& box, const std::vector<Vec3
         s.S1 = stresslet::strainStresslet(g, f, n, E, tan) +
                stresslet::velocityStresslet(g, f, n, v.uR[i], v.wR[i], v.uR[j], v.wR[j], tan, m.rotationalYH);
       } else if (p.kind[k] == PairKind::kContact) {
-        const lub::ResistanceScalars d = pairResistance(p, k, a, midStep);  // dashpot, and an implicit spring
+        // the dashpot, and an implicit spring (kernels/contact.h), which changes over the step by -K dt
+        // (relative motion): the stress of the step is its time average, the springs at mid-step, so half
+        const lub::ResistanceScalars d = pairResistance(p, k, a, m, 0.5);
         const double abar = 0.5 * (a[i] + a[j]);
         const Vec3 spring = -contact::normalSpringForce(m.kn, abar, p.gap[k]) * n + p.tangential[k];
         const Vec3 dash0 = contact::dashpotForceOnI(d, n, v.uC[i], v.wC[i], v.uC[j], v.wC[j]);

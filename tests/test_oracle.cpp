@@ -70,6 +70,15 @@ void checkAssemblyAndSolve(const Packing& p, const Model& m = Model{}) {
   EXPECT_LT((X - Y).norm(), 1e-10 * Y.norm());
 }
 
+// Friction with locked contacts and implicit springs over a step of 2e-3.
+Model frictionalImplicitSprings() {
+  Model m;
+  m.friction = true;
+  m.frictionLaw.kt = 0.5 * m.kn;
+  m.springStep = 2e-3;
+  return m;
+}
+
 }  // namespace
 
 TEST(Oracle, PairListMatchesAllPairs) {
@@ -112,14 +121,6 @@ TEST(Oracle, AssemblyAndCholmodSolve3D) {
 
 // The same with friction and implicit springs (contact.springs = "implicit"): their blocks are assembled in
 // parallel as in the dense build, and the matrix stays positive definite.
-Model frictionalImplicitSprings() {
-  Model m;
-  m.friction = true;
-  m.frictionLaw.kt = 0.5 * m.kn;
-  m.springStep = 2e-3;
-  return m;
-}
-
 TEST(Oracle, AssemblyAndCholmodSolveWithImplicitSprings) {
   const Model m = frictionalImplicitSprings();
   const Packing p2 = squeezedPacking(2, 100, 0.75, 0.985), p3 = squeezedPacking(3, 100, 0.5, 0.985);
