@@ -68,7 +68,9 @@ struct CgSolve {
 template <int D>
 void WithDynamics(benchmark::State& st, int what) {
   const Packing& p = bench::scenePacking(D == 3 ? 2 : 3);
-  Dynamics<D> dyn(p, Model{}, makeCholmodSolver(), D == 3 ? 0.5 : 0.1);  // the run defaults (run.pair_skin)
+  CholmodOptions o;  // the run defaults: run.pair_skin, and solver.ordering "auto" (nested dissection in 2D)
+  if (D == 3) o.ordering = "nesdis";
+  Dynamics<D> dyn(p, Model{}, makeCholmodSolver(o), D == 3 ? 0.2 : 0.1);
   dyn.assemble();
   dyn.factorize();
   std::vector<double> rhs(2 * D * p.size(), 1.0), x;
@@ -78,7 +80,7 @@ void WithDynamics(benchmark::State& st, int what) {
     switch (what) {
       case 5: st.counters["iterations"] = cg->run(dyn.matrixValues()); break;
       case 0: dyn.assemble(); break;
-      case 1: makeCholmodSolver()->analyze(dyn.layout().pattern); break;
+      case 1: makeCholmodSolver(o)->analyze(dyn.layout().pattern); break;
       case 2: dyn.factorize(); break;
       case 3: dyn.solve(rhs, x, 2); break;
       default: {

@@ -59,7 +59,7 @@ const std::vector<KeyInfo>& keyTable() {
       {"run.overlap_limit", &Scene::overlap_limit, {}},
       {"run.pair_skin", &Scene::pair_skin, {}},
       {"solver.method", &Scene::solver_method, {"supernodal", "simplicial", "auto"}},
-      {"solver.ordering", &Scene::solver_ordering, {"default", "amd", "metis", "nesdis"}},
+      {"solver.ordering", &Scene::solver_ordering, {"auto", "default", "amd", "metis", "nesdis"}},
       {"solver.supernode_relax", &Scene::supernode_relax, {}},
       {"solver.factor_reuse", &Scene::factor_reuse, {}},
       {"solver.pcg_tolerance", &Scene::pcg_tolerance, {}},

@@ -124,9 +124,12 @@ int runScene(Scene s, const RunOptions& o) {
   if (lmin <= 2 * cut)
     throw InputError(s.locate("system.n") + ": the box (" + std::to_string(lmin) +
                      " a) is too small for the pair cutoff " + std::to_string(cut) + " a: use more particles");
-  // The skin keeps the matrix pattern (and its symbolic analysis) for many steps; in 3D a wide skin costs
-  // more fill-in than the saved analyses (bench/README.md), so the default is narrower there.
-  if (s.pair_skin < 0) s.pair_skin = p.dimension == 2 ? 0.5 : 0.1;
+  // The skin keeps the matrix pattern (and its symbolic analysis) for many steps, but its idle pairs are
+  // explicit zeros that fill the factor. With CHOLMOD's OpenMP regions inline the S2 factorisation follows
+  // the fill: 0.2 and nested dissection take 20-33 % off the S2 step against 0.5 and AMD (bench/README.md,
+  // "sixth pass"); in 3D 0.1 (first pass).
+  if (s.pair_skin < 0) s.pair_skin = p.dimension == 2 ? 0.2 : 0.1;
+  if (s.solver_ordering == "auto") s.solver_ordering = p.dimension == 2 ? "nesdis" : "default";
   s.pair_skin = std::min(s.pair_skin, 0.999 * (0.5 * lmin - cut));
   // In 3D conjugate gradients beat the factorisation at every size and setting measured (N = 200 fresh to
   // S3, 1 and 2 threads: 2.1-6.2x up to N = 500, 11-13x on S3); in 2D Cholesky stays faster (S2 1.2x;

@@ -49,10 +49,12 @@ struct Scene {
   double dt_max = -1.0;            // <= 0: off
   double dt_min = 1e-12;           // a smaller step stops the run (timestep_collapse); <= 0: off
   double overlap_limit = 0.2;      // an overlap beyond this (units of abar) stops the run (status 2)
-  double pair_skin = -1.0;         // pair-list skin (units of a); < 0: 0.5 in 2D, 0.1 in 3D (bench/README.md)
+  double pair_skin = -1.0;         // pair-list skin (units of a); < 0: 0.2 in 2D, 0.1 in 3D (bench/README.md)
   // [solver]
   std::string solver_method = "supernodal";  // CHOLMOD: "supernodal", "simplicial", "auto" (bench/README.md)
-  std::string solver_ordering = "default";   // "default" (AMD, METIS too if AMD fills badly), "amd", "metis", "nesdis"
+  // "auto": "nesdis" in 2D, "default" in 3D (bench/README.md, "sixth pass"); "default" (CHOLMOD: AMD, METIS too
+  // if AMD fills badly), "amd", "metis", "nesdis"
+  std::string solver_ordering = "auto";
   double supernode_relax = 1.0;              // supernode amalgamation factor (CHOLMOD's = 1; bench/README.md)
   long factor_reuse = 1;        // evaluations one factor serves; > 1: PCG on the last factor between (bench/README.md)
   double pcg_tolerance = 1e-8;  // relative residual of those solves

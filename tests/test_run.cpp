@@ -82,7 +82,9 @@ TEST(Run, ShortFrictionless2DAnd3D) {
 }
 
 // Critical load model: at sigma = 100 sigma0 the suspension is much more viscous than at sigma0, overlaps stay
-// small with the default stiffness, and both runs complete (2D and 3D).
+// small with the default stiffness, and both runs complete (2D and 3D). 2D at phi = 0.76 (eta_r 63 -> 347):
+// at 0.78, with nearly every contact frictional at sigma = 100, the N = 150 run sits at the jamming edge: it
+// jams within 0.25 strain or not depending on round-off (the nested-dissection ordering changed the outcome).
 TEST(Run, CriticalLoadThickens2DAnd3D) {
   for (int d : {2, 3}) {
     double eta[2];
@@ -91,7 +93,7 @@ TEST(Run, CriticalLoadThickens2DAnd3D) {
       const std::string dir = freshDir("clm" + std::to_string(d) + "_" + stress);
       const std::vector<std::string> sets = {"system.dimension=" + std::to_string(d),
                                              d == 2 ? "system.n=150" : "system.n=120",
-                                             d == 2 ? "system.phi=0.78" : "system.phi=0.55", "contact.mu=1",
+                                             d == 2 ? "system.phi=0.76" : "system.phi=0.55", "contact.mu=1",
                                              "flow.stress=" + stress, d == 2 ? "run.strain_end=0.25" : "run.strain_end=0.3",
                                              "output.progress_seconds=0"};
       ASSERT_EQ(run(sets, dir), 0) << d << "D stress " << stress;

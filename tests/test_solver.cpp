@@ -65,12 +65,14 @@ TEST(OpenmpInline, FactorIsBitIdenticalToLibgomps) {
 
 // The supernodal matrix handed to CHOLMOD already permuted, as the lower triangle (CholmodOptions::permuteOnce),
 // gives the factor of CHOLMOD's own path (upper triangle, its ordering, two transposes) bit for bit, in 2D
-// and 3D, over a few steps with pattern changes, and the same factor size.
+// and 3D, with CHOLMOD's default ordering and with nested dissection (the 2D run default), over a few steps
+// with pattern changes, and the same factor size.
 TEST(CholmodDoorway, PermutedOnceGivesCholmodsOwnFactorBitForBit) {
-  for (int dim : {2, 3}) {
+  for (int dim : {2, 3}) for (const char* ordering : {"default", "nesdis"}) {
     auto run = [&](bool once) {
       CholmodOptions o;
       o.permuteOnce = once;
+      o.ordering = ordering;
       std::vector<double> all;
       double nnz = 0;
       auto go = [&](auto dyn) {
@@ -96,7 +98,7 @@ TEST(CholmodDoorway, PermutedOnceGivesCholmodsOwnFactorBitForBit) {
     ASSERT_EQ(own.size(), once.size());
     ASSERT_GT(once.size(), 2000u);
     EXPECT_EQ(ownNnz, onceNnz);
-    for (std::size_t k = 0; k < once.size(); ++k) ASSERT_EQ(once[k], own[k]) << dim << "D, entry " << k;
+    for (std::size_t k = 0; k < once.size(); ++k) ASSERT_EQ(once[k], own[k]) << dim << "D, " << ordering << ", entry " << k;
   }
 }
 
