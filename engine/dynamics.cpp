@@ -218,7 +218,7 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow) {
     }
   });
   ev.split = stressSplit(pairs_, packing_.box, packing_.position, packing_.radius, model_, columns_,
-                         packing_.fraction(), stressScratch_, &ev.parts);
+                         packing_.fraction(), &ev.parts);
   ev.shearRate = flow.stressControlled ? (flow.stress - ev.split.S0(0, 2)) / ev.split.S1(0, 2) : flow.rate;
   ev.stress = ev.split.at(ev.shearRate);
   const Vec3 w = unitShearVorticity();

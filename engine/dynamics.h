@@ -128,7 +128,6 @@ class Dynamics {
   std::vector<double> values_, rhs_, sol_;
   WrenchBuffer contactCol_, rateCol_;
   ColumnVelocities columns_;
-  std::vector<StressSplit> stressScratch_;
   std::vector<Vec3> u_, U_, W_, drift_;
   struct StepStart {  // the state at X_n kept by the predictor
     std::vector<Vec3> x, U, W, u;

@@ -27,10 +27,10 @@ struct ColumnVelocities {
   }
 };
 
-// Per-pair contributions computed in parallel, summed over fixed chunks of pairs joined in chunk order
+// Per-pair contributions summed over fixed chunks of pairs in parallel, the chunks joined in chunk order
 // (the same bits at any thread count).
 StressSplit stressSplit(const PairSet& pairs, const Box& box, const std::vector<Vec3>& x,
                         const std::vector<double>& a, const Model& m, const ColumnVelocities& v, double fraction,
-                        std::vector<StressSplit>& scratch, StressParts* parts = nullptr);
+                        StressParts* parts = nullptr);
 
 }  // namespace thicket
