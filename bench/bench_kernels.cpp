@@ -103,6 +103,19 @@ void CholmodSolve(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st,
 void BlockJacobiCg(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 5) : WithDynamics<6>(st, 5); }
 void WholeStep(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 4) : WithDynamics<6>(st, 4); }
 
+// The S2 factorisation against the fill: pair-list skin (argument 0, in tenths of a; its idle pairs are
+// explicit zeros of the pattern) and ordering (argument 1: 0 CHOLMOD's default, AMD; 1 nested dissection).
+// bench/README.md, "sixth pass". Counters: nnz(L), listed pairs; the symbolic analysis is not timed.
+void CholmodFactoriseFill(benchmark::State& st) {
+  CholmodOptions o;
+  o.ordering = st.range(1) == 1 ? "nesdis" : "default";
+  Dynamics<3> dyn(bench::scenePacking(2), Model{}, makeCholmodSolver(o), 0.1 * static_cast<double>(st.range(0)));
+  dyn.assemble();
+  for (auto _ : st) dyn.factorize();
+  st.counters["nnzL"] = dyn.factorNonzeros();
+  st.counters["pairs"] = dyn.pairs().size();
+}
+
 #define SCENES ->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)
 BENCHMARK(CellList) SCENES;
 BENCHMARK(PairListBuild) SCENES;
@@ -113,3 +126,4 @@ BENCHMARK(CholmodFactorise) SCENES;
 BENCHMARK(CholmodSolve) SCENES;
 BENCHMARK(BlockJacobiCg) SCENES;
 BENCHMARK(WholeStep) SCENES;
+BENCHMARK(CholmodFactoriseFill)->ArgsProduct({{5, 3, 2, 1, 0}, {0, 1}})->Unit(benchmark::kMillisecond);
