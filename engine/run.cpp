@@ -130,6 +130,8 @@ int runScene(Scene s, const RunOptions& o) {
   // "sixth pass"); in 3D 0.1 (first pass).
   if (s.pair_skin < 0) s.pair_skin = p.dimension == 2 ? 0.2 : 0.1;
   if (s.solver_ordering == "auto") s.solver_ordering = p.dimension == 2 ? "nesdis" : "default";
+  // with nested dissection a little amalgamation pays in 2D (factorisation and solve 5 % less); 3D keeps 1
+  if (s.supernode_relax <= 0) s.supernode_relax = p.dimension == 2 ? 1.5 : 1.0;
   s.pair_skin = std::min(s.pair_skin, 0.999 * (0.5 * lmin - cut));
   // In 3D conjugate gradients beat the factorisation at every size and setting measured (N = 200 fresh to
   // S3, 1 and 2 threads: 2.1-6.2x up to N = 500, 11-13x on S3); in 2D Cholesky stays faster (S2 1.2x;

@@ -55,7 +55,7 @@ struct Scene {
   // "auto": "nesdis" in 2D, "default" in 3D (bench/README.md, "sixth pass"); "default" (CHOLMOD: AMD, METIS too
   // if AMD fills badly), "amd", "metis", "nesdis"
   std::string solver_ordering = "auto";
-  double supernode_relax = 1.0;              // supernode amalgamation factor (CHOLMOD's = 1; bench/README.md)
+  double supernode_relax = 0.0;  // supernode amalgamation factor (CHOLMOD's = 1); <= 0: 1.5 in 2D, 1 in 3D (bench/README.md)
   long factor_reuse = 1;        // evaluations one factor serves; > 1: PCG on the last factor between (bench/README.md)
   double pcg_tolerance = 1e-8;  // relative residual of those solves
   long pcg_max_iterations = 6;  // past this, refactorise

@@ -59,8 +59,8 @@ void validateScene(Scene& s) {
   require(s, s.progress_seconds >= 0, "output.progress_seconds", "must be >= 0");
   require(s, s.checkpoint_minutes >= 0, "output.checkpoint_minutes", "must be >= 0 (0: only at the end)");
   require(s, s.checkpoint_steps >= 0, "output.checkpoint_steps", "must be >= 0 (0: off)");
-  require(s, s.supernode_relax >= 0.25 && s.supernode_relax <= 50, "solver.supernode_relax",
-          "must be in [0.25, 50]");
+  require(s, s.supernode_relax <= 0 || (s.supernode_relax >= 0.25 && s.supernode_relax <= 50),
+          "solver.supernode_relax", "must be in [0.25, 50] (0 or below: the default for the dimension)");
   require(s, s.factor_reuse >= 1 && s.factor_reuse <= 10000, "solver.factor_reuse",
           "must be in [1, 10000] (1: factorise at every evaluation)");
   require(s, s.pcg_tolerance > 0 && s.pcg_tolerance <= 1e-2, "solver.pcg_tolerance", "must be in (0, 1e-2]");

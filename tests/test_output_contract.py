@@ -48,8 +48,9 @@ with tempfile.TemporaryDirectory() as tmp:
         resolved = tomllib.load(f)
     check(resolved["system"]["n"] == 120 and resolved["contact"]["kn"] == 200.0
           and resolved["contact"]["kn_scaling"] == "stress", "resolved scene has every key, defaults included")
-    check(resolved["solver"]["ordering"] == "nesdis" and resolved["run"]["pair_skin"] == 0.2,
-          "2D resolves solver.ordering \"auto\" to nesdis and run.pair_skin to 0.2")
+    check(resolved["solver"]["ordering"] == "nesdis" and resolved["run"]["pair_skin"] == 0.2
+          and resolved["solver"]["supernode_relax"] == 1.5,
+          "2D resolves solver.ordering \"auto\" to nesdis, run.pair_skin to 0.2, solver.supernode_relax to 1.5")
     with open(f"{out}/summary.json") as f:
         summary = json.load(f)
     check(summary["status"] == "completed", "summary status completed")
