@@ -190,11 +190,12 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow) {
     gatherRightHandSide<D>(pairs_, rateCol_, n, rhs_.data() + m);
   };
   // A new factor at every evaluation (the 2D default): the right-hand sides do not depend on it, so they
-  // are computed beside the serial factorisation (the same bits; bench/README.md, "fifth pass").
+  // are computed beside the serial factorisation (the same bits; bench/README.md, "fifth pass"), and the
+  // worker then waits beside it and beside the serial solve (serialBeside, "sixth pass").
   const bool factorEveryEvaluation = !iterative_.enabled && reuse_.maxEvaluations == 1;
   bool factored = false;
   if (factorEveryEvaluation) {
-    parallelPair([&] { factored = factorize(); }, rightHandSides);
+    serialBeside([&] { factored = factorize(); }, rightHandSides);
   } else {
     rightHandSides();
   }
@@ -204,7 +205,12 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow) {
       ev.failure = "non-finite force (contact or lubrication)";
       return ev;
     }
-  const bool solved = factorEveryEvaluation ? factored && solveOnNewFactor() : solveVelocityColumns();
+  bool solved = false;
+  if (factorEveryEvaluation) {  // conjugate gradients run parallel loops: nothing may spin beside them
+    serialBeside([&] { solved = factored && solveOnNewFactor(); }, [] {});
+  } else {
+    solved = solveVelocityColumns();
+  }
   if (!solved) {
     ev.ok = false;
     ev.failure = "factorisation failed: the resistance matrix is not positive definite";

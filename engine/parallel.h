@@ -9,9 +9,11 @@
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
-#include <vector>
-#if defined(__SANITIZE_THREAD__)
+#include <atomic>
 #include <thread>
+#include <vector>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
 #endif
 
 namespace thicket {
@@ -41,6 +43,54 @@ void parallelPair(const F& f, const G& g) {
 #else
   tbb::parallel_invoke(f, g);
 #endif
+}
+
+// Active waiting (`thicket run --active-wait`; off by default and with BLAS threads): beside a long serial
+// phase (the Cholesky factorisation, its solve) one TBB worker spins instead of sleeping, as OpenMP's
+// OMP_WAIT_POLICY=active does. On the 2-core VM (bench/README.md, "sixth pass") the serial solve ran up to
+// twice as slow while the other core slept in one batch, and the same in another. It changes no arithmetic.
+inline std::atomic<bool>& activeWaitFlag() {
+  static std::atomic<bool> on{false};
+  return on;
+}
+inline void setActiveWait(bool on) { activeWaitFlag().store(on, std::memory_order_relaxed); }
+inline bool activeWait() { return activeWaitFlag().load(std::memory_order_relaxed); }
+
+inline void spinPause() {
+#if defined(__x86_64__) || defined(__i386__)
+  _mm_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+// serial() and side() side by side (parallelPair); with active waiting, side's thread then spins until
+// serial() is done. It spins only on a thread other than the caller's: the caller waits for both jobs
+// and runs whichever is left, so serial() runs (or ran) on another thread and the spin ends. On the
+// caller's thread serial() may not have started (one thread: the jobs run one after the other), so it
+// does not spin there.
+template <class F, class G>
+void serialBeside(const F& serial, const G& side) {
+  if (!activeWait()) {
+    parallelPair(serial, side);
+    return;
+  }
+  std::atomic<bool> done{false};
+  const std::thread::id caller = std::this_thread::get_id();
+  struct MarkDone {  // also when serial() throws: the spinner must never outlive it
+    std::atomic<bool>& done;
+    ~MarkDone() { done.store(true, std::memory_order_release); }
+  };
+  parallelPair(
+      [&] {
+        const MarkDone mark{done};
+        serial();
+      },
+      [&] {
+        side();
+        if (std::this_thread::get_id() == caller) return;
+        while (!done.load(std::memory_order_acquire)) spinPause();
+      });
 }
 
 template <class Body>

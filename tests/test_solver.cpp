@@ -1,10 +1,13 @@
 // The CHOLMOD doorway: OpenMP regions run inline (engine/openmp_inline.h) give the same factor, bit for
 // bit, as libgomp's, and so does the matrix permuted once per pattern; conjugate gradients on an earlier factor and on the diagonal blocks (engine/pcg.h,
-// engine/block_jacobi.h) against direct solves, and the same bits at one and two threads.
+// engine/block_jacobi.h) against direct solves, and the same bits at one and two threads; serialBeside's
+// waiting (engine/parallel.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <stdexcept>
 #include <thread>
 
 #include "engine/block_jacobi.h"
@@ -425,4 +428,29 @@ TEST(BlockJacobi, RunVelocitiesMatchCholeskyAndAMissedSolveFallsBack) {
   EXPECT_GT(cg.solverCounts().iterations, 3 * 10);
   EXPECT_EQ(capped.solverCounts().fallbacks, 3);
   EXPECT_EQ(capped.solverCounts().factorisations, 3);
+}
+
+// serialBeside (engine/parallel.h): both jobs run once at 1, 2 and 3 threads, with active and passive
+// waiting; a serial job that throws ends the side job's wait (the exception reaches the caller, nothing
+// hangs).
+TEST(SerialBeside, BothJobsRunAtAnyThreadCountAndAThrowEndsTheWait) {
+  for (int threads : {1, 2, 3}) {
+    const ThreadLimit limit(threads);
+    for (bool active : {true, false}) {
+      setActiveWait(active);
+      for (int trial = 0; trial < 50; ++trial) {
+        std::atomic<int> ran{0};
+        serialBeside(
+            [&] {
+              volatile double x = 0;
+              for (int i = 0; i < 20000; ++i) x = x + 1e-9 * i;
+              ran += 1;
+            },
+            [&] { ran += 10; });
+        ASSERT_EQ(ran.load(), 11) << threads << " threads, active " << active;
+        EXPECT_THROW(serialBeside([] { throw std::runtime_error("solve failed"); }, [] {}), std::runtime_error);
+      }
+    }
+  }
+  setActiveWait(false);  // the default
 }
