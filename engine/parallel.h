@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
 #include <thread>
 #include <vector>
 #if defined(__x86_64__) || defined(__i386__)
@@ -37,9 +38,22 @@ class ThreadLimit {
 template <class F, class G>
 void parallelPair(const F& f, const G& g) {
 #if defined(__SANITIZE_THREAD__)
-  std::thread other(f);
-  g();
+  std::exception_ptr error;  // an exception reaches the caller, as from tbb::parallel_invoke
+  std::thread other([&] {
+    try {
+      f();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  });
+  try {
+    g();
+  } catch (...) {
+    other.join();
+    throw;
+  }
   other.join();
+  if (error) std::rethrow_exception(error);
 #else
   tbb::parallel_invoke(f, g);
 #endif
