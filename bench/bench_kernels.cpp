@@ -68,8 +68,11 @@ struct CgSolve {
 template <int D>
 void WithDynamics(benchmark::State& st, int what) {
   const Packing& p = bench::scenePacking(D == 3 ? 2 : 3);
-  CholmodOptions o;  // the run defaults: run.pair_skin, and solver.ordering "auto" (nested dissection in 2D)
-  if (D == 3) o.ordering = "nesdis";
+  CholmodOptions o;  // the run defaults: run.pair_skin, solver.ordering "auto" and solver.supernode_relax
+  if (D == 3) {      // 2D: nested dissection, relax 1.5
+    o.ordering = "nesdis";
+    o.relax = 1.5;
+  }
   Dynamics<D> dyn(p, Model{}, makeCholmodSolver(o), D == 3 ? 0.2 : 0.1);
   dyn.assemble();
   dyn.factorize();
@@ -105,7 +108,8 @@ void WholeStep(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 4)
 
 // The S2 factorisation against the fill: pair-list skin (argument 0, in tenths of a; its idle pairs are
 // explicit zeros of the pattern) and ordering (argument 1: 0 CHOLMOD's default, AMD; 1 nested dissection).
-// bench/README.md, "sixth pass". Counters: nnz(L), listed pairs; the symbolic analysis is not timed.
+// bench/README.md, "sixth pass" (relax 1, as its table). Counters: nnz(L), listed pairs; the symbolic analysis
+// is not timed.
 void CholmodFactoriseFill(benchmark::State& st) {
   CholmodOptions o;
   o.ordering = st.range(1) == 1 ? "nesdis" : "default";

@@ -62,7 +62,7 @@ void parallelPair(const F& f, const G& g) {
 // Active waiting (`thicket run --active-wait`; off by default and with BLAS threads): beside a long serial
 // phase (the Cholesky factorisation, its solve) one TBB worker spins instead of sleeping, as OpenMP's
 // OMP_WAIT_POLICY=active does. On the 2-core VM (bench/README.md, "sixth pass") the serial solve ran up to
-// twice as slow while the other core slept in one batch, and the same in another. It changes no arithmetic.
+// twice as slow while the other core slept in one batch, and no slower in another. It changes no arithmetic.
 inline std::atomic<bool>& activeWaitFlag() {
   static std::atomic<bool> on{false};
   return on;

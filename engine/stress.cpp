@@ -2,10 +2,9 @@
 
 #include <cmath>
 
-#include "engine/parallel.h"
-
 #include "engine/forces.h"
 #include "engine/hydro.h"
+#include "engine/parallel.h"
 #include "kernels/stresslet.h"
 
 namespace thicket {
