@@ -126,8 +126,8 @@ int runScene(Scene s, const RunOptions& o) {
                      " a) is too small for the pair cutoff " + std::to_string(cut) + " a: use more particles");
   // The skin keeps the matrix pattern (and its symbolic analysis) for many steps, but its idle pairs are
   // explicit zeros that fill the factor. With CHOLMOD's OpenMP regions inline the S2 factorisation follows
-  // the fill: 0.2 and nested dissection take 20-33 % off the S2 step against 0.5 and AMD (bench/README.md,
-  // "sixth pass"); in 3D 0.1 (first pass).
+  // the fill: 0.2 and nested dissection make the S2 step 1.20x faster than 0.5 and AMD (median of eight
+  // pairs; bench/README.md, "sixth pass"); in 3D 0.1 (first pass).
   if (s.pair_skin < 0) s.pair_skin = p.dimension == 2 ? 0.2 : 0.1;
   if (s.solver_ordering == "auto") s.solver_ordering = p.dimension == 2 ? "nesdis" : "default";
   // with nested dissection a little amalgamation pays in 2D (factorisation and solve 5 % less); 3D keeps 1
