@@ -119,7 +119,8 @@ TEST(Run, StrainEndZeroEvaluatesTheInitialStateOnce) {
 }
 
 // solver.linear = "auto" resolves to conjugate gradients in 3D (unless factor reuse asks for a factor), to
-// Cholesky in 2D; the choice is written into scene.resolved.toml and the evaluation counts follow it.
+// Cholesky in 2D; the choice is written into scene.resolved.toml and the evaluation counts follow it. The
+// ordering, supernode relax and pair skin resolve per dimension too.
 TEST(Run, AutoSolverIsConjugateGradientsIn3DAndCholeskyIn2D) {
   struct Case {
     const char* dimension;
@@ -131,7 +132,14 @@ TEST(Run, AutoSolverIsConjugateGradientsIn3DAndCholeskyIn2D) {
                         Case{"system.dimension=2", "solver.factor_reuse=1", "linear = 'cholesky'"}}) {
     const std::string dir = freshDir("auto_solver");
     ASSERT_EQ(run({c.dimension, c.reuse, "system.n=300", "system.phi=0.5", "run.strain_end=0", "output.progress_seconds=0"}, dir), 0);
-    EXPECT_NE(slurp(dir + "/scene.resolved.toml").find(c.expect), std::string::npos) << c.dimension << " " << c.reuse;
+    const std::string resolved = slurp(dir + "/scene.resolved.toml");
+    EXPECT_NE(resolved.find(c.expect), std::string::npos) << c.dimension << " " << c.reuse;
+    // the dimension's solver defaults (bench/README.md, "sixth pass"): 2D nested dissection, relax 1.5,
+    // skin 0.2; 3D CHOLMOD's default ordering, relax 1, skin 0.1
+    const bool twoD = std::string(c.dimension) == "system.dimension=2";
+    EXPECT_NE(resolved.find(twoD ? "ordering = 'nesdis'" : "ordering = 'default'"), std::string::npos) << resolved;
+    EXPECT_NE(resolved.find(twoD ? "supernode_relax = 1.5" : "supernode_relax = 1.0"), std::string::npos) << resolved;
+    EXPECT_NE(resolved.find(twoD ? "pair_skin = 0.2" : "pair_skin = 0.1"), std::string::npos) << resolved;
     const std::string summary = slurp(dir + "/summary.json");
     const bool cg = std::string(c.expect) == "linear = 'cg'";
     EXPECT_EQ(jsonNumber(summary, "pcg_solves") > 0, cg) << summary;
