@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <variant>
@@ -225,9 +226,14 @@ std::string formatValue(const Scene& s, const KeyInfo& k) {
         } else if constexpr (std::is_same_v<T, std::string>) {
           o << toml::value<std::string>(s.*member);
         } else if constexpr (std::is_same_v<T, double>) {
-          const double d = s.*member;
-          o << d;
-          if (std::floor(d) == d && std::abs(d) < 1e15 && o.str().find('e') == std::string::npos) o << ".0";
+          // the shortest text that reads back as the same double (0.2, not 0.20000000000000001)
+          char text[64];
+          const auto end = std::to_chars(text, text + sizeof text, s.*member).ptr;
+          const std::string t(text, end);
+          o << t;
+          if (t.find_first_of(".e") == std::string::npos && t.find("inf") == std::string::npos &&
+              t.find("nan") == std::string::npos)
+            o << ".0";
         } else {
           o << s.*member;
         }

@@ -78,3 +78,18 @@ TEST(Config, ResolvedSceneReadsBackTheSame) {
   EXPECT_EQ(t.n, 321);
   EXPECT_DOUBLE_EQ(t.stress, 2.5);
 }
+
+// Numbers are written in the shortest form that reads back as the same double: 0.2 stays 0.2, a whole number
+// keeps its ".0" (a TOML float), and a value with all 17 digits comes back bit for bit.
+TEST(Config, ResolvedNumbersAreShortAndExact) {
+  const Scene s = loadScene(sceneFile("[system]\nphi = 0.7\n[run]\npair_skin = 0.2\ndisp_max = 0.0012345678901234567\n"
+                                      "[contact]\nkn = 300\n"),
+                            {});
+  const std::string text = resolvedToml(s);
+  EXPECT_NE(text.find("pair_skin = 0.2\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("kn = 300.0\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("dt_min = 1e-12\n"), std::string::npos) << text;
+  const Scene t = loadScene(sceneFile(text), {});
+  EXPECT_EQ(t.disp_max, s.disp_max);
+  EXPECT_EQ(t.pair_skin, 0.2);
+}
