@@ -99,6 +99,7 @@ class CholmodSolver final : public LinearSolver {
     std::memcpy(lower_->i, c.rowidx.data(), sizeof(int) * p.nnz());
     std::memset(lower_->x, 0, sizeof(double) * p.nnz());
     cholmod_free_factor(&l_, &c_);
+    cholmod_free_sparse(&a_, &c_);  // lower_ replaces the upper triangle from here on
     // the same supernode settings, no reordering (the workspace stays c_'s own)
     const int nmethods = c_.nmethods, ordering = c_.method[0].ordering, postorder = c_.postorder;
     c_.nmethods = 1;
@@ -125,7 +126,7 @@ class CholmodSolver final : public LinearSolver {
   }
 
   void solve(const double* rhs, double* x, int ncols) override {
-    const int n = static_cast<int>(a_->nrow);
+    const int n = static_cast<int>(l_->n);
     if (!b_ || static_cast<int>(b_->ncol) != ncols) {
       if (b_) cholmod_free_dense(&b_, &c_);
       b_ = cholmod_allocate_dense(n, ncols, n, CHOLMOD_REAL, &c_);
@@ -172,7 +173,7 @@ class CholmodSolver final : public LinearSolver {
 
   CholmodOptions options_;
   cholmod_common c_{};
-  cholmod_sparse* a_ = nullptr;
+  cholmod_sparse* a_ = nullptr;      // upper triangle: CHOLMOD's own path (simplicial, or permuteOnce off)
   cholmod_sparse* lower_ = nullptr;  // supernodal: A(p,p), lower triangle (analyze)
   std::vector<int> perm_, slot_;     // CHOLMOD's ordering p; position of each upper entry in lower_
   cholmod_factor* l_ = nullptr;
