@@ -190,8 +190,9 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow) {
     gatherRightHandSide<D>(pairs_, rateCol_, n, rhs_.data() + m);
   };
   // A new factor at every evaluation (the 2D default): the right-hand sides do not depend on it, so they
-  // are computed beside the serial factorisation (the same bits; bench/README.md, "fifth pass"); with
-  // --active-wait the worker then spins beside it and beside the serial solve (serialBeside, "sixth pass").
+  // are computed beside the serial factorisation (the same bits; bench/README.md, "fifth pass"), which
+  // stays on this thread with the solve after it ("seventh pass"); with --active-wait the worker then
+  // spins beside both (serialBeside, serialPhase; "sixth pass").
   const bool factorEveryEvaluation = !iterative_.enabled && reuse_.maxEvaluations == 1;
   bool factored = false;
   if (factorEveryEvaluation) {
@@ -207,7 +208,7 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow) {
     }
   bool solved = false;
   if (factorEveryEvaluation) {  // conjugate gradients run parallel loops: nothing may spin beside them
-    serialBeside([&] { solved = factored && solveOnNewFactor(); }, [] {});
+    serialPhase([&] { solved = factored && solveOnNewFactor(); });
   } else {
     solved = solveVelocityColumns();
   }

@@ -6,7 +6,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <atomic>
@@ -34,31 +34,6 @@ class ThreadLimit {
   tbb::global_control control_;
 };
 
-// Two independent jobs side by side (tbb::parallel_invoke; one std::thread more under TSan, see above).
-template <class F, class G>
-void parallelPair(const F& f, const G& g) {
-#if defined(__SANITIZE_THREAD__)
-  std::exception_ptr error;  // an exception reaches the caller, as from tbb::parallel_invoke
-  std::thread other([&] {
-    try {
-      f();
-    } catch (...) {
-      error = std::current_exception();
-    }
-  });
-  try {
-    g();
-  } catch (...) {
-    other.join();
-    throw;
-  }
-  other.join();
-  if (error) std::rethrow_exception(error);
-#else
-  tbb::parallel_invoke(f, g);
-#endif
-}
-
 // Active waiting (`thicket run --active-wait`; off by default and with BLAS threads): beside a long serial
 // phase (the Cholesky factorisation, its solve) one TBB worker spins instead of sleeping, as OpenMP's
 // OMP_WAIT_POLICY=active does. On the 2-core VM (bench/README.md, "sixth pass") the serial solve ran up to
@@ -78,33 +53,65 @@ inline void spinPause() {
 #endif
 }
 
-// serial() and side() side by side (parallelPair); with active waiting, side's thread then spins until
-// serial() is done. It spins only on a thread other than the caller's: the caller waits for both jobs
-// and runs whichever is left, so serial() runs (or ran) on another thread and the spin ends. On the
-// caller's thread serial() may not have started (one thread: the jobs run one after the other), so it
-// does not spin there.
+// serial() on the calling thread and side() beside it as a TBB task, which the other thread takes (or the
+// caller, after serial(), at one thread). The serial phase stays on the caller so that the factorisation
+// and the solve after it run on the same core, with the factor in that core's cache (bench/README.md,
+// "seventh pass": the S2 solve 1.1x faster than with tbb::parallel_invoke, which gave either job to
+// either thread). With active waiting, side's thread then spins until serial() is done; it spins only on
+// a thread other than the caller's, where serial() is running or has run, so the spin ends.
 template <class F, class G>
 void serialBeside(const F& serial, const G& side) {
-  if (!activeWait()) {
-    parallelPair(serial, side);
-    return;
-  }
   std::atomic<bool> done{false};
   const std::thread::id caller = std::this_thread::get_id();
+  const bool spin = activeWait();
+  auto sideJob = [&] {
+    side();
+    if (!spin || std::this_thread::get_id() == caller) return;
+    while (!done.load(std::memory_order_acquire)) spinPause();
+  };
   struct MarkDone {  // also when serial() throws: the spinner must never outlive it
     std::atomic<bool>& done;
     ~MarkDone() { done.store(true, std::memory_order_release); }
   };
-  parallelPair(
-      [&] {
-        const MarkDone mark{done};
-        serial();
-      },
-      [&] {
-        side();
-        if (std::this_thread::get_id() == caller) return;
-        while (!done.load(std::memory_order_acquire)) spinPause();
-      });
+#if defined(__SANITIZE_THREAD__)  // one std::thread more (see above)
+  std::exception_ptr error;
+  std::thread other([&] {
+    try {
+      sideJob();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  });
+  try {
+    const MarkDone mark{done};
+    serial();
+  } catch (...) {
+    other.join();
+    throw;
+  }
+  other.join();
+  if (error) std::rethrow_exception(error);
+#else
+  tbb::task_group group;
+  group.run(sideJob);
+  try {
+    const MarkDone mark{done};
+    serial();
+  } catch (...) {
+    group.wait();  // side() reads the caller's frame: it ends before the exception leaves
+    throw;
+  }
+  group.wait();  // rethrows an exception of side()
+#endif
+}
+
+// serial() alone on the calling thread; with active waiting a worker spins beside it (serialBeside).
+template <class F>
+void serialPhase(const F& serial) {
+  if (activeWait())
+    serialBeside(serial, [] {});
+  else
+    serial();
 }
 
 template <class Body>

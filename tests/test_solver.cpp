@@ -440,15 +440,24 @@ TEST(SerialBeside, BothJobsRunAtAnyThreadCountAndAThrowEndsTheWait) {
       setActiveWait(active);
       for (int trial = 0; trial < 50; ++trial) {
         std::atomic<int> ran{0};
+        const std::thread::id caller = std::this_thread::get_id();
+        std::thread::id serialThread;
         serialBeside(
             [&] {
               volatile double x = 0;
               for (int i = 0; i < 20000; ++i) x = x + 1e-9 * i;
+              serialThread = std::this_thread::get_id();
               ran += 1;
             },
             [&] { ran += 10; });
         ASSERT_EQ(ran.load(), 11) << threads << " threads, active " << active;
+        ASSERT_EQ(serialThread, caller) << "the serial job keeps the caller's core (and its cache)";
         EXPECT_THROW(serialBeside([] { throw std::runtime_error("solve failed"); }, [] {}), std::runtime_error);
+        EXPECT_THROW(serialBeside([] {}, [] { throw std::runtime_error("contact forces failed"); }),
+                     std::runtime_error);
+        std::thread::id phaseThread;
+        serialPhase([&] { phaseThread = std::this_thread::get_id(); });
+        ASSERT_EQ(phaseThread, caller);
       }
     }
   }
