@@ -8,7 +8,8 @@ bars against the reference, and CPU seconds per unit strain (the process's user 
 sensitive than wall time to a shared machine). Writes OUT/frontier.csv and OUT/frontier.png.
     /usr/bin/python3 bench/frontier.py THICKET OUT [-j 2] [--strain 3] [--runs 1,3,8]   (3 strain: ~30 CPU minutes)
     /usr/bin/python3 bench/frontier.py THICKET OUT --add 13,14 (run these only; add or replace their rows)
-    /usr/bin/python3 bench/frontier.py THICKET OUT --speed PACKING --strain 0.5 [--add 1,17]  (time again, one at a time)
+    /usr/bin/python3 bench/frontier.py THICKET OUT --speed PACKING --strain 0.5 [--add 1,17]  (time again, one at a time:
+                                                      CPU s per step there times the long run's steps per strain)
     /usr/bin/python3 bench/frontier.py --plot OUT             (the chart again from frontier.csv)"""
 import argparse
 import concurrent.futures
@@ -116,7 +117,8 @@ def main():
     ap.add_argument("--strain", type=float, default=3.0, help="strain per run (the first 1 is discarded)")
     ap.add_argument("--speed", metavar="PACKING",
                     help="time the runs in OUT/frontier.csv again, one at a time, for --strain from PACKING (a steady "
-                         "state: tools/packing_from_run.py OUT/r00 FILE), and put those CPU s/strain on the chart")
+                         "state: tools/packing_from_run.py OUT/r00 FILE, or bench/packings/n500_steady.dat), and put "
+                         "their CPU s per step, times each long run's steps per strain, on the chart")
     ap.add_argument("--add", default="", help="comma-separated indices into RUNS: run only these and add (or replace) "
                     "their rows in OUT/frontier.csv, keeping the reference and the other rows")
     ap.add_argument("--runs", default="", help="comma-separated indices into RUNS (default all; 0, the reference, is always run)")
@@ -142,11 +144,14 @@ def main():
                     args += ["--set", x]
             subprocess.run(args, capture_output=True, text=True)
             user, sys_ = (float(x) for x in open(f"{d}.time").read().split()[-2:])
-            strain = json.load(open(os.path.join(d, "summary.json")))["strain"]
+            steps = json.load(open(os.path.join(d, "summary.json")))["steps"]
+            # the quiet per-step cost times the long run's steps per strain: a short window's own step
+            # count depends on the packing's state (bench/README.md, "seventh pass")
             r.setdefault("cpu_per_strain_shared", r["cpu_per_strain"])
-            r["cpu_per_strain"] = (user + sys_) / max(strain, 1e-9)
-        with open(path, "w") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]))
+            r["cpu_per_step"] = (user + sys_) / max(steps, 1)
+            r["cpu_per_strain"] = r["cpu_per_step"] * float(r["steps"]) / float(r["strain"])
+        with open(path, "w") as f:  # with --add, untimed rows may lack cpu_per_step
+            w = csv.DictWriter(f, fieldnames=list(dict.fromkeys(k for r in rows for k in r)), restval="")
             w.writeheader()
             w.writerows(rows)
     else:
