@@ -6,6 +6,7 @@
 #include "engine/forces.h"
 #include "engine/pcg.h"
 #include "engine/neighbors.h"
+#include "engine/stress.h"
 #include "scenes.h"
 
 using namespace thicket;
@@ -35,6 +36,25 @@ void PairUpdate(benchmark::State& st) {
   installPairList(s, buildPairList(p.box, p.position, p.radius, criterion()), p.radius);
   Model m;
   for (auto _ : st) updatePairs(s, p.box, p.position, p.radius, m);
+  st.counters["pairs"] = s.size();
+}
+
+// The stress split (engine/stress.cpp) over the scene's pairs, with made-up column velocities (the cost
+// does not depend on their values).
+void StressSum(benchmark::State& st) {
+  const Packing& p = bench::scenePacking(static_cast<int>(st.range(0)));
+  PairSet s;
+  installPairList(s, buildPairList(p.box, p.position, p.radius, criterion()), p.radius);
+  Model m;
+  updatePairs(s, p.box, p.position, p.radius, m);
+  ColumnVelocities v;
+  v.resize(p.size());
+  for (int i = 0; i < p.size(); ++i) {
+    v.uC[i] = Vec3(1e-3 * (i % 7), 0, -1e-3 * (i % 5));
+    v.uR[i] = Vec3(0.1 * (i % 3), 0, 0.05);
+    v.wC[i] = v.wR[i] = Vec3(0, 1e-2 * (i % 11), 0);
+  }
+  for (auto _ : st) benchmark::DoNotOptimize(stressSplit(s, p.box, p.position, p.radius, m, v, p.fraction()));
   st.counters["pairs"] = s.size();
 }
 
@@ -125,6 +145,7 @@ BENCHMARK(CellList) SCENES;
 BENCHMARK(PairListBuild) SCENES;
 BENCHMARK(PairUpdate) SCENES;
 BENCHMARK(Assembly) SCENES;
+BENCHMARK(StressSum) SCENES;
 BENCHMARK(CholmodAnalyse) SCENES;
 BENCHMARK(CholmodFactorise) SCENES;
 BENCHMARK(CholmodSolve) SCENES;
