@@ -6,18 +6,22 @@
 # e.g. with the device tool: carry [".device_bundle"], command "bench/device_scaling.sh run $OUT".
 # Runs, at each thread count (default 1 2 4 8 16, capped at the cores there): S2 steady with the defaults
 # (explicit springs, 0.01 strain), S2 steady with implicit springs at disp_max 4e-3 (0.03 strain), S3 steady
-# with the defaults (conjugate gradients, 0.005 strain). About two minutes on 16 cores.
+# with the defaults (conjugate gradients, 0.005 strain); first, where the bundle has thicket_bench, the
+# core-to-core round trip and the S2 kernels alone at 1, 2 and the most threads (OUT/micro.txt). About
+# three minutes on 16 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bundle=.device_bundle
 
 if [[ ${1:-} == bundle ]]; then
   bin=${2:-build/engine/thicket}
+  micro=build/bench/thicket_bench  # the microbenchmarks, CoreToCoreRoundTrip among them, where built
   stage=$(mktemp -d)
   mkdir -p "$stage/lib"
   cp "$bin" "$stage/thicket"
-  # every library the binary loads, under its soname, links followed; glibc's own stay the machine's
-  ldd "$bin" | awk '$3 ~ /^\// {print $1, $3}' | while read -r soname path; do
+  [[ -x $micro ]] && cp "$micro" "$stage/thicket_bench"
+  # every library the binaries load, under its soname, links followed; glibc's own stay the machine's
+  { ldd "$bin"; [[ -x $micro ]] && ldd "$micro"; } | awk '$3 ~ /^\// {print $1, $3}' | sort -u | while read -r soname path; do
     case $soname in libc.so.* | libm.so.* | libpthread.so.* | libdl.so.* | librt.so.* | libresolv.so.* | ld-linux*) continue ;; esac
     cp -L "$path" "$stage/lib/$soname"
   done
@@ -42,6 +46,14 @@ bin="$unpacked/thicket"
 "$bin" --version | head -3
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
 mkdir -p "$out"
+if [[ -x $unpacked/thicket_bench ]]; then  # the cost of sharing a cache line, and the S2 kernels alone
+  for t in $(printf "%s\n" 1 2 "${threads[-1]}" | sort -nu); do
+    ((t <= cores)) || continue
+    echo "microbenchmarks, $t threads" | tee -a "$out/micro.txt"
+    "$unpacked/thicket_bench" --threads "$t" --benchmark_filter='CoreToCore|PairUpdate/2|Assembly/2|StressSum/2' \
+      --benchmark_repetitions=3 --benchmark_report_aggregates_only=true 2>/dev/null | grep median | tee -a "$out/micro.txt"
+  done
+fi
 csv="$out/scaling.csv"
 echo "case,threads,steps,strain,wall_s,s_per_strain,s_per_step,factorisation_s,solve_s,kernels_s,cg_s" >"$csv"
 work=$(mktemp -d)

@@ -1,0 +1,61 @@
+// What the machine charges for sharing: the round trip of one cache line between two cores (a ping-pong on
+// one atomic flag, threads pinned to the first two CPUs). The S2 kernels pass their data between threads
+// every loop, so this bounds their scaling (bench/README.md, "seventh pass": 447-528 ns on the 2-core VM).
+#include <benchmark/benchmark.h>
+#include <pthread.h>
+#include <sched.h>
+
+#include <atomic>
+#include <thread>
+
+namespace {
+
+bool pinTo(int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  return pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0;
+}
+
+void CoreToCoreRoundTrip(benchmark::State& st) {
+  if (std::thread::hardware_concurrency() < 2) {
+    st.SkipWithError("needs two CPUs");
+    return;
+  }
+  constexpr int kTrips = 20000;
+  alignas(64) std::atomic<long> flag{0};
+  std::atomic<bool> stop{false};
+  std::thread other([&] {
+    pinTo(1);
+    long seen = 0;
+    while (!stop.load(std::memory_order_relaxed)) {
+      const long v = flag.load(std::memory_order_acquire);
+      if (v != seen && (v & 1)) {  // an odd value from the caller: answer with the next even one
+        flag.store(v + 1, std::memory_order_release);
+        seen = v + 1;
+      }
+    }
+  });
+  cpu_set_t before;
+  pthread_getaffinity_np(pthread_self(), sizeof before, &before);
+  pinTo(0);
+  long v = 0;
+  for (auto _ : st) {
+    for (int k = 0; k < kTrips; ++k) {
+      flag.store(v + 1, std::memory_order_release);
+      while (flag.load(std::memory_order_acquire) != v + 2) {
+      }
+      v += 2;
+    }
+  }
+  stop = true;
+  other.join();
+  pthread_setaffinity_np(pthread_self(), sizeof before, &before);
+  st.SetItemsProcessed(st.iterations() * kTrips);
+  st.counters["ns_per_round_trip"] =
+      benchmark::Counter(static_cast<double>(st.iterations()) * kTrips, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+}  // namespace
+
+BENCHMARK(CoreToCoreRoundTrip)->UseRealTime()->Unit(benchmark::kMillisecond);
