@@ -6,7 +6,7 @@ configure_file(jamming_table.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/jammin
 add_library(thicket_engine STATIC
   neighbors.cpp pairs.cpp hydro.cpp forces.cpp stress.cpp dynamics.cpp pcg.cpp block_jacobi.cpp
   solver_cholmod.cpp solver_dense.cpp
-  packing_io.cpp packing_generator.cpp
+  packing_io.cpp packing_generator.cpp spatial_order.cpp
   config.cpp validate_scene.cpp steady_state.cpp h5_writer.cpp timing.cpp
   run.cpp run_loop.cpp threads.cpp openmp_inline.cpp app.cpp analyzer.cpp records.cpp checkpoint.cpp allocator.cpp
   pebble_game.cpp contact_list_io.cpp h5_reader.cpp rigidity_command.cpp

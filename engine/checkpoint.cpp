@@ -144,6 +144,7 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
     putL(dg, "analyses", D.analyses);
     putV(dg, "position", D.packing.position);
     putD(dg, "radius", D.packing.radius);
+    putI(dg, "label", D.packing.label);  // input index of each particle (run.particle_order); empty: the same
     putV(dg, "drift", D.drift);
     const PairSet& p = D.pairs;
     putI(dg, "pair_first", p.list.first);
@@ -235,6 +236,7 @@ Checkpoint readCheckpoint(const std::string& path) {
     D.analyses = r.l(dg, "analyses");
     D.packing.position = r.v3(dg, "position");
     D.packing.radius = r.d(dg, "radius");
+    if (version >= 5) D.packing.label = r.i(dg, "label");  // older runs kept the input order
     D.drift = r.v3(dg, "drift");
     PairSet& p = D.pairs;
     p.list.first = r.i(dg, "pair_first");
@@ -278,6 +280,15 @@ Checkpoint readCheckpoint(const std::string& path) {
     bool indices = true;
     for (std::size_t k = 0; k < np && indices; ++k)
       indices = p.list.first[k] >= 0 && p.list.first[k] < p.list.second[k] && p.list.second[k] < static_cast<int>(n);
+    if (!D.packing.label.empty()) {  // a permutation of 0 .. n-1
+      std::vector<char> seen(n, 0);
+      indices = indices && D.packing.label.size() == n;
+      for (std::size_t k = 0; k < D.packing.label.size() && indices; ++k) {
+        const int l = D.packing.label[k];
+        indices = l >= 0 && l < static_cast<int>(n) && !seen[l];
+        if (indices) seen[l] = 1;
+      }
+    }
     if (!consistent || !indices || n < 2) throw InputError(path + ": inconsistent array sizes: the checkpoint is corrupt");
   } catch (...) {
     H5Fclose(f);

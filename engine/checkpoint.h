@@ -11,7 +11,7 @@
 
 namespace thicket {
 
-constexpr int kCheckpointVersion = 4;  // 2: rigidity records; 3: the reused factor's matrix; 4: spring_dt (2, 3 still read)
+constexpr int kCheckpointVersion = 5;  // 2: rigidity records; 3: the reused factor's matrix; 4: spring_dt; 5: particle labels (2-4 still read)
 
 struct LoopState {
   long step = 0;

@@ -59,6 +59,7 @@ const std::vector<KeyInfo>& keyTable() {
       {"run.dt_min", &Scene::dt_min, {}},
       {"run.overlap_limit", &Scene::overlap_limit, {}},
       {"run.pair_skin", &Scene::pair_skin, {}},
+      {"run.particle_order", &Scene::particle_order, {"spatial", "input"}},
       {"solver.method", &Scene::solver_method, {"supernodal", "simplicial", "auto"}},
       {"solver.ordering", &Scene::solver_ordering, {"auto", "default", "amd", "metis", "nesdis"}},
       {"solver.supernode_relax", &Scene::supernode_relax, {}},

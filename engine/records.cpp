@@ -40,17 +40,19 @@ std::vector<double> recordValues(const RecordInput& in) {
           in.kn};
 }
 
-ContactSnapshot contactSnapshot(const PairSet& p, const std::vector<double>& a, double kn) {
+ContactSnapshot contactSnapshot(const PairSet& p, const std::vector<double>& a, double kn, const std::vector<int>& label) {
   ContactSnapshot c;
   for (int k = 0; k < p.size(); ++k) {
     if (p.kind[k] != PairKind::kContact) continue;
     const int i = p.list.first[k], j = p.list.second[k];
-    c.i.push_back(i);
-    c.j.push_back(j);
+    const int li = label.empty() ? i : label[i], lj = label.empty() ? j : label[j];
+    const double sign = li < lj ? 1.0 : -1.0;  // i < j in input labels; the tangential force is on i
+    c.i.push_back(std::min(li, lj));
+    c.j.push_back(std::max(li, lj));
     c.state.push_back(p.state[k]);
     c.normalForce.push_back(contact::normalSpringForce(kn, 0.5 * (a[i] + a[j]), p.gap[k]));
     c.gap.push_back(p.gap[k]);
-    for (int d = 0; d < 3; ++d) c.tangentialForce.push_back(p.tangential[k][d]);
+    for (int d = 0; d < 3; ++d) c.tangentialForce.push_back(sign * p.tangential[k][d]);
   }
   return c;
 }

@@ -14,6 +14,7 @@
 #include "engine/packing_generator.h"
 #include "engine/packing_io.h"
 #include "engine/run_loop.h"
+#include "engine/spatial_order.h"
 
 namespace thicket {
 namespace fs = std::filesystem;
@@ -116,6 +117,9 @@ Model modelOf(const Scene& s) {
 
 int runScene(Scene s, const RunOptions& o) {
   Packing p = o.resume ? o.resume->dyn.packing : preparePacking(s);
+  // neighbours in space become neighbours in memory (S3 1.10x, S2 1.02x at 2 threads; bench/README.md,
+  // "seventh pass"); a resumed run keeps its checkpoint's order, and outputs are in input order either way
+  if (!o.resume && s.particle_order == "spatial") p = inSpatialOrder(std::move(p));
   // The minimum image must be unique: every box length above twice the largest pair-list reach.
   const double amax = *std::max_element(p.radius.begin(), p.radius.end());
   const double cut = (2.0 + s.max_gap) * amax;

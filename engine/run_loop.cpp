@@ -22,6 +22,7 @@
 #include "engine/pebble_game.h"
 #include "engine/records.h"
 #include "engine/schedule.h"
+#include "engine/spatial_order.h"
 #include "engine/steady_state.h"
 #include "engine/stiffness.h"
 
@@ -84,7 +85,8 @@ class RunLoop {
         rigidity_ = ObservableWriter::resume(o.outDir + "/rigidity.h5", rigidityNames(), resolved, o.version,
                                              L_.rigidityRecords);
       if (s.snapshot_interval > 0)
-        traj_ = TrajectoryWriter::resume(o.outDir + "/traj.h5", dyn_.packing().radius, o.version, L_.snapshots);
+        traj_ = TrajectoryWriter::resume(o.outDir + "/traj.h5", inInputOrder(dyn_.packing(), dyn_.packing().radius),
+                                         o.version, L_.snapshots);
     } else {
       L_.strain0 = L_.nextOut = L_.nextSnapshot = L_.lastRecordStrain = dyn_.packing().strain;
       L_.nextOut = L_.nextSnapshot = -1;  // strain 0 always writes
@@ -93,7 +95,8 @@ class RunLoop {
       if (rigidityOn(s))
         rigidity_ = std::make_unique<ObservableWriter>(o.outDir + "/rigidity.h5", rigidityNames(), resolved, o.version);
       if (s.snapshot_interval > 0)
-        traj_ = std::make_unique<TrajectoryWriter>(o.outDir + "/traj.h5", dyn_.packing().radius, o.version);
+        traj_ = std::make_unique<TrajectoryWriter>(o.outDir + "/traj.h5", inInputOrder(dyn_.packing(), dyn_.packing().radius),
+                                                   o.version);
     }
     startStrain_ = dyn_.packing().strain;
     records_ = Schedule{Schedule::kindOf(s.schedule), s.interval, s.step_interval, s.per_decade};
@@ -205,9 +208,10 @@ class RunLoop {
                   strain >= strainEnd_ - eps_)) {
       const Box& b = dyn_.packing().box;
       const double edges[3] = {b.lx, b.ly, b.lz};
-      traj_->append(L_.step, dyn_.time(), strain, edges, b.offset, flatten(dyn_.packing().position),
-                    flatten(dyn_.velocity()), flatten(dyn_.angularVelocity()),
-                    contactSnapshot(dyn_.pairs(), dyn_.packing().radius, dyn_.model().kn));
+      const Packing& q = dyn_.packing();  // every per-particle record in input order (engine/spatial_order.h)
+      traj_->append(L_.step, dyn_.time(), strain, edges, b.offset, flatten(inInputOrder(q, q.position)),
+                    flatten(inInputOrder(q, dyn_.velocity())), flatten(inInputOrder(q, dyn_.angularVelocity())),
+                    contactSnapshot(dyn_.pairs(), q.radius, dyn_.model().kn, q.label));
       L_.snapshots = traj_->snapshots();
       L_.nextSnapshot = L_.nextSnapshot < 0 ? snapshots_.first(L_.strain0, L_.step)
                                             : snapshots_.after(L_.nextSnapshot, L_.strain0, strain, L_.step);

@@ -50,6 +50,7 @@ struct Scene {
   double dt_min = 1e-12;           // a smaller step stops the run (timestep_collapse); <= 0: off
   double overlap_limit = 0.2;      // an overlap beyond this (units of abar) stops the run (status 2)
   double pair_skin = -1.0;         // pair-list skin (units of a); < 0: 0.2 in 2D, 0.1 in 3D (bench/README.md)
+  std::string particle_order = "spatial";  // "spatial": renumbered along a Morton curve at the start; "input"
   // [solver]
   std::string solver_method = "supernodal";  // CHOLMOD: "supernodal", "simplicial", "auto" (bench/README.md)
   // "auto": "nesdis" in 2D, "default" in 3D (bench/README.md, "sixth pass"); "default" (CHOLMOD: AMD, METIS too

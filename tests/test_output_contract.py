@@ -58,10 +58,11 @@ with tempfile.TemporaryDirectory() as tmp:
     check("eta_r" in summary and "eta_r_err" in summary, "summary has eta_r and its error")
 
 # A frictional run read while it goes on (SWMR): the records grow; chi = alpha Z_NL + beta Z_L record by record.
+# (phi 0.76: at 0.78 this N = 200 run sits at the shear-jamming edge, and round-off decides whether it jams.)
 with tempfile.TemporaryDirectory() as tmp:
     scene = f"{tmp}/live.toml"
     with open(scene, "w") as f:
-        f.write("[system]\nn = 200\nphi = 0.78\n[flow]\nstress = 10.0\n[run]\nstrain_end = 0.6\n"
+        f.write("[system]\nn = 200\nphi = 0.76\n[flow]\nstress = 10.0\n[run]\nstrain_end = 0.6\n"
                 "[output]\nprogress_seconds = 0\n")
     out = f"{tmp}/live"
     proc = subprocess.Popen([thicket, "run", scene, "--out", out, "--threads", "1"], stdout=subprocess.DEVNULL)
@@ -109,6 +110,50 @@ with tempfile.TemporaryDirectory() as tmp:
         check(code == 0 and os.path.getsize(f"{tmp}/live.png") > 1000, "tools/live_plot.py draws eta_r and chi")
         parts = o["stress_hydrodynamic/value"][:] + o["stress_contact/value"][:] + o["stress_solvent/value"][:]
         check(np.allclose(parts, 10.0, rtol=1e-9), "hydrodynamic + contact + solvent = sigma/sigma0")
+
+# run.particle_order = "spatial" (the default) renumbers the particles inside the engine only: traj.h5, its
+# contacts and the checkpoint's packing (tools/packing_from_run.py) come out in the configuration file's
+# order, the same as with "input" to round-off.
+with tempfile.TemporaryDirectory() as tmp:
+    n = 150  # the generator's order is random in space
+    subprocess.run([thicket, "init", "-n", str(n), "--phi", "0.76", "--seed", "3", "--format", "thicket", "-o",
+                    f"{tmp}/pk.dat"], capture_output=True, check=True)
+    with open(f"{tmp}/o.toml", "w") as f:
+        f.write('[system]\nconfiguration = "pk.dat"\n[flow]\nstress = 10.0\n[contact]\nmu = 1.0\n[run]\nstrain_end = 0.2\n'
+                "[output]\nprogress_seconds = 0\nsnapshot_interval = 0.1\n")
+    traj = {}
+    for order in ("spatial", "input"):
+        code = subprocess.run([thicket, "run", f"{tmp}/o.toml", "--out", f"{tmp}/{order}", "--threads", "2", "--set",
+                               f'run.particle_order="{order}"'], capture_output=True).returncode
+        check(code == 0, f"particle_order {order}: the run completes")
+        traj[order] = h5py.File(f"{tmp}/{order}/traj.h5", "r")
+    a, b = traj["spatial"]["particles/trajectory"], traj["input"]["particles/trajectory"]
+    file_x = np.loadtxt(f"{tmp}/pk.dat", skiprows=3)
+    check(np.array_equal(a["position/value"][0], file_x[:, :3]), "spatial order: the first snapshot is the file, in file order")
+    check(np.allclose(a["position/value"][-1], b["position/value"][-1], rtol=0, atol=1e-9)
+          and np.allclose(a["velocity/value"][-1], b["velocity/value"][-1], rtol=0, atol=1e-6),
+          "spatial and input order: the same positions and velocities, particle by particle")
+    last = sorted(traj["spatial"]["contacts"].keys())[-1]
+    ca, cb = traj["spatial"]["contacts"][last], traj["input"]["contacts"][last]
+    pairs = lambda c: sorted(zip(c["i"][:].tolist(), c["j"][:].tolist()))
+    check(len(pairs(ca)) > 0 and pairs(ca) == pairs(cb) and all(i < j for i, j in pairs(ca)),
+          "spatial and input order: the same contacts, i < j in file indices")
+    key = lambda c: np.lexsort((c["j"][:], c["i"][:]))
+    check(np.allclose(ca["tangential_force"][:][key(ca)], cb["tangential_force"][:][key(cb)], atol=1e-6),
+          "the tangential force turns with a contact's relabelled pair")
+    for t in traj.values():
+        t.close()
+    repo = sys.argv[2] + "/.."
+    subprocess.run(["/usr/bin/python3", f"{repo}/tools/packing_from_run.py", f"{tmp}/spatial", f"{tmp}/back.dat"],
+                   capture_output=True)
+    with h5py.File(f"{tmp}/spatial/checkpoint.h5", "r") as h:
+        labels = h["dynamics/label"][:]
+    back = np.loadtxt(f"{tmp}/back.dat", skiprows=3)
+    with h5py.File(f"{tmp}/input/traj.h5", "r") as t:
+        final = t["particles/trajectory/position/value"][-1]
+    check(sorted(labels.tolist()) == list(range(n)) and labels.tolist() != list(range(n)),
+          "the checkpoint keeps the engine's order and its labels")
+    check(np.allclose(back[:, :3], final, atol=1e-9), "tools/packing_from_run.py writes the packing in file order")
 
 print(f"output contract: {len(passed)} passed, {len(failures)} failed")
 sys.exit(1 if failures else 0)

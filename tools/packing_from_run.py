@@ -11,6 +11,9 @@ if len(sys.argv) != 3:
 with h5py.File(f"{sys.argv[1]}/checkpoint.h5", "r") as h:
     d = h["dynamics"]
     x, a, box = d["position"][:], d["radius"][:], d["box"][:]
+    if "label" in d and d["label"].size == len(a):  # run.particle_order = "spatial": back to input order
+        order = d["label"][:]
+        x[order], a[order] = x.copy(), a.copy()
     dim, strain = int(d["dimension"][()]), float(d["strain"][()])
 with open(sys.argv[2], "w") as f:
     f.write("# thicket-packing 1\n# dimension n lx ly lz offset strain, then x y z a\n")
