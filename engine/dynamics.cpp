@@ -165,7 +165,7 @@ void Dynamics<D>::solve(const std::vector<double>& rhs, std::vector<double>& x, 
 }
 
 template <int D>
-Evaluation Dynamics<D>::evaluate(const FlowControl& flow) {
+Evaluation Dynamics<D>::evaluate(const FlowControl& flow, bool fullStress) {
   Evaluation ev;
   const int n = packing_.size(), m = D * n;
   if (reuse_.maxEvaluations > 1) {  // the factor state this evaluation starts from, for saveState
@@ -225,7 +225,7 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow) {
     }
   });
   ev.split = stressSplit(pairs_, packing_.box, packing_.position, packing_.radius, model_, columns_,
-                         packing_.fraction(), &ev.parts);
+                         packing_.fraction(), &ev.parts, !fullStress);
   ev.shearRate = flow.stressControlled ? (flow.stress - ev.split.S0(0, 2)) / ev.split.S1(0, 2) : flow.rate;
   ev.stress = ev.split.at(ev.shearRate);
   const Vec3 w = unitShearVorticity();

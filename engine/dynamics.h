@@ -64,7 +64,8 @@ class Dynamics {
   Dynamics(Packing packing, const Model& model, std::unique_ptr<LinearSolver> solver, double skin,
            Timers* timers = nullptr);
 
-  Evaluation evaluate(const FlowControl& flow);
+  // fullStress false: only the x z entries of the stresses (all the shear rate needs; the records need all)
+  Evaluation evaluate(const FlowControl& flow, bool fullStress = true);
   // Euler: moves the particles with the velocities of the last evaluation and refreshes the pairs.
   void advance(double dt, double shearRate);
   // Predictor-corrector (physics.md §4.6): predict() moves to X' = X_n + U- dt and updates the listed pairs;

@@ -125,16 +125,19 @@ class RunLoop {
       periodicCheckpoint(firstStep);
       if (!rollback_.valid || L_.step - rollback_.loop.step >= kRollbackSteps) keepRollback();
       if (implicitSprings_) dyn_.setSpringStep(L_.springDt);
-      const Evaluation ev = dyn_.evaluate(flow_);
+      const double strain = dyn_.packing().strain;  // the evaluation does not move the particles
+      const bool atEnd = strain >= strainEnd_ - eps_;
+      const bool recordedHere = L_.records > 0 && std::abs(strain - L_.lastRecordStrain) <= eps_;
+      const bool recordNow =
+          L_.nextOut < 0 || records_.due(L_.nextOut, strain, L_.step, eps_) || (atEnd && !recordedHere);
+      // between records the stress controller reads the x z entries of the stress alone (the S2 stress
+      // region 1.4x cheaper, the same bits; bench/README.md, "seventh pass")
+      const Evaluation ev = dyn_.evaluate(flow_, recordNow);
       if (!ev.ok) {
         stop(ev.failure.rfind("factorisation", 0) == 0 ? "factorisation_failed" : "diverged", ev.failure);
         break;
       }
-      const double strain = dyn_.packing().strain;
-      const bool atEnd = strain >= strainEnd_ - eps_;
-      const bool recordedHere = L_.records > 0 && std::abs(strain - L_.lastRecordStrain) <= eps_;
-      if (L_.nextOut < 0 || records_.due(L_.nextOut, strain, L_.step, eps_) || (atEnd && !recordedHere))
-        record(ev, strain);
+      if (recordNow) record(ev, strain);
       if (atEnd) break;
       if (gSignal) {
         stop("interrupted", "signal " + std::to_string(gSignal.load()));
@@ -251,7 +254,7 @@ class RunLoop {
     if (ev.shearRate > 0 && strain + ev.shearRate * dt > target) dt = (target - strain) / ev.shearRate;
     if (s_.integrator == "predictor-corrector") {
       dyn_.predict(dt, ev.shearRate);
-      const Evaluation plus = dyn_.evaluate(flow_);
+      const Evaluation plus = dyn_.evaluate(flow_, false);  // the corrector reads its shear rate alone
       if (!plus.ok) {
         stop(plus.failure.rfind("factorisation", 0) == 0 ? "factorisation_failed" : "diverged",
              plus.failure + " (corrector)");

@@ -1,6 +1,8 @@
 #include "engine/stress.h"
 
 #include <cmath>
+#include <type_traits>
+#include <utility>
 
 #include "engine/forces.h"
 #include "engine/hydro.h"
@@ -11,21 +13,43 @@ namespace thicket {
 
 namespace {
 
-// The stresslets of listed pair k: S0 from the contact column (and the springs), S1 per unit rate.
-StressSplit pairStress(const PairSet& p, int k, const Box& box, const std::vector<Vec3>& x,
-                       const std::vector<double>& a, const Model& m, const ColumnVelocities& v) {
+// The stresslets of listed pair k: S0 from the contact column (and the springs), S1 per unit rate. T = Mat3:
+// the whole tensors; T = double: their x z entries alone (the same formulas, kernels/stresslet.h).
+template <class T>
+struct PairStress {
+  T S0, S1;
+};
+
+template <class T>
+PairStress<T> pairStress(const PairSet& p, int k, const Box& box, const std::vector<Vec3>& x,
+                         const std::vector<double>& a, const Model& m, const ColumnVelocities& v) {
+  constexpr bool kShear = std::is_same_v<T, double>;
   const Mat3 E = unitShearStrain();
   const Vec3 w = unitShearVorticity();
   const int i = p.list.first[k], j = p.list.second[k];
   const Vec3& n = p.normal[k];
-  StressSplit s;
+  auto velocity = [&](const auto&... args) {
+    if constexpr (kShear) return stresslet::velocityStressletXz(args...);
+    else return stresslet::velocityStresslet(args...);
+  };
+  auto contact = [&](const Vec3& r, const Vec3& f) {
+    if constexpr (kShear) return stresslet::symOuterXz(r, f);
+    else return stresslet::contactStress(r, f);
+  };
+  PairStress<T> s{T{}, T{}};
+  if constexpr (!kShear) s = {Mat3::Zero(), Mat3::Zero()};
+  else s = {0.0, 0.0};
   if (p.kind[k] == PairKind::kLubrication) {
     const auto& g = p.scalars[k];
     const auto f = p.factors[k];
     const bool tan = m.tangential();
-    s.S0 = stresslet::velocityStresslet(g, f, n, v.uC[i], v.wC[i], v.uC[j], v.wC[j], tan, m.rotationalYH);
-    s.S1 = stresslet::strainStresslet(g, f, n, E, tan) +
-           stresslet::velocityStresslet(g, f, n, v.uR[i], v.wR[i], v.uR[j], v.wR[j], tan, m.rotationalYH);
+    s.S0 = velocity(g, f, n, v.uC[i], v.wC[i], v.uC[j], v.wC[j], tan, m.rotationalYH);
+    if constexpr (kShear)
+      s.S1 = stresslet::strainStressletXz(g, f, n, E, tan) +
+             velocity(g, f, n, v.uR[i], v.wR[i], v.uR[j], v.wR[j], tan, m.rotationalYH);
+    else
+      s.S1 = stresslet::strainStresslet(g, f, n, E, tan) +
+             velocity(g, f, n, v.uR[i], v.wR[i], v.uR[j], v.wR[j], tan, m.rotationalYH);
   } else if (p.kind[k] == PairKind::kContact) {
     // the dashpot, and an implicit spring (kernels/contact.h), which changes over the step by -K dt
     // (relative motion): the stress of the step is its time average, the springs at mid-step, so half
@@ -36,38 +60,54 @@ StressSplit pairStress(const PairSet& p, int k, const Box& box, const std::vecto
     const Vec3 uiT = v.uR[i] + unitAffineVelocity(x[i]);
     const Vec3 ujT = v.uR[j] + unitAffineVelocity(x[j]) + Vec3(p.zOffset[k] * box.lz, 0, 0);
     const Vec3 dash1 = contact::dashpotForceOnI(d, n, uiT, v.wR[i] + w, ujT, v.wR[j] + w);
-    s.S0 = stresslet::contactStress(p.rij[k], spring + dash0);
-    s.S1 = stresslet::contactStress(p.rij[k], dash1);
+    s.S0 = contact(p.rij[k], spring + dash0);
+    s.S1 = contact(p.rij[k], dash1);
   }
   return s;
+}
+
+// Sums over fixed chunks of pairs in chunk order (the same bits at any thread count), by origin.
+template <class T>
+std::pair<PairStress<T>, PairStress<T>> sumByOrigin(const PairSet& p, const Box& box, const std::vector<Vec3>& x,
+                                                    const std::vector<double>& a, const Model& m,
+                                                    const ColumnVelocities& v, T zero) {
+  using Sums = std::pair<PairStress<T>, PairStress<T>>;  // hydrodynamic, contact
+  const Sums none{{zero, zero}, {zero, zero}};
+  return orderedReduce(p.size(), 1024, none, [&](int lo, int hi) {
+    Sums c = none;
+    for (int k = lo; k < hi; ++k) {
+      const PairStress<T> s = pairStress<T>(p, k, box, x, a, m, v);
+      PairStress<T>& into = p.kind[k] == PairKind::kContact ? c.second : c.first;
+      into.S0 += s.S0;
+      into.S1 += s.S1;
+    }
+    return c;
+  }, [](Sums u, const Sums& w) {
+    u.first.S0 += w.first.S0;
+    u.first.S1 += w.first.S1;
+    u.second.S0 += w.second.S0;
+    u.second.S1 += w.second.S1;
+    return u;
+  });
 }
 
 }  // namespace
 
 StressSplit stressSplit(const PairSet& p, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a,
-                        const Model& m, const ColumnVelocities& v, double fraction, StressParts* parts) {
+                        const Model& m, const ColumnVelocities& v, double fraction, StressParts* parts, bool shearOnly) {
   const Mat3 E = unitShearStrain();
-  struct ByOrigin {
-    StressSplit hydro, con;
-  };
-  // one pass: each pair's stresslets go straight into its chunk's sums, in pair order
-  const ByOrigin sum = orderedReduce(p.size(), 1024, ByOrigin{}, [&](int lo, int hi) {
-    ByOrigin c;
-    for (int k = lo; k < hi; ++k) {
-      const StressSplit s = pairStress(p, k, box, x, a, m, v);
-      StressSplit& into = p.kind[k] == PairKind::kContact ? c.con : c.hydro;
-      into.S0 += s.S0;
-      into.S1 += s.S1;
-    }
-    return c;
-  }, [](ByOrigin u, const ByOrigin& v) {
-    u.hydro.S0 += v.hydro.S0;
-    u.hydro.S1 += v.hydro.S1;
-    u.con.S0 += v.con.S0;
-    u.con.S1 += v.con.S1;
-    return u;
-  });
-  StressSplit hydro = sum.hydro, con = sum.con;
+  StressSplit hydro, con;
+  if (shearOnly) {  // one pass, the x z entries alone: all that the stress controller reads
+    const auto [h, c] = sumByOrigin<double>(p, box, x, a, m, v, 0.0);
+    hydro.S0(0, 2) = hydro.S0(2, 0) = h.S0;
+    hydro.S1(0, 2) = hydro.S1(2, 0) = h.S1;
+    con.S0(0, 2) = con.S0(2, 0) = c.S0;
+    con.S1(0, 2) = con.S1(2, 0) = c.S1;
+  } else {  // one pass: each pair's stresslets go straight into its chunk's sums, in pair order
+    const auto [h, c] = sumByOrigin<Mat3>(p, box, x, a, m, v, Mat3::Zero());
+    hydro = {h.S0, h.S1};
+    con = {c.S0, c.S1};
+  }
   const double V = box.volume();
   for (StressSplit* s : {&hydro, &con}) {
     s->S0 /= V;

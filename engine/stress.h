@@ -28,9 +28,10 @@ struct ColumnVelocities {
 };
 
 // Per-pair contributions summed over fixed chunks of pairs in parallel, the chunks joined in chunk order
-// (the same bits at any thread count).
+// (the same bits at any thread count). shearOnly: the x z entries alone (the others zero), which is all the
+// stress controller reads between records (bench/README.md, "seventh pass").
 StressSplit stressSplit(const PairSet& pairs, const Box& box, const std::vector<Vec3>& x,
                         const std::vector<double>& a, const Model& m, const ColumnVelocities& v, double fraction,
-                        StressParts* parts = nullptr);
+                        StressParts* parts = nullptr, bool shearOnly = false);
 
 }  // namespace thicket

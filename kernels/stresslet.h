@@ -41,4 +41,36 @@ inline Mat3 velocityStresslet(const lub::PairScalars& g, lub::GapFactors f, cons
 // Contact stress of a pair, sym(r_ij (x) F_i) with r_ij = x_j - x_i and F_i the force on i (physics.md §5.1).
 inline Mat3 contactStress(const Vec3& rij, const Vec3& Fi) { return symOuter(rij, Fi); }
 
+// The shear (x z) components alone of the three above, for the steps that need only the shear rate (stress
+// control between records): the same formulas, one entry each.
+inline double symOuterXz(const Vec3& a, const Vec3& b) { return 0.5 * (a.x() * b.z() + a.z() * b.x()); }
+
+inline double strainStressletXz(const lub::PairScalars& g, lub::GapFactors f, const Vec3& n, const Mat3& E,
+                                bool tangential) {
+  const Vec3 e = E * n;
+  const double enn = n.dot(e), p = n.x() * n.z();
+  const double xm = f.fX * (g.XM[0] + g.XM[1] + g.XM[2] + g.XM[3]);
+  double s = 1.5 * xm * enn * p;
+  if (tangential) {
+    const double ym = f.fY * (g.YM[0] + g.YM[1] + g.YM[2] + g.YM[3]);
+    s += 2 * ym * (symOuterXz(n, e) - enn * p);
+  }
+  return s;
+}
+
+inline double velocityStressletXz(const lub::PairScalars& g, lub::GapFactors f, const Vec3& n, const Vec3& ui,
+                                  const Vec3& wi, const Vec3& uj, const Vec3& wj, bool tangential, bool useYH) {
+  const double p = n.x() * n.z();
+  const double nui = n.dot(ui), nuj = n.dot(uj);
+  const double xgi = f.fX * (g.XG[0] + g.XG[2]), xgj = f.fX * (g.XG[1] + g.XG[3]);
+  double s = -(xgi * nui + xgj * nuj) * p;
+  if (!tangential) return s;
+  const double ygi = f.fY * (g.YG[0] + g.YG[2]), ygj = f.fY * (g.YG[1] + g.YG[3]);
+  const double* K = useYH ? g.YH : g.YM;
+  const double ki = f.fY * (K[0] + K[2]), kj = f.fY * (K[1] + K[3]);
+  s -= 2 * (ygi * (symOuterXz(n, ui) - nui * p) + ygj * (symOuterXz(n, uj) - nuj * p));
+  s -= 2 * (ki * symOuterXz(n, wi.cross(n)) + kj * symOuterXz(n, wj.cross(n)));
+  return s;
+}
+
 }  // namespace thicket::stresslet

@@ -69,6 +69,48 @@ TEST(Dynamics, StressControlIdentityLfdemSwitches) {
   stressControlRoundTrip<3>(squeezedPacking(2, 100, 0.75, 0.985), m);
 }
 
+// Between records the stress controller asks for the x z entries alone (evaluate(flow, false)): the same
+// shear rate and x z stress, bit for bit, as the whole tensor gives, with lubrication, dashpots, friction,
+// implicit springs and LF_DEM's switches; the other entries are left zero.
+template <int D>
+void shearOnlyMatchesFull(const Packing& p, const Model& m, double springDt) {
+  Dynamics<D> full(p, m, makeCholmodSolver(), 0.3), shear(p, m, makeCholmodSolver(), 0.3);
+  if (springDt > 0) {
+    full.setSpringStep(springDt);
+    shear.setSpringStep(springDt);
+  }
+  const FlowControl flow{true, 10.0 / (6 * M_PI), 0};
+  const Evaluation a = full.evaluate(flow), b = shear.evaluate(flow, false);
+  ASSERT_TRUE(a.ok && b.ok);
+  EXPECT_EQ(a.shearRate, b.shearRate);
+  EXPECT_EQ(a.stress(0, 2), b.stress(0, 2));
+  EXPECT_EQ(a.split.S0(0, 2), b.split.S0(0, 2));
+  EXPECT_EQ(a.split.S1(0, 2), b.split.S1(0, 2));
+  EXPECT_EQ(a.parts.contact.S0(0, 2), b.parts.contact.S0(0, 2));
+  EXPECT_NE(a.parts.contact.S0(0, 2), 0.0);  // the packing is squeezed: contacts carry stress
+  EXPECT_NE(a.stress(0, 0), 0.0);
+  EXPECT_EQ(b.stress(0, 0), 0.0);
+  EXPECT_EQ(b.split.S0(1, 1), 0.0);
+}
+
+TEST(Dynamics, ShearOnlyStressIsTheFullTensorsShearEntry) {
+  Model frictional;
+  frictional.friction = true;
+  frictional.frictionLaw.mu = 1.0;
+  frictional.frictionLaw.kt = 0.5 * frictional.kn;
+  Model lfdem = frictional;
+  lfdem.rotationalYH = false;
+  lfdem.einstein = false;
+  for (const Model& m : {Model{}, frictional, lfdem}) {
+    shearOnlyMatchesFull<3>(squeezedPacking(2, 100, 0.75, 0.985), m, 0.0);
+    shearOnlyMatchesFull<6>(squeezedPacking(3, 80, 0.55, 0.985), m, 0.0);
+  }
+  shearOnlyMatchesFull<3>(squeezedPacking(2, 100, 0.75, 0.985), frictional, 1e-3);  // implicit springs
+  Model normal;
+  normal.lubrication = LubricationModel::kNormal;
+  shearOnlyMatchesFull<3>(squeezedPacking(2, 100, 0.75, 0.985), normal, 0.0);
+}
+
 TEST(Dynamics, DiluteLimitIsTheSolvent) {
   for (bool einstein : {false, true}) {
     Model m;
