@@ -32,24 +32,23 @@ PairStress<T> pairStress(const PairSet& p, int k, const Box& box, const std::vec
     if constexpr (kShear) return stresslet::velocityStressletXz(args...);
     else return stresslet::velocityStresslet(args...);
   };
+  auto strain = [&](const auto&... args) {
+    if constexpr (kShear) return stresslet::strainStressletXz(args...);
+    else return stresslet::strainStresslet(args...);
+  };
   auto contact = [&](const Vec3& r, const Vec3& f) {
     if constexpr (kShear) return stresslet::symOuterXz(r, f);
     else return stresslet::contactStress(r, f);
   };
-  PairStress<T> s{T{}, T{}};
-  if constexpr (!kShear) s = {Mat3::Zero(), Mat3::Zero()};
-  else s = {0.0, 0.0};
+  PairStress<T> s;
+  if constexpr (kShear) s = {0.0, 0.0};
+  else s = {Mat3::Zero(), Mat3::Zero()};
   if (p.kind[k] == PairKind::kLubrication) {
     const auto& g = p.scalars[k];
     const auto f = p.factors[k];
     const bool tan = m.tangential();
     s.S0 = velocity(g, f, n, v.uC[i], v.wC[i], v.uC[j], v.wC[j], tan, m.rotationalYH);
-    if constexpr (kShear)
-      s.S1 = stresslet::strainStressletXz(g, f, n, E, tan) +
-             velocity(g, f, n, v.uR[i], v.wR[i], v.uR[j], v.wR[j], tan, m.rotationalYH);
-    else
-      s.S1 = stresslet::strainStresslet(g, f, n, E, tan) +
-             velocity(g, f, n, v.uR[i], v.wR[i], v.uR[j], v.wR[j], tan, m.rotationalYH);
+    s.S1 = strain(g, f, n, E, tan) + velocity(g, f, n, v.uR[i], v.wR[i], v.uR[j], v.wR[j], tan, m.rotationalYH);
   } else if (p.kind[k] == PairKind::kContact) {
     // the dashpot, and an implicit spring (kernels/contact.h), which changes over the step by -K dt
     // (relative motion): the stress of the step is its time average, the springs at mid-step, so half
