@@ -14,7 +14,7 @@ namespace thicket {
 namespace {
 
 // The stresslets of listed pair k: S0 from the contact column (and the springs), S1 per unit rate. T = Mat3:
-// the whole tensors; T = double: their x z entries alone (the same formulas, kernels/stresslet.h).
+// the whole tensors; T = double: their x z entries alone (stresslet::ShearEntry, the same formulas).
 template <class T>
 struct PairStress {
   T S0, S1;
@@ -23,32 +23,21 @@ struct PairStress {
 template <class T>
 PairStress<T> pairStress(const PairSet& p, int k, const Box& box, const std::vector<Vec3>& x,
                          const std::vector<double>& a, const Model& m, const ColumnVelocities& v) {
-  constexpr bool kShear = std::is_same_v<T, double>;
+  using O = std::conditional_t<std::is_same_v<T, double>, stresslet::ShearEntry, stresslet::Whole>;
   const Mat3 E = unitShearStrain();
   const Vec3 w = unitShearVorticity();
   const int i = p.list.first[k], j = p.list.second[k];
   const Vec3& n = p.normal[k];
-  auto velocity = [&](const auto&... args) {
-    if constexpr (kShear) return stresslet::velocityStressletXz(args...);
-    else return stresslet::velocityStresslet(args...);
-  };
-  auto strain = [&](const auto&... args) {
-    if constexpr (kShear) return stresslet::strainStressletXz(args...);
-    else return stresslet::strainStresslet(args...);
-  };
-  auto contact = [&](const Vec3& r, const Vec3& f) {
-    if constexpr (kShear) return stresslet::symOuterXz(r, f);
-    else return stresslet::contactStress(r, f);
-  };
   PairStress<T> s;
-  if constexpr (kShear) s = {0.0, 0.0};
+  if constexpr (std::is_same_v<T, double>) s = {0.0, 0.0};
   else s = {Mat3::Zero(), Mat3::Zero()};
   if (p.kind[k] == PairKind::kLubrication) {
     const auto& g = p.scalars[k];
     const auto f = p.factors[k];
     const bool tan = m.tangential();
-    s.S0 = velocity(g, f, n, v.uC[i], v.wC[i], v.uC[j], v.wC[j], tan, m.rotationalYH);
-    s.S1 = strain(g, f, n, E, tan) + velocity(g, f, n, v.uR[i], v.wR[i], v.uR[j], v.wR[j], tan, m.rotationalYH);
+    s.S0 = stresslet::velocityStresslet<O>(g, f, n, v.uC[i], v.wC[i], v.uC[j], v.wC[j], tan, m.rotationalYH);
+    s.S1 = stresslet::strainStresslet<O>(g, f, n, E, tan) +
+           stresslet::velocityStresslet<O>(g, f, n, v.uR[i], v.wR[i], v.uR[j], v.wR[j], tan, m.rotationalYH);
   } else if (p.kind[k] == PairKind::kContact) {
     // the dashpot, and an implicit spring (kernels/contact.h), which changes over the step by -K dt
     // (relative motion): the stress of the step is its time average, the springs at mid-step, so half
@@ -59,8 +48,8 @@ PairStress<T> pairStress(const PairSet& p, int k, const Box& box, const std::vec
     const Vec3 uiT = v.uR[i] + unitAffineVelocity(x[i]);
     const Vec3 ujT = v.uR[j] + unitAffineVelocity(x[j]) + Vec3(p.zOffset[k] * box.lz, 0, 0);
     const Vec3 dash1 = contact::dashpotForceOnI(d, n, uiT, v.wR[i] + w, ujT, v.wR[j] + w);
-    s.S0 = contact(p.rij[k], spring + dash0);
-    s.S1 = contact(p.rij[k], dash1);
+    s.S0 = stresslet::contactStress<O>(p.rij[k], spring + dash0);
+    s.S1 = stresslet::contactStress<O>(p.rij[k], dash1);
   }
   return s;
 }
