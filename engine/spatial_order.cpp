@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
+#include <utility>
 
 namespace thicket {
 
@@ -49,14 +50,19 @@ std::vector<int> spatialOrder(const Packing& p) {
 
 Packing inSpatialOrder(Packing p) {
   const std::vector<int> order = spatialOrder(p);
-  Packing q = p;
-  q.label.resize(p.size());
-  for (int k = 0; k < p.size(); ++k) {
-    q.position[k] = p.position[order[k]];
-    q.radius[k] = p.radius[order[k]];
-    q.label[k] = p.label.empty() ? order[k] : p.label[order[k]];
+  const int n = p.size();
+  std::vector<Vec3> position(n);
+  std::vector<double> radius(n);
+  std::vector<int> label(n);
+  for (int k = 0; k < n; ++k) {
+    position[k] = p.position[order[k]];
+    radius[k] = p.radius[order[k]];
+    label[k] = p.label.empty() ? order[k] : p.label[order[k]];
   }
-  return q;
+  p.position = std::move(position);
+  p.radius = std::move(radius);
+  p.label = std::move(label);
+  return p;
 }
 
 }  // namespace thicket

@@ -21,6 +21,12 @@ struct PairStress {
 };
 
 template <class T>
+T zeroOf() {
+  if constexpr (std::is_same_v<T, double>) return 0.0;
+  else return Mat3::Zero();
+}
+
+template <class T>
 PairStress<T> pairStress(const PairSet& p, int k, const Box& box, const std::vector<Vec3>& x,
                          const std::vector<double>& a, const Model& m, const ColumnVelocities& v) {
   using O = std::conditional_t<std::is_same_v<T, double>, stresslet::ShearEntry, stresslet::Whole>;
@@ -28,9 +34,7 @@ PairStress<T> pairStress(const PairSet& p, int k, const Box& box, const std::vec
   const Vec3 w = unitShearVorticity();
   const int i = p.list.first[k], j = p.list.second[k];
   const Vec3& n = p.normal[k];
-  PairStress<T> s;
-  if constexpr (std::is_same_v<T, double>) s = {0.0, 0.0};
-  else s = {Mat3::Zero(), Mat3::Zero()};
+  PairStress<T> s{zeroOf<T>(), zeroOf<T>()};
   if (p.kind[k] == PairKind::kLubrication) {
     const auto& g = p.scalars[k];
     const auto f = p.factors[k];
@@ -58,9 +62,9 @@ PairStress<T> pairStress(const PairSet& p, int k, const Box& box, const std::vec
 template <class T>
 std::pair<PairStress<T>, PairStress<T>> sumByOrigin(const PairSet& p, const Box& box, const std::vector<Vec3>& x,
                                                     const std::vector<double>& a, const Model& m,
-                                                    const ColumnVelocities& v, T zero) {
+                                                    const ColumnVelocities& v) {
   using Sums = std::pair<PairStress<T>, PairStress<T>>;  // hydrodynamic, contact
-  const Sums none{{zero, zero}, {zero, zero}};
+  const Sums none{{zeroOf<T>(), zeroOf<T>()}, {zeroOf<T>(), zeroOf<T>()}};
   return orderedReduce(p.size(), 1024, none, [&](int lo, int hi) {
     Sums c = none;
     for (int k = lo; k < hi; ++k) {
@@ -86,13 +90,13 @@ StressSplit stressSplit(const PairSet& p, const Box& box, const std::vector<Vec3
   const Mat3 E = unitShearStrain();
   StressSplit hydro, con;
   if (shearOnly) {  // one pass, the x z entries alone: all that the stress controller reads
-    const auto [h, c] = sumByOrigin<double>(p, box, x, a, m, v, 0.0);
+    const auto [h, c] = sumByOrigin<double>(p, box, x, a, m, v);
     hydro.S0(0, 2) = hydro.S0(2, 0) = h.S0;
     hydro.S1(0, 2) = hydro.S1(2, 0) = h.S1;
     con.S0(0, 2) = con.S0(2, 0) = c.S0;
     con.S1(0, 2) = con.S1(2, 0) = c.S1;
   } else {  // one pass: each pair's stresslets go straight into its chunk's sums, in pair order
-    const auto [h, c] = sumByOrigin<Mat3>(p, box, x, a, m, v, Mat3::Zero());
+    const auto [h, c] = sumByOrigin<Mat3>(p, box, x, a, m, v);
     hydro = {h.S0, h.S1};
     con = {c.S0, c.S1};
   }
