@@ -1,12 +1,15 @@
 // What the machine charges for sharing: the round trip of one cache line between two cores (a ping-pong on
 // one atomic flag, threads pinned to the first two CPUs). The S2 kernels pass their data between threads
 // every loop, so this bounds their scaling (bench/README.md, "seventh pass": 447-528 ns on the 2-core VM).
+// And what the BLAS charges for two callers at once (bench/README.md, "eighth pass").
 #include <benchmark/benchmark.h>
+#include <dlfcn.h>
 #include <pthread.h>
 #include <sched.h>
 
 #include <atomic>
 #include <thread>
+#include <vector>
 
 namespace {
 
@@ -56,6 +59,28 @@ void CoreToCoreRoundTrip(benchmark::State& st) {
       benchmark::Counter(static_cast<double>(st.iterations()) * kTrips, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// One dgemm of n x n by n x n per iteration, from one thread or from two at once (the BLAS CHOLMOD loaded,
+// one BLAS thread as thicket_bench sets it). Without shared state in the BLAS, the time per call would not
+// change with the second caller; the 2D factorisation's BLAS calls are mostly this small.
+using Dgemm = void (*)(const char*, const char*, const int*, const int*, const int*, const double*, const double*,
+                       const int*, const double*, const int*, const double*, double*, const int*);
+
+void DgemmFromConcurrentThreads(benchmark::State& st) {
+  static const auto dgemm = reinterpret_cast<Dgemm>(dlsym(RTLD_DEFAULT, "dgemm_"));
+  if (!dgemm) {
+    st.SkipWithError("no dgemm_ in the process");
+    return;
+  }
+  const int n = static_cast<int>(st.range(0));
+  std::vector<double> a(n * n, 1.0), b(n * n, 0.5), c(n * n, 0.0);
+  const double one = 1, zero = 0;
+  for (auto _ : st) {
+    dgemm("N", "T", &n, &n, &n, &one, a.data(), &n, b.data(), &n, &zero, c.data(), &n);
+    benchmark::DoNotOptimize(c.data());
+  }
+}
+
 }  // namespace
 
+BENCHMARK(DgemmFromConcurrentThreads)->Arg(8)->Arg(32)->Arg(128)->Threads(1)->Threads(2)->UseRealTime();
 BENCHMARK(CoreToCoreRoundTrip)->UseRealTime()->Unit(benchmark::kMillisecond);

@@ -7,8 +7,8 @@
 # Runs, at each thread count (default 1 2 4 8 16, capped at the cores there): S2 steady with the defaults
 # (explicit springs, 0.01 strain), S2 steady with implicit springs at disp_max 4e-3 (0.03 strain), S3 steady
 # with the defaults (conjugate gradients, 0.005 strain); first, where the bundle has thicket_bench, the
-# core-to-core round trip and the S2 kernels alone at 1, 2 and the most threads (OUT/micro.txt). About
-# three minutes on 16 cores.
+# core-to-core round trip, small dgemms from two threads at once, and the S2 kernels alone at 1, 2 and the
+# most threads (OUT/micro.txt). About three minutes on 16 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bundle=.device_bundle
@@ -50,7 +50,7 @@ if [[ -x $unpacked/thicket_bench ]]; then  # the cost of sharing a cache line, a
   for t in $(printf "%s\n" 1 2 "${threads[-1]}" | sort -nu); do
     ((t <= cores)) || continue
     echo "microbenchmarks, $t threads" | tee -a "$out/micro.txt"
-    "$unpacked/thicket_bench" --threads "$t" --benchmark_filter='CoreToCore|PairUpdate/2|Assembly/2|StressSum/2' \
+    "$unpacked/thicket_bench" --threads "$t" --benchmark_filter='CoreToCore|DgemmFrom|PairUpdate/2|Assembly/2|StressSum/2' \
       --benchmark_repetitions=3 --benchmark_report_aggregates_only=true 2>/dev/null | grep median | tee -a "$out/micro.txt"
   done
 fi
