@@ -60,8 +60,9 @@ void CoreToCoreRoundTrip(benchmark::State& st) {
 }
 
 // One dgemm of n x n by n x n per iteration, from one thread or from two at once (the BLAS CHOLMOD loaded,
-// one BLAS thread as thicket_bench sets it). Without shared state in the BLAS, the time per call would not
-// change with the second caller; the 2D factorisation's BLAS calls are mostly this small.
+// one BLAS thread as thicket_bench sets it). The real time is per call over both threads: callers that
+// share nothing halve it. The 2D factorisation's BLAS calls are mostly this small; on the 2-core VM
+// OpenBLAS's Haswell kernels serialise two callers and its Cooperlake kernels do not (bench/README.md).
 using Dgemm = void (*)(const char*, const char*, const int*, const int*, const int*, const double*, const double*,
                        const int*, const double*, const int*, const double*, double*, const int*);
 
