@@ -162,6 +162,12 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
     put(dg, "pair_resistance", H5T_NATIVE_DOUBLE, p.resistance.data(), p.resistance.size(), 16);
     putD(dg, "factor_values", D.factorValues);
     putL(dg, "factor_age", D.factorAge);
+    putL(dg, "lookahead_steps", D.lookaheadSteps);
+    putV(dg, "lookahead_position", D.lookaheadPosition);
+    putV(dg, "lookahead_drift", D.lookaheadDrift);
+    putS(dg, "lookahead_offset", D.lookaheadOffset);
+    putS(dg, "lookahead_strain", D.lookaheadStrain);
+    putS(dg, "skin_used_before", D.skinUsedBefore);
     H5Gclose(dg);
     const unsigned long long sum = tDigest;
     put(f, "checksum", H5T_NATIVE_ULLONG, &sum, 1, 1);
@@ -262,6 +268,14 @@ Checkpoint readCheckpoint(const std::string& path) {
       D.factorValues = r.d(dg, "factor_values");
       D.factorAge = r.l(dg, "factor_age");
     }
+    if (version >= 6) {  // older runs rebuilt their pair lists in line
+      D.lookaheadSteps = r.l(dg, "lookahead_steps");
+      D.lookaheadPosition = r.v3(dg, "lookahead_position");
+      D.lookaheadDrift = r.v3(dg, "lookahead_drift");
+      D.lookaheadOffset = r.s(dg, "lookahead_offset");
+      D.lookaheadStrain = r.s(dg, "lookahead_strain");
+      D.skinUsedBefore = r.s(dg, "skin_used_before");
+    }
     H5Gclose(lg);
     H5Gclose(dg);
     if (version >= 3) {
@@ -276,7 +290,9 @@ Checkpoint readCheckpoint(const std::string& path) {
                             p.rij.size() == np && p.normal.size() == np && p.stretch.size() == np &&
                             p.tangential.size() == np && p.gap.size() == np && p.zOffset.size() == np &&
                             p.state.size() == np && p.kind.size() == np && p.factors.size() == np &&
-                            p.resistance.size() == np && L.hist.time.size() == L.hist.strain.size();
+                            p.resistance.size() == np && L.hist.time.size() == L.hist.strain.size() &&
+                            D.lookaheadSteps >= 0 &&
+                            (D.lookaheadSteps == 0 || (D.lookaheadPosition.size() == n && D.lookaheadDrift.size() == n));
     bool indices = true;
     for (std::size_t k = 0; k < np && indices; ++k)
       indices = p.list.first[k] >= 0 && p.list.first[k] < p.list.second[k] && p.list.second[k] < static_cast<int>(n);

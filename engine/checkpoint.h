@@ -11,7 +11,7 @@
 
 namespace thicket {
 
-constexpr int kCheckpointVersion = 5;  // 2: rigidity records; 3: the reused factor's matrix; 4: spring_dt; 5: particle labels (2-4 still read)
+constexpr int kCheckpointVersion = 6;  // 2: rigidity records; 3: the reused factor's matrix; 4: spring_dt; 5: particle labels; 6: the pair list built ahead (2-5 still read)
 
 struct LoopState {
   long step = 0;
@@ -32,6 +32,12 @@ struct DynamicsState {
   PairSet pairs;  // scalars and touch lists are rebuilt from the list and the radii
   std::vector<double> factorValues;  // factor reuse: the matrix of the current factor (empty: none)
   long factorAge = 0;
+  // The next pair list, built ahead (engine/dynamics.h): the positions and Lees-Edwards offset it is
+  // built from, the drift and strain since, and the steps until it replaces the current list (0: none).
+  long lookaheadSteps = 0;
+  std::vector<Vec3> lookaheadPosition, lookaheadDrift;
+  double lookaheadOffset = 0, lookaheadStrain = 0;
+  double skinUsedBefore = 0;  // the current list's skin used after the last move
 };
 
 struct Checkpoint {

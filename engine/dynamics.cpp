@@ -26,7 +26,9 @@ Dynamics<D>::Dynamics(Packing packing, const Model& model, std::unique_ptr<Linea
 
 template <int D>
 void Dynamics<D>::rebuildPairList() {
+  ahead_.drop();
   relist();
+  skinUsedBefore_ = 0;
   Timers::Scope t(timers_, Region::kPairs);
   updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_);
 }
@@ -49,7 +51,7 @@ void Dynamics<D>::relist() {
 }
 
 template <int D>
-bool Dynamics<D>::needsRebuild() const {
+double Dynamics<D>::skinUsed() const {
   // A pair outside the list range can reach the cutoff only after relative non-affine motion of twice the
   // largest drift plus affine motion strain * reach (the list's skin is the budget).
   const double drift2 = parallelMax(static_cast<int>(drift_.size()), 2048, [&](int lo, int hi) {
@@ -57,7 +59,48 @@ bool Dynamics<D>::needsRebuild() const {
     for (int i = lo; i < hi; ++i) m = std::max(m, drift_[i].squaredNorm());
     return m;
   });
-  return 2 * std::sqrt(drift2) + strainSinceRebuild_ * listReach_ >= criterion_.skin;
+  return 2 * std::sqrt(drift2) + strainSinceRebuild_ * listReach_;
+}
+
+template <int D>
+void Dynamics<D>::listAfterMove(double strainStep) {
+  if (ahead_.steps() > 0 && ahead_.countStep(strainStep)) switchToListAhead();
+  const double used = skinUsed(), rise = used - skinUsedBefore_;
+  skinUsedBefore_ = used;
+  if (used >= criterion_.skin) {  // used up before a list built ahead came
+    ahead_.drop();
+    relist();
+    skinUsedBefore_ = 0;
+  } else if (ahead_.steps() == 0 && lookahead_ && !iterative_.enabled && reuse_.maxEvaluations == 1 &&
+             used + kLookaheadMargin * (kLookaheadSteps + 1) * rise >= criterion_.skin) {
+    buildListAhead({kLookaheadSteps, packing_.position, std::vector<Vec3>(packing_.size(), Vec3::Zero()),
+                    packing_.box.offset, 0.0});
+  }
+}
+
+template <int D>
+void Dynamics<D>::buildListAhead(typename ListAhead<D>::Snapshot s) {
+  std::unique_ptr<LinearSolver> solver = solver_->fresh();
+  if (solver) ahead_.start(std::move(s), packing_.box, packing_.radius, criterion_, std::move(solver));
+}
+
+template <int D>
+void Dynamics<D>::switchToListAhead() {
+  {
+    Timers::Scope t(timers_, Region::kAnalysis);  // what is left of the task when the switch comes
+    ahead_.wait();
+  }
+  Timers::Scope t(timers_, Region::kPairs);
+  typename ListAhead<D>::Made made = ahead_.take(drift_, strainSinceRebuild_);
+  installPairList(pairs_, std::move(made.list), packing_.radius);
+  layout_ = std::move(made.layout);
+  solver_ = std::move(made.solver);
+  analysed_ = true;
+  csrCurrent_ = false;
+  factorCurrent_ = false;
+  ++analyses_;
+  ++rebuilds_;
+  ++builtAhead_;
 }
 
 template <int D>
@@ -275,14 +318,16 @@ void Dynamics<D>::advance(double dt, double rate) {
   packing_.strain += rate * dt;
   packing_.box.shear(rate * dt);
   strainSinceRebuild_ += std::abs(rate * dt);
+  Vec3* aheadDrift = ahead_.drift();
   parallelFor(0, n, 1024, [&](const IndexRange& r) {
     for (int i = r.begin(); i != r.end(); ++i) {
       packing_.position[i] += U_[i] * dt;
       packing_.box.wrap(packing_.position[i]);
       drift_[i] += u_[i] * dt;
+      if (aheadDrift) aheadDrift[i] += u_[i] * dt;
     }
   });
-  if (needsRebuild()) relist();
+  listAfterMove(std::abs(rate * dt));
   Timers::Scope t(timers_, Region::kPairs);
   const PairMotion motion{&U_, &W_, rate, dt, nullptr};
   updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_, &motion);
@@ -321,6 +366,7 @@ void Dynamics<D>::correct(double dt, double rateMinus, double ratePlus) {
   packing_.box.offset = start_.offset;
   packing_.box.shear(rate * dt);
   strainSinceRebuild_ += std::abs(rate * dt);
+  Vec3* aheadDrift = ahead_.drift();
   for (int i = 0; i < n; ++i) {
     // U+ was evaluated at the wrapped X': in the frame of X_n a particle that crossed the top moves with
     // its image's velocity, U+ + rate+ lz x (physics.md §4.8)
@@ -331,9 +377,10 @@ void Dynamics<D>::correct(double dt, double rateMinus, double ratePlus) {
     packing_.position[i] = start_.x[i] + U_[i] * dt;
     packing_.box.wrap(packing_.position[i]);
     drift_[i] += u_[i] * dt;
+    if (aheadDrift) aheadDrift[i] += u_[i] * dt;
   }
   pairs_ = std::move(start_.pairs);
-  if (needsRebuild()) relist();
+  listAfterMove(std::abs(rate * dt));
   Timers::Scope t(timers_, Region::kPairs);
   const PairMotion motion{&U_, &W_, rate, dt, nullptr};
   updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_, &motion);
@@ -351,6 +398,15 @@ DynamicsState Dynamics<D>::saveState() const {
   s.analyses = analyses_;
   s.drift = drift_;
   s.pairs = pairs_;
+  s.skinUsedBefore = skinUsedBefore_;
+  const typename ListAhead<D>::Snapshot& a = ahead_.snapshot();  // a resumed run builds the same list again
+  s.lookaheadSteps = a.steps;
+  if (a.steps > 0) {
+    s.lookaheadPosition = a.x;
+    s.lookaheadDrift = a.drift;
+    s.lookaheadOffset = a.offset;
+    s.lookaheadStrain = a.strain;
+  }
   if (reuse_.maxEvaluations > 1) {
     if (!movedSinceEvaluation_) {  // evaluated here: the resumed run evaluates here again
       s.factorValues = preEvalCaptured_ ? preEvalValues_ : factorValues_;
@@ -368,6 +424,7 @@ DynamicsState Dynamics<D>::saveState() const {
 
 template <int D>
 void Dynamics<D>::restoreState(DynamicsState s) {
+  ahead_.drop();
   const int n = s.packing.size();
   packing_ = std::move(s.packing);
   time_ = s.time;
@@ -393,6 +450,10 @@ void Dynamics<D>::restoreState(DynamicsState s) {
   u_.assign(n, Vec3::Zero());
   U_ = W_ = u_;
   columns_.resize(n);
+  skinUsedBefore_ = s.skinUsedBefore;
+  if (s.lookaheadSteps > 0)
+    buildListAhead({s.lookaheadSteps, std::move(s.lookaheadPosition), std::move(s.lookaheadDrift),
+                    s.lookaheadOffset, s.lookaheadStrain});
 }
 
 template class Dynamics<3>;

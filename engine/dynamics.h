@@ -9,6 +9,7 @@
 #include "engine/checkpoint.h"
 #include "engine/forces.h"
 #include "engine/hydro.h"
+#include "engine/list_ahead.h"
 #include "engine/particles.h"
 #include "engine/pcg.h"
 #include "engine/solver.h"
@@ -84,6 +85,15 @@ class Dynamics {
   double factorNonzeros() const { return solver_->factorNonzeros(); }
   long rebuilds() const { return rebuilds_; }
   void setFactorReuse(const FactorReuse& r) { reuse_ = r; }
+  // The pair list built ahead (engine/list_ahead.h; on by default, for direct solves with a factor at every
+  // evaluation): when, at the rate of the last step, the list would use up its skin within
+  // kLookaheadMargin x (kLookaheadSteps + 1) steps, the next one is built from the positions of now, beside
+  // the factorisations, and replaces the current list kLookaheadSteps steps later. A list used up before
+  // then is rebuilt in line, as with the option off. Either way every pair within reach is in the list.
+  void setLookahead(bool on) { lookahead_ = on; }
+  static constexpr long kLookaheadSteps = 3;
+  static constexpr double kLookaheadMargin = 1.25;
+  long listsBuiltAhead() const { return builtAhead_; }  // the rebuilds that switched to a list built ahead
   void setIterativeSolve(const IterativeSolve& s) { iterative_ = s; }
   const SolverCounts& solverCounts() const { return counts_; }
   double time() const { return time_; }
@@ -107,8 +117,12 @@ class Dynamics {
   }                // a new pair list (history carried), then a pair update with dt = 0
 
  private:
-  bool needsRebuild() const;
+  double skinUsed() const;  // the motion that counts against the list's skin (a rebuild at >= skin)
   void relist();  // a new pair list and matrix layout; the pairs need an update before use
+  // After a move: switch to the list built ahead when it is due, rebuild in line, or start building one.
+  void listAfterMove(double strainStep);
+  void buildListAhead(typename ListAhead<D>::Snapshot s);
+  void switchToListAhead();
   double maxSlidingSpeed(double shearRate) const;
   bool factorizeValues(const std::vector<double>& values);
   bool solveVelocityColumns();  // R_FU sol = rhs for both columns, by a new factor or by PCG on the last one
@@ -153,6 +167,10 @@ class Dynamics {
   bool csrCurrent_ = false;
   double strainSinceRebuild_ = 0, time_ = 0, listReach_ = 0;
   long analyses_ = 0, rebuilds_ = 0;
+  ListAhead<D> ahead_;
+  bool lookahead_ = true;
+  long builtAhead_ = 0;
+  double skinUsedBefore_ = 0;  // skinUsed() after the last move: its rise decides when to build ahead
 };
 
 }  // namespace thicket

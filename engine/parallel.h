@@ -155,4 +155,54 @@ double parallelMax(int n, int chunk, const Body& body) {  // max is exact in any
   return orderedReduce(n, chunk, 0.0, body, [](double a, double b) { return std::max(a, b); });
 }
 
+// A job that runs beside the caller until wait() (the pair list built ahead, engine/list_ahead.h): a TBB
+// task that an idle thread takes (at one thread, the caller runs it when it waits); in a ThreadSanitizer
+// build a std::thread (see above). wait() rethrows what the job threw; the destructor waits too.
+class BackgroundJob {
+ public:
+  BackgroundJob() = default;
+  BackgroundJob(const BackgroundJob&) = delete;
+  BackgroundJob& operator=(const BackgroundJob&) = delete;
+  ~BackgroundJob() {
+    try {
+      wait();
+    } catch (...) {  // abandoned: what it threw does not matter
+    }
+  }
+  template <class F>
+  void run(F job) {
+#if defined(__SANITIZE_THREAD__)
+    thread_ = std::thread([this, job = std::move(job)] {
+      try {
+        job();
+      } catch (...) {
+        error_ = std::current_exception();
+      }
+    });
+#else
+    group_.run(std::move(job));
+#endif
+  }
+  void wait() {
+#if defined(__SANITIZE_THREAD__)
+    if (thread_.joinable()) thread_.join();
+    if (error_) {
+      const std::exception_ptr e = error_;
+      error_ = nullptr;
+      std::rethrow_exception(e);
+    }
+#else
+    group_.wait();
+#endif
+  }
+
+ private:
+#if defined(__SANITIZE_THREAD__)
+  std::thread thread_;
+  std::exception_ptr error_;
+#else
+  tbb::task_group group_;
+#endif
+};
+
 }  // namespace thicket

@@ -401,6 +401,7 @@ class RunLoop {
     j.number("factor_nonzeros", dyn_.factorNonzeros()).number("peak_rss_mb", use.ru_maxrss / 1024.0);
     const SolverCounts& sc = dyn_.solverCounts();  // this process's share (a resumed run counts from the resume)
     j.integer("factorisations", sc.factorisations).integer("pcg_solves", sc.iterativeSolves);
+    j.integer("pair_lists_built_ahead", dyn_.listsBuiltAhead());
     j.integer("pcg_fallbacks", sc.fallbacks);
     j.number("pcg_iterations_mean", sc.iterativeSolves ? static_cast<double>(sc.iterations) / sc.iterativeSolves : 0.0);
     if (!j.writeAtomically(o_.outDir + "/summary.json"))

@@ -20,6 +20,9 @@ class LinearSolver {
   // Solves for ncols right-hand sides at once (column-major, n x ncols) on the current factor.
   virtual void solve(const double* rhs, double* x, int ncols) = 0;
   virtual std::string name() const = 0;
+  // A new solver with the same options, nothing analysed (the next pair list's analysis is done on it
+  // ahead of the switch, engine/dynamics.h); nullptr: this solver cannot be duplicated.
+  virtual std::unique_ptr<LinearSolver> fresh() const { return nullptr; }
   // Entries of the last factor (CHOLMOD's nnz(L); 0 when unknown) and the symbolic analyses' fill choice.
   virtual double factorNonzeros() const { return 0; }
   // A preconditioner that acts on each block of rows alone (block Jacobi) gives its block size, and then

@@ -150,6 +150,7 @@ class CholmodSolver final : public LinearSolver {
   }
 
   std::string name() const override { return "cholmod-" + options_.method + "-" + options_.ordering; }
+  std::unique_ptr<LinearSolver> fresh() const override { return std::make_unique<CholmodSolver>(options_); }
   double factorNonzeros() const override {
     if (!l_) return 0;
     if (l_->is_super) return static_cast<double>(l_->xsize);  // supernodal: entries stored, explicit zeros included

@@ -3,7 +3,7 @@ find_package(GTest REQUIRED)
 set(THICKET_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "the shared/ folder beside the clone")
 
 add_executable(thicket_tests
-  test_lubrication.cpp test_box.cpp test_oracle.cpp test_dynamics.cpp test_packing.cpp test_spatial_order.cpp test_config.cpp
+  test_lubrication.cpp test_box.cpp test_oracle.cpp test_dynamics.cpp test_lookahead.cpp test_packing.cpp test_spatial_order.cpp test_config.cpp
   test_steady_state.cpp test_run.cpp test_friction.cpp test_analyzer.cpp test_schedule.cpp
   test_pebble_game.cpp test_collapse_fit.cpp test_solver.cpp)
 target_include_directories(thicket_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
