@@ -162,11 +162,11 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
     put(dg, "pair_resistance", H5T_NATIVE_DOUBLE, p.resistance.data(), p.resistance.size(), 16);
     putD(dg, "factor_values", D.factorValues);
     putL(dg, "factor_age", D.factorAge);
-    putL(dg, "lookahead_steps", D.lookaheadSteps);
-    putV(dg, "lookahead_position", D.lookaheadPosition);
-    putV(dg, "lookahead_drift", D.lookaheadDrift);
-    putS(dg, "lookahead_offset", D.lookaheadOffset);
-    putS(dg, "lookahead_strain", D.lookaheadStrain);
+    putL(dg, "lookahead_steps", D.lookahead.steps);
+    putV(dg, "lookahead_position", D.lookahead.x);
+    putV(dg, "lookahead_drift", D.lookahead.drift);
+    putS(dg, "lookahead_offset", D.lookahead.offset);
+    putS(dg, "lookahead_strain", D.lookahead.strain);
     putS(dg, "skin_used_before", D.skinUsedBefore);
     H5Gclose(dg);
     const unsigned long long sum = tDigest;
@@ -269,11 +269,11 @@ Checkpoint readCheckpoint(const std::string& path) {
       D.factorAge = r.l(dg, "factor_age");
     }
     if (version >= 6) {  // older runs rebuilt their pair lists in line
-      D.lookaheadSteps = r.l(dg, "lookahead_steps");
-      D.lookaheadPosition = r.v3(dg, "lookahead_position");
-      D.lookaheadDrift = r.v3(dg, "lookahead_drift");
-      D.lookaheadOffset = r.s(dg, "lookahead_offset");
-      D.lookaheadStrain = r.s(dg, "lookahead_strain");
+      D.lookahead.steps = r.l(dg, "lookahead_steps");
+      D.lookahead.x = r.v3(dg, "lookahead_position");
+      D.lookahead.drift = r.v3(dg, "lookahead_drift");
+      D.lookahead.offset = r.s(dg, "lookahead_offset");
+      D.lookahead.strain = r.s(dg, "lookahead_strain");
       D.skinUsedBefore = r.s(dg, "skin_used_before");
     }
     H5Gclose(lg);
@@ -291,8 +291,8 @@ Checkpoint readCheckpoint(const std::string& path) {
                             p.tangential.size() == np && p.gap.size() == np && p.zOffset.size() == np &&
                             p.state.size() == np && p.kind.size() == np && p.factors.size() == np &&
                             p.resistance.size() == np && L.hist.time.size() == L.hist.strain.size() &&
-                            D.lookaheadSteps >= 0 &&
-                            (D.lookaheadSteps == 0 || (D.lookaheadPosition.size() == n && D.lookaheadDrift.size() == n));
+                            D.lookahead.steps >= 0 &&
+                            (D.lookahead.steps == 0 || (D.lookahead.x.size() == n && D.lookahead.drift.size() == n));
     bool indices = true;
     for (std::size_t k = 0; k < np && indices; ++k)
       indices = p.list.first[k] >= 0 && p.list.first[k] < p.list.second[k] && p.list.second[k] < static_cast<int>(n);

@@ -24,6 +24,14 @@ struct LoopState {
   History hist;
 };
 
+// The next pair list on its way (engine/list_ahead.h): the steps until it replaces the current list (0:
+// none), the positions and Lees-Edwards offset it is built from, and the non-affine motion and strain since.
+struct ListAheadState {
+  long steps = 0;
+  std::vector<Vec3> x, drift;
+  double offset = 0, strain = 0;
+};
+
 struct DynamicsState {
   Packing packing;
   double time = 0, strainSinceRebuild = 0, kn = 0, kt = 0;
@@ -32,11 +40,7 @@ struct DynamicsState {
   PairSet pairs;  // scalars and touch lists are rebuilt from the list and the radii
   std::vector<double> factorValues;  // factor reuse: the matrix of the current factor (empty: none)
   long factorAge = 0;
-  // The next pair list, built ahead (engine/dynamics.h): the positions and Lees-Edwards offset it is
-  // built from, the drift and strain since, and the steps until it replaces the current list (0: none).
-  long lookaheadSteps = 0;
-  std::vector<Vec3> lookaheadPosition, lookaheadDrift;
-  double lookaheadOffset = 0, lookaheadStrain = 0;
+  ListAheadState lookahead;   // a resumed run builds the same list again
   double skinUsedBefore = 0;  // the current list's skin used after the last move
 };
 

@@ -26,27 +26,33 @@ Dynamics<D>::Dynamics(Packing packing, const Model& model, std::unique_ptr<Linea
 
 template <int D>
 void Dynamics<D>::rebuildPairList() {
-  ahead_.drop();
   relist();
-  skinUsedBefore_ = 0;
   Timers::Scope t(timers_, Region::kPairs);
   updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_);
 }
 
 template <int D>
 void Dynamics<D>::relist() {
+  ahead_.drop();  // a list on its way is overtaken
+  skinUsedBefore_ = 0;
   PairList list;
   {
     Timers::Scope t(timers_, Region::kCellList);
     list = buildPairList(packing_.box, packing_.position, packing_.radius, criterion_);
   }
   Timers::Scope t(timers_, Region::kPairs);
-  installPairList(pairs_, std::move(list), packing_.radius);
-  layout_ = BlockLayout<D>::build(pairs_.list, packing_.size());
+  BlockLayout<D> layout = BlockLayout<D>::build(list, packing_.size());
+  adoptList(std::move(list), std::move(layout), std::vector<Vec3>(packing_.size(), Vec3::Zero()), 0.0);
   analysed_ = false;
+}
+
+template <int D>
+void Dynamics<D>::adoptList(PairList list, BlockLayout<D> layout, std::vector<Vec3> drift, double strain) {
+  installPairList(pairs_, std::move(list), packing_.radius);
+  layout_ = std::move(layout);
   csrCurrent_ = false;
-  drift_.assign(packing_.size(), Vec3::Zero());
-  strainSinceRebuild_ = 0;
+  drift_ = std::move(drift);
+  strainSinceRebuild_ = strain;
   ++rebuilds_;
 }
 
@@ -68,9 +74,7 @@ void Dynamics<D>::listAfterMove(double strainStep) {
   const double used = skinUsed(), rise = used - skinUsedBefore_;
   skinUsedBefore_ = used;
   if (used >= criterion_.skin) {  // used up before a list built ahead came
-    ahead_.drop();
     relist();
-    skinUsedBefore_ = 0;
   } else if (ahead_.steps() == 0 && lookahead_ && !iterative_.enabled && reuse_.maxEvaluations == 1 &&
              used + kLookaheadMargin * (kLookaheadSteps + 1) * rise >= criterion_.skin) {
     buildListAhead({kLookaheadSteps, packing_.position, std::vector<Vec3>(packing_.size(), Vec3::Zero()),
@@ -91,15 +95,14 @@ void Dynamics<D>::switchToListAhead() {
     ahead_.wait();
   }
   Timers::Scope t(timers_, Region::kPairs);
-  typename ListAhead<D>::Made made = ahead_.take(drift_, strainSinceRebuild_);
-  installPairList(pairs_, std::move(made.list), packing_.radius);
-  layout_ = std::move(made.layout);
-  solver_ = std::move(made.solver);
+  std::vector<Vec3> drift;
+  double strain = 0;
+  typename ListAhead<D>::Made made = ahead_.take(drift, strain);
+  adoptList(std::move(made.list), std::move(made.layout), std::move(drift), strain);
+  solver_ = std::move(made.solver);  // its symbolic analysis is the new pattern's
   analysed_ = true;
-  csrCurrent_ = false;
   factorCurrent_ = false;
   ++analyses_;
-  ++rebuilds_;
   ++builtAhead_;
 }
 
@@ -399,14 +402,7 @@ DynamicsState Dynamics<D>::saveState() const {
   s.drift = drift_;
   s.pairs = pairs_;
   s.skinUsedBefore = skinUsedBefore_;
-  const typename ListAhead<D>::Snapshot& a = ahead_.snapshot();  // a resumed run builds the same list again
-  s.lookaheadSteps = a.steps;
-  if (a.steps > 0) {
-    s.lookaheadPosition = a.x;
-    s.lookaheadDrift = a.drift;
-    s.lookaheadOffset = a.offset;
-    s.lookaheadStrain = a.strain;
-  }
+  s.lookahead = ahead_.snapshot();  // a resumed run builds the same list again
   if (reuse_.maxEvaluations > 1) {
     if (!movedSinceEvaluation_) {  // evaluated here: the resumed run evaluates here again
       s.factorValues = preEvalCaptured_ ? preEvalValues_ : factorValues_;
@@ -451,9 +447,7 @@ void Dynamics<D>::restoreState(DynamicsState s) {
   U_ = W_ = u_;
   columns_.resize(n);
   skinUsedBefore_ = s.skinUsedBefore;
-  if (s.lookaheadSteps > 0)
-    buildListAhead({s.lookaheadSteps, std::move(s.lookaheadPosition), std::move(s.lookaheadDrift),
-                    s.lookaheadOffset, s.lookaheadStrain});
+  if (s.lookahead.steps > 0) buildListAhead(std::move(s.lookahead));
 }
 
 template class Dynamics<3>;

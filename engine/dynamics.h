@@ -119,6 +119,7 @@ class Dynamics {
  private:
   double skinUsed() const;  // the motion that counts against the list's skin (a rebuild at >= skin)
   void relist();  // a new pair list and matrix layout; the pairs need an update before use
+  void adoptList(PairList list, BlockLayout<D> layout, std::vector<Vec3> drift, double strain);
   // After a move: switch to the list built ahead when it is due, rebuild in line, or start building one.
   void listAfterMove(double strainStep);
   void buildListAhead(typename ListAhead<D>::Snapshot s);

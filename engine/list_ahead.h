@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/checkpoint.h"
 #include "engine/hydro.h"
 #include "engine/neighbors.h"
 #include "engine/parallel.h"
@@ -23,11 +24,7 @@ class ListAhead {
     BlockLayout<D> layout;
     std::unique_ptr<LinearSolver> solver;
   };
-  struct Snapshot {  // what a checkpoint keeps; steps 0: no list on its way
-    long steps = 0;               // until the switch
-    std::vector<Vec3> x, drift;   // the positions it is built from, and the non-affine motion since
-    double offset = 0, strain = 0;  // the Lees-Edwards offset then, and the strain since
-  };
+  using Snapshot = ListAheadState;  // what a checkpoint keeps; steps 0: no list on its way
 
   long steps() const { return s_.steps; }
   const Snapshot& snapshot() const { return s_; }

@@ -53,6 +53,56 @@ inline void spinPause() {
 #endif
 }
 
+// A job that runs beside the caller until wait() (serialBeside's side job; the pair list built ahead,
+// engine/list_ahead.h): a TBB task that an idle thread takes (at one thread, the caller runs it when it
+// waits); in a ThreadSanitizer build a std::thread (see above). wait() rethrows what the job threw; the destructor waits too.
+class BackgroundJob {
+ public:
+  BackgroundJob() = default;
+  BackgroundJob(const BackgroundJob&) = delete;
+  BackgroundJob& operator=(const BackgroundJob&) = delete;
+  ~BackgroundJob() {
+    try {
+      wait();
+    } catch (...) {  // abandoned: what it threw does not matter
+    }
+  }
+  template <class F>
+  void run(F job) {
+#if defined(__SANITIZE_THREAD__)
+    thread_ = std::thread([this, job = std::move(job)] {
+      try {
+        job();
+      } catch (...) {
+        error_ = std::current_exception();
+      }
+    });
+#else
+    group_.run(std::move(job));
+#endif
+  }
+  void wait() {
+#if defined(__SANITIZE_THREAD__)
+    if (thread_.joinable()) thread_.join();
+    if (error_) {
+      const std::exception_ptr e = error_;
+      error_ = nullptr;
+      std::rethrow_exception(e);
+    }
+#else
+    group_.wait();
+#endif
+  }
+
+ private:
+#if defined(__SANITIZE_THREAD__)
+  std::thread thread_;
+  std::exception_ptr error_;
+#else
+  tbb::task_group group_;
+#endif
+};
+
 // serial() on the calling thread and side() beside it as a TBB task, which the other thread takes (or the
 // caller, after serial(), at one thread). The serial phase stays on the caller so that the factorisation
 // and the solve after it run on the same core, with the factor in that core's cache (bench/README.md,
@@ -73,36 +123,16 @@ void serialBeside(const F& serial, const G& side) {
     std::atomic<bool>& done;
     ~MarkDone() { done.store(true, std::memory_order_release); }
   };
-#if defined(__SANITIZE_THREAD__)  // one std::thread more (see above)
-  std::exception_ptr error;
-  std::thread other([&] {
-    try {
-      sideJob();
-    } catch (...) {
-      error = std::current_exception();
-    }
-  });
+  BackgroundJob other;
+  other.run(sideJob);
   try {
     const MarkDone mark{done};
     serial();
   } catch (...) {
-    other.join();
+    other.wait();  // side() reads the caller's frame: it ends before the exception leaves
     throw;
   }
-  other.join();
-  if (error) std::rethrow_exception(error);
-#else
-  tbb::task_group group;
-  group.run(sideJob);
-  try {
-    const MarkDone mark{done};
-    serial();
-  } catch (...) {
-    group.wait();  // side() reads the caller's frame: it ends before the exception leaves
-    throw;
-  }
-  group.wait();  // rethrows an exception of side()
-#endif
+  other.wait();  // rethrows an exception of side()
 }
 
 // serial() alone on the calling thread; with active waiting a worker spins beside it (serialBeside).
@@ -154,55 +184,5 @@ template <class Body>
 double parallelMax(int n, int chunk, const Body& body) {  // max is exact in any order
   return orderedReduce(n, chunk, 0.0, body, [](double a, double b) { return std::max(a, b); });
 }
-
-// A job that runs beside the caller until wait() (the pair list built ahead, engine/list_ahead.h): a TBB
-// task that an idle thread takes (at one thread, the caller runs it when it waits); in a ThreadSanitizer
-// build a std::thread (see above). wait() rethrows what the job threw; the destructor waits too.
-class BackgroundJob {
- public:
-  BackgroundJob() = default;
-  BackgroundJob(const BackgroundJob&) = delete;
-  BackgroundJob& operator=(const BackgroundJob&) = delete;
-  ~BackgroundJob() {
-    try {
-      wait();
-    } catch (...) {  // abandoned: what it threw does not matter
-    }
-  }
-  template <class F>
-  void run(F job) {
-#if defined(__SANITIZE_THREAD__)
-    thread_ = std::thread([this, job = std::move(job)] {
-      try {
-        job();
-      } catch (...) {
-        error_ = std::current_exception();
-      }
-    });
-#else
-    group_.run(std::move(job));
-#endif
-  }
-  void wait() {
-#if defined(__SANITIZE_THREAD__)
-    if (thread_.joinable()) thread_.join();
-    if (error_) {
-      const std::exception_ptr e = error_;
-      error_ = nullptr;
-      std::rethrow_exception(e);
-    }
-#else
-    group_.wait();
-#endif
-  }
-
- private:
-#if defined(__SANITIZE_THREAD__)
-  std::thread thread_;
-  std::exception_ptr error_;
-#else
-  tbb::task_group group_;
-#endif
-};
 
 }  // namespace thicket

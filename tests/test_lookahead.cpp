@@ -56,13 +56,13 @@ TEST(Lookahead, SwitchesToListsBuiltAheadAndFollowsTheInlineTrajectory) {
 TEST(Lookahead, StateSavedWhileAListIsOnItsWayContinuesBitForBit) {
   Dynamics<3> a = squeezed(true);
   DynamicsState saved;
-  for (int k = 0; k < 200 && saved.lookaheadSteps == 0; ++k) {
+  for (int k = 0; k < 200 && saved.lookahead.steps == 0; ++k) {
     step(a);
     const DynamicsState s = a.saveState();
-    if (s.lookaheadSteps > 0 && s.lookaheadSteps < Dynamics<3>::kLookaheadSteps) saved = s;  // mid-way
+    if (s.lookahead.steps > 0 && s.lookahead.steps < Dynamics<3>::kLookaheadSteps) saved = s;  // mid-way
   }
-  ASSERT_GT(saved.lookaheadSteps, 0) << "no list was built ahead";
-  ASSERT_EQ(saved.lookaheadPosition.size(), 300u);
+  ASSERT_GT(saved.lookahead.steps, 0) << "no list was built ahead";
+  ASSERT_EQ(saved.lookahead.x.size(), 300u);
   // through the checkpoint file
   const std::string path = testing::TempDir() + "/lookahead_" + std::to_string(getpid()) + ".h5";
   Checkpoint c;
@@ -71,11 +71,11 @@ TEST(Lookahead, StateSavedWhileAListIsOnItsWayContinuesBitForBit) {
   writeCheckpoint(path, c);
   const Checkpoint back = readCheckpoint(path);
   std::remove(path.c_str());
-  EXPECT_EQ(back.dyn.lookaheadSteps, saved.lookaheadSteps);
-  EXPECT_EQ(back.dyn.lookaheadPosition, saved.lookaheadPosition);
-  EXPECT_EQ(back.dyn.lookaheadDrift, saved.lookaheadDrift);
-  EXPECT_EQ(back.dyn.lookaheadOffset, saved.lookaheadOffset);
-  EXPECT_EQ(back.dyn.lookaheadStrain, saved.lookaheadStrain);
+  EXPECT_EQ(back.dyn.lookahead.steps, saved.lookahead.steps);
+  EXPECT_EQ(back.dyn.lookahead.x, saved.lookahead.x);
+  EXPECT_EQ(back.dyn.lookahead.drift, saved.lookahead.drift);
+  EXPECT_EQ(back.dyn.lookahead.offset, saved.lookahead.offset);
+  EXPECT_EQ(back.dyn.lookahead.strain, saved.lookahead.strain);
   EXPECT_EQ(back.dyn.skinUsedBefore, saved.skinUsedBefore);
   Dynamics<3> b = squeezed(true);
   b.restoreState(back.dyn);
