@@ -45,6 +45,10 @@ struct CholmodOptions {
 std::unique_ptr<LinearSolver> makeCholmodSolver(const CholmodOptions& options = {});
 std::unique_ptr<LinearSolver> makeDenseSolver();
 
+// Reads of CHOLMOD's clock on this thread so far: its statistics' clock is a stand-in that returns 0
+// (solver_cholmod.cpp); the count shows that CHOLMOD's reads reach it.
+long cholmodClockReads();
+
 // "CHOLMOD x.y.z" for --version.
 std::string cholmodVersion();
 

@@ -9,7 +9,25 @@
 
 #include "engine/solver.h"
 
+namespace {
+thread_local long clockReads = 0;
+}
+
+// CHOLMOD's clock. Debian's libcholmod reads SuiteSparse_time before and after every BLAS call of a
+// supernodal factorisation, only for its own statistics (cholmod_common's CHOLMOD_CPU_*_TIME), which thicket
+// never reads: about 4 900 reads per S2 factorisation at 31 ns each on the development VM (kvm-clock), 0.15
+// of its 3.5 ms. This definition in the program takes the place of libsuitesparseconfig's, as GOMP_parallel's
+// does in openmp_inline.cpp: it counts the reads on the calling thread and returns 0, so those statistics
+// read zero. Nothing in CHOLMOD's arithmetic depends on them (the same bits, tests/test_solver.cpp).
+extern "C" double SuiteSparse_time(void) {
+  ++clockReads;
+  return 0.0;
+}
+
 namespace thicket {
+
+long cholmodClockReads() { return clockReads; }
+
 namespace {
 
 // The lower triangle of A(p,p) for an upper-triangle pattern of A and an ordering p (A(p,p)_kl = A_p[k]p[l]),

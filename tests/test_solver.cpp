@@ -18,6 +18,7 @@
 #include "fixtures.h"
 
 extern "C" void GOMP_parallel(void (*body)(void*), void* data, unsigned threads, unsigned flags);
+extern "C" double SuiteSparse_time(void);
 
 using namespace thicket;
 
@@ -64,6 +65,30 @@ TEST(OpenmpInline, FactorIsBitIdenticalToLibgomps) {
   ASSERT_EQ(viaLibgomp.size(), inlined.size());
   ASSERT_GT(inlined.size(), 1000u);
   for (std::size_t k = 0; k < inlined.size(); ++k) ASSERT_EQ(inlined[k], viaLibgomp[k]) << "entry " << k;
+}
+
+// CHOLMOD's statistics clock is the doorway's stand-in (solver_cholmod.cpp): a supernodal factorisation
+// reads it (twice per BLAS call) and gets 0, and the factor still solves the system.
+TEST(CholmodDoorway, StatisticsClockIsTheStandIn) {
+  Dynamics<3> dyn(fixture::squeezedPacking(2, 400, 0.78, 0.985), Model{}, makeCholmodSolver(), 0.3);
+  dyn.assemble();
+  const long before = cholmodClockReads();
+  ASSERT_TRUE(dyn.factorize());
+  const long reads = cholmodClockReads() - before;
+  EXPECT_GT(reads, 10);
+  EXPECT_EQ(reads % 2, 0);
+  EXPECT_EQ(SuiteSparse_time(), 0.0);
+  const std::vector<double>& v = dyn.matrixValues();
+  const SparsePattern& p = dyn.layout().pattern;
+  std::vector<double> x(p.n, 1.0), b(p.n, 0.0), y;
+  for (int c = 0; c < p.n; ++c)  // b = R x from the upper triangle
+    for (int e = p.colptr[c]; e < p.colptr[c + 1]; ++e) {
+      const int r = p.rowidx[e];
+      b[r] += v[e] * x[c];
+      if (r != c) b[c] += v[e] * x[r];
+    }
+  dyn.solve(b, y, 1);
+  for (int k = 0; k < p.n; ++k) ASSERT_NEAR(y[k], 1.0, 1e-8) << "entry " << k;
 }
 
 // The supernodal matrix handed to CHOLMOD already permuted, as the lower triangle (CholmodOptions::permuteOnce),
