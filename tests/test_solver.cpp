@@ -2,6 +2,7 @@
 // bit, as libgomp's, and so does the matrix permuted once per pattern; conjugate gradients on an earlier factor and on the diagonal blocks (engine/pcg.h,
 // engine/block_jacobi.h) against direct solves, and the same bits at one and two threads; serialBeside's
 // waiting (engine/parallel.h).
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -67,17 +68,21 @@ TEST(OpenmpInline, FactorIsBitIdenticalToLibgomps) {
   for (std::size_t k = 0; k < inlined.size(); ++k) ASSERT_EQ(inlined[k], viaLibgomp[k]) << "entry " << k;
 }
 
-// CHOLMOD's statistics clock is the doorway's stand-in (solver_cholmod.cpp): a supernodal factorisation
-// reads it (twice per BLAS call) and gets 0, and the factor still solves the system.
+// CHOLMOD's statistics clock is the doorway's stand-in (solver_cholmod.cpp): the process resolves the name to
+// it, a supernodal factorisation reads it (twice per BLAS call with Debian's libcholmod) and gets 0, and the
+// factor still solves the system.
 TEST(CholmodDoorway, StatisticsClockIsTheStandIn) {
+  using Clock = double (*)(void);
+  EXPECT_EQ(reinterpret_cast<Clock>(dlsym(RTLD_DEFAULT, "SuiteSparse_time")), &SuiteSparse_time);
+  EXPECT_EQ(SuiteSparse_time(), 0.0);
   Dynamics<3> dyn(fixture::squeezedPacking(2, 400, 0.78, 0.985), Model{}, makeCholmodSolver(), 0.3);
   dyn.assemble();
   const long before = cholmodClockReads();
   ASSERT_TRUE(dyn.factorize());
   const long reads = cholmodClockReads() - before;
+  if (reads == 0) GTEST_SKIP() << "this libcholmod reads no clock (built with NTIMER): the stand-in is idle";
   EXPECT_GT(reads, 10);
   EXPECT_EQ(reads % 2, 0);
-  EXPECT_EQ(SuiteSparse_time(), 0.0);
   const std::vector<double>& v = dyn.matrixValues();
   const SparsePattern& p = dyn.layout().pattern;
   std::vector<double> x(p.n, 1.0), b(p.n, 0.0), y;
