@@ -15,10 +15,11 @@ thread_local long clockReads = 0;
 
 // CHOLMOD's clock. Debian's libcholmod reads SuiteSparse_time before and after every BLAS call of a
 // supernodal factorisation, only for its own statistics (cholmod_common's CHOLMOD_CPU_*_TIME), which thicket
-// never reads: about 4 900 reads per S2 factorisation at 31 ns each on the development VM (kvm-clock), 0.15
-// of its 3.5 ms. This definition in the program takes the place of libsuitesparseconfig's, as GOMP_parallel's
+// never reads: about 4 900 reads per S2 factorisation at 31 ns each on the development VM (kvm-clock), 0.15 ms
+// of its 3.5. This definition in the program takes the place of libsuitesparseconfig's, as GOMP_parallel's
 // does in openmp_inline.cpp: it counts the reads on the calling thread and returns 0, so those statistics
-// read zero. Nothing in CHOLMOD's arithmetic depends on them (the same bits, tests/test_solver.cpp).
+// read zero. Nothing in CHOLMOD's arithmetic depends on them: an S2 run gives the same bits (bench/README.md,
+// ninth pass), and tests/test_solver.cpp checks that the reads reach this function.
 extern "C" double SuiteSparse_time(void) {
   ++clockReads;
   return 0.0;

@@ -1,5 +1,5 @@
 // The CHOLMOD doorway: OpenMP regions run inline (engine/openmp_inline.h) give the same factor, bit for
-// bit, as libgomp's, and so does the matrix permuted once per pattern; conjugate gradients on an earlier factor and on the diagonal blocks (engine/pcg.h,
+// bit, as libgomp's, and so does the matrix permuted once per pattern; CHOLMOD's statistics clock is the doorway's stand-in; conjugate gradients on an earlier factor and on the diagonal blocks (engine/pcg.h,
 // engine/block_jacobi.h) against direct solves, and the same bits at one and two threads; serialBeside's
 // waiting (engine/parallel.h).
 #include <dlfcn.h>
