@@ -1,7 +1,6 @@
 #include "engine/stress.h"
 
 #include <cmath>
-#include <type_traits>
 #include <utility>
 
 #include "engine/forces.h"
@@ -13,28 +12,21 @@ namespace thicket {
 
 namespace {
 
-// The stresslets of listed pair k: S0 from the contact column (and the springs), S1 per unit rate. T = Mat3:
-// the whole tensors; T = double: their x z entries alone (stresslet::ShearEntry, the same formulas).
+// The stresslets of listed pair k: S0 from the contact column (and the springs), S1 per unit rate.
+// O = stresslet::Whole: the whole tensors; stresslet::ShearEntry: their x z entries alone (the same formulas).
 template <class T>
 struct PairStress {
   T S0, S1;
 };
 
-template <class T>
-T zeroOf() {
-  if constexpr (std::is_same_v<T, double>) return 0.0;
-  else return Mat3::Zero();
-}
-
-template <class T>
-PairStress<T> pairStress(const PairSet& p, int k, const Box& box, const std::vector<Vec3>& x,
-                         const std::vector<double>& a, const Model& m, const ColumnVelocities& v) {
-  using O = std::conditional_t<std::is_same_v<T, double>, stresslet::ShearEntry, stresslet::Whole>;
+template <class O>
+PairStress<typename O::T> pairStress(const PairSet& p, int k, const Box& box, const std::vector<Vec3>& x,
+                                     const std::vector<double>& a, const Model& m, const ColumnVelocities& v) {
   const Mat3 E = unitShearStrain();
   const Vec3 w = unitShearVorticity();
   const int i = p.list.first[k], j = p.list.second[k];
   const Vec3& n = p.normal[k];
-  PairStress<T> s{zeroOf<T>(), zeroOf<T>()};
+  PairStress<typename O::T> s{O::zero(), O::zero()};
   if (p.kind[k] == PairKind::kLubrication) {
     const auto& g = p.scalars[k];
     const auto f = p.factors[k];
@@ -59,17 +51,18 @@ PairStress<T> pairStress(const PairSet& p, int k, const Box& box, const std::vec
 }
 
 // Sums over fixed chunks of pairs in chunk order (the same bits at any thread count), by origin.
-template <class T>
-std::pair<PairStress<T>, PairStress<T>> sumByOrigin(const PairSet& p, const Box& box, const std::vector<Vec3>& x,
-                                                    const std::vector<double>& a, const Model& m,
-                                                    const ColumnVelocities& v) {
-  using Sums = std::pair<PairStress<T>, PairStress<T>>;  // hydrodynamic, contact
-  const Sums none{{zeroOf<T>(), zeroOf<T>()}, {zeroOf<T>(), zeroOf<T>()}};
+template <class O>
+std::pair<PairStress<typename O::T>, PairStress<typename O::T>> sumByOrigin(
+    const PairSet& p, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a, const Model& m,
+    const ColumnVelocities& v) {
+  using S = PairStress<typename O::T>;
+  using Sums = std::pair<S, S>;  // hydrodynamic, contact
+  const Sums none{{O::zero(), O::zero()}, {O::zero(), O::zero()}};
   return orderedReduce(p.size(), 1024, none, [&](int lo, int hi) {
     Sums c = none;
     for (int k = lo; k < hi; ++k) {
-      const PairStress<T> s = pairStress<T>(p, k, box, x, a, m, v);
-      PairStress<T>& into = p.kind[k] == PairKind::kContact ? c.second : c.first;
+      const S s = pairStress<O>(p, k, box, x, a, m, v);
+      S& into = p.kind[k] == PairKind::kContact ? c.second : c.first;
       into.S0 += s.S0;
       into.S1 += s.S1;
     }
@@ -90,13 +83,13 @@ StressSplit stressSplit(const PairSet& p, const Box& box, const std::vector<Vec3
   const Mat3 E = unitShearStrain();
   StressSplit hydro, con;
   if (shearOnly) {  // one pass, the x z entries alone: all that the stress controller reads
-    const auto [h, c] = sumByOrigin<double>(p, box, x, a, m, v);
+    const auto [h, c] = sumByOrigin<stresslet::ShearEntry>(p, box, x, a, m, v);
     hydro.S0(0, 2) = hydro.S0(2, 0) = h.S0;
     hydro.S1(0, 2) = hydro.S1(2, 0) = h.S1;
     con.S0(0, 2) = con.S0(2, 0) = c.S0;
     con.S1(0, 2) = con.S1(2, 0) = c.S1;
   } else {  // one pass: each pair's stresslets go straight into its chunk's sums, in pair order
-    const auto [h, c] = sumByOrigin<Mat3>(p, box, x, a, m, v);
+    const auto [h, c] = sumByOrigin<stresslet::Whole>(p, box, x, a, m, v);
     hydro = {h.S0, h.S1};
     con = {c.S0, c.S1};
   }

@@ -9,11 +9,13 @@ namespace thicket::stresslet {
 // (ShearEntry: all the stress controller reads between records), from the same formulas.
 struct Whole {
   using T = Mat3;
+  static Mat3 zero() { return Mat3::Zero(); }
   static Mat3 outer(const Vec3& n) { return n * n.transpose(); }
   static Mat3 sym(const Vec3& a, const Vec3& b) { return symOuter(a, b); }
 };
 struct ShearEntry {
   using T = double;
+  static double zero() { return 0.0; }
   static double outer(const Vec3& n) { return n.x() * n.z(); }
   static double sym(const Vec3& a, const Vec3& b) { return 0.5 * (a.x() * b.z() + a.z() * b.x()); }
 };
