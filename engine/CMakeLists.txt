@@ -11,6 +11,7 @@ add_library(thicket_engine STATIC
   run.cpp run_loop.cpp threads.cpp openmp_inline.cpp app.cpp analyzer.cpp records.cpp checkpoint.cpp allocator.cpp
   pebble_game.cpp contact_list_io.cpp h5_reader.cpp rigidity_command.cpp
   config_sweep.cpp sweep.cpp sweep_collect.cpp collapse_fit.cpp fit_command.cpp
+  analyze_command.cpp lfdem_output.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/jamming_table.cpp)
 target_include_directories(thicket_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
 target_link_libraries(thicket_engine PUBLIC thicket_kernels TBB::tbb ${CMAKE_DL_LIBS} PRIVATE CHOLMOD::CHOLMOD ${HDF5_C_LIBRARIES}

@@ -91,23 +91,105 @@ double JammingTable::contactNumber(int d, double mu) const {
   return finite.back().zj;
 }
 
-ContactCensus contactCensus(const std::vector<int>& state, int n, ChiWeights w, bool slidingIsLocked) {
-  ContactCensus c;
-  for (int s : state) {
-    c.frictionless += s == contact::kFrictionless;
-    c.locked += s == contact::kLocked;
-    c.sliding += s == contact::kSliding;
+const char* zAverageName(ZAverage a) {
+  switch (a) {
+    case ZAverage::kAll: return "all";
+    case ZAverage::kContacting: return "contacting";
+    case ZAverage::kNonRattler: return "non_rattler";
   }
-  c.contacts = c.frictionless + c.locked + c.sliding;
-  const int L = c.locked + (slidingIsLocked ? c.sliding : 0);
-  const int NL = c.contacts - L;
-  c.Z = 2.0 * c.contacts / n;
-  c.ZL = 2.0 * L / n;
-  c.ZNL = 2.0 * NL / n;
-  c.chi = w.alpha * c.ZNL + w.beta * c.ZL;
-  c.activation = c.contacts ? static_cast<double>(L) / c.contacts : 0.0;
-  c.slidingFraction = c.contacts ? static_cast<double>(c.sliding) / c.contacts : 0.0;
+  return "?";
+}
+
+ZAverage zAverageOf(const std::string& name) {
+  for (int a = 0; a < kZAverages; ++a)
+    if (name == zAverageName(static_cast<ZAverage>(a))) return static_cast<ZAverage>(a);
+  throw InputError("analysis.z_average: '" + name + "' is not one of \"all\", \"contacting\", \"non_rattler\"");
+}
+
+ZCounts deriveCounts(int particles, int frictionless, int locked, int sliding, const CensusOptions& o) {
+  ZCounts c;
+  c.particles = particles;
+  c.frictionless = frictionless;
+  c.locked = locked;
+  c.sliding = sliding;
+  const int contacts = frictionless + locked + sliding;
+  const int L = locked + (o.slidingIsLocked ? sliding : 0);
+  const int NL = contacts - L;
+  if (particles > 0) {
+    c.Z = 2.0 * contacts / particles;
+    c.ZL = 2.0 * L / particles;
+    c.ZNL = 2.0 * NL / particles;
+  }
+  c.chi = o.weights.alpha * c.ZNL + o.weights.beta * c.ZL;
+  c.activation = contacts ? static_cast<double>(L) / contacts : 0.0;
+  c.slidingFraction = contacts ? static_cast<double>(sliding) / contacts : 0.0;
   return c;
+}
+
+ContactCensus censusFromCounts(const ZCounts (&by)[kZAverages], const CensusOptions& o) {
+  ContactCensus c;
+  for (int a = 0; a < kZAverages; ++a)
+    c.by[a] = deriveCounts(by[a].particles, by[a].frictionless, by[a].locked, by[a].sliding, o);
+  const ZCounts& all = c.by[static_cast<int>(ZAverage::kAll)];
+  c.frictionless = all.frictionless;
+  c.locked = all.locked;
+  c.sliding = all.sliding;
+  c.contacts = c.frictionless + c.locked + c.sliding;
+  const ZCounts& chosen = c.by[static_cast<int>(o.average)];
+  c.Z = chosen.Z;
+  c.ZL = chosen.ZL;
+  c.ZNL = chosen.ZNL;
+  c.chi = chosen.chi;
+  c.activation = chosen.activation;
+  c.slidingFraction = chosen.slidingFraction;
+  return c;
+}
+
+ContactCensus contactCensus(const std::vector<int>& first, const std::vector<int>& second,
+                            const std::vector<int>& state, int n, const CensusOptions& o) {
+  std::vector<int> degree(n, 0);
+  ZCounts by[kZAverages];
+  auto tally = [](ZCounts& z, int s) {
+    z.frictionless += s == contact::kFrictionless;
+    z.locked += s == contact::kLocked;
+    z.sliding += s == contact::kSliding;
+  };
+  for (std::size_t k = 0; k < state.size(); ++k) {
+    if (state[k] < contact::kFrictionless) continue;
+    ++degree[first[k]];
+    ++degree[second[k]];
+    tally(by[0], state[k]);
+  }
+  by[0].particles = n;
+  by[1] = by[0];
+  by[1].particles = static_cast<int>(std::count_if(degree.begin(), degree.end(), [](int z) { return z > 0; }));
+  // rattlers: peel particles with fewer than rattlerContacts contacts until none is left
+  std::vector<std::vector<int>> touching(n);
+  for (std::size_t k = 0; k < state.size(); ++k)
+    if (state[k] >= contact::kFrictionless) {
+      touching[first[k]].push_back(second[k]);
+      touching[second[k]].push_back(first[k]);
+    }
+  std::vector<char> removed(n, 0);
+  std::vector<int> queue;
+  for (int i = 0; i < n; ++i)
+    if (degree[i] < o.rattlerContacts) {
+      removed[i] = 1;
+      queue.push_back(i);
+    }
+  while (!queue.empty()) {
+    const int i = queue.back();
+    queue.pop_back();
+    for (int j : touching[i])
+      if (!removed[j] && --degree[j] < o.rattlerContacts) {
+        removed[j] = 1;
+        queue.push_back(j);
+      }
+  }
+  for (int i = 0; i < n; ++i) by[2].particles += !removed[i];
+  for (std::size_t k = 0; k < state.size(); ++k)
+    if (state[k] >= contact::kFrictionless && !removed[first[k]] && !removed[second[k]]) tally(by[2], state[k]);
+  return censusFromCounts(by, o);
 }
 
 }  // namespace thicket

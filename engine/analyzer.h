@@ -33,12 +33,44 @@ struct ChiWeights {
   double alpha = 0.25, beta = 1.0 / 3;
 };
 
-struct ContactCensus {
-  int contacts = 0, frictionless = 0, locked = 0, sliding = 0;  // states 1, 2, 3
+// Over which particles Z, Z_L and Z_NL are averaged (analysis.md §2). All three are computed at every record;
+// the chosen one feeds chi and the summary.
+//   all:         every particle, rattlers included (Z = 2 N_contacts / N, LF_DEM's "contact number");
+//   contacting:  the particles with at least one contact ("Znet" of the paper group's analysis codes);
+//   non_rattler: the particles left after iteratively removing those with fewer than rattlerContacts
+//                contacts (any class), and the contacts among them (the backbone jamming counts refer to).
+enum class ZAverage { kAll = 0, kContacting = 1, kNonRattler = 2 };
+constexpr int kZAverages = 3;
+const char* zAverageName(ZAverage a);        // "all", "contacting", "non_rattler"
+ZAverage zAverageOf(const std::string& name);  // throws InputError
+
+struct CensusOptions {
+  ChiWeights weights;
+  bool slidingIsLocked = false;   // state 3 counted as locked (the paper's Fig. S1B)
+  ZAverage average = ZAverage::kNonRattler;
+  int rattlerContacts = 2;        // non_rattler: a particle with fewer contacts than this is a rattler
+};
+
+// The contacts of one particle set, by state, and the counts per particle derived from them.
+struct ZCounts {
+  int particles = 0, frictionless = 0, locked = 0, sliding = 0;  // states 1, 2, 3
   double Z = 0, ZL = 0, ZNL = 0, chi = 0, activation = 0, slidingFraction = 0;
 };
 
-// Counts over contact pairs (state >= 1). slidingIsLocked moves state 3 into the locked class (Fig. S1B).
-ContactCensus contactCensus(const std::vector<int>& state, int particles, ChiWeights w, bool slidingIsLocked);
+// The derived values of a set from its counts (Z = 0 for an empty set).
+ZCounts deriveCounts(int particles, int frictionless, int locked, int sliding, const CensusOptions& o);
+
+struct ContactCensus {
+  int contacts = 0, frictionless = 0, locked = 0, sliding = 0;  // all contacts, states 1, 2, 3
+  double Z = 0, ZL = 0, ZNL = 0, chi = 0, activation = 0, slidingFraction = 0;  // the chosen average
+  ZCounts by[kZAverages];  // every average, indexed by ZAverage
+};
+
+// Counts over the contact pairs (state >= 1) of a pair list (first[k], second[k], state[k]) of n particles.
+ContactCensus contactCensus(const std::vector<int>& first, const std::vector<int>& second,
+                            const std::vector<int>& state, int n, const CensusOptions& o);
+
+// The census from counts already taken (a stored run): by[a] holds particles and state counts of each set.
+ContactCensus censusFromCounts(const ZCounts (&by)[kZAverages], const CensusOptions& o);
 
 }  // namespace thicket

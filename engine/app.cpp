@@ -145,6 +145,12 @@ int appMain(int argc, char** argv) {
   fit->add_option("--restarts", fq.restarts, "restarts of the second-layer Nelder-Mead (default 8)");
   fit->add_option("--seed", fq.seed, "seed of the restarts (default 1)");
 
+  auto* analyze = app.add_subcommand("analyze", "the analyzer on a finished run (thicket or LF_DEM); writes rheo.h5 and summary.json");
+  AnalyzeRequest aq;
+  analyze->add_option("path", aq.path, "a thicket run directory, or an LF_DEM output (directory or data_ file)")->required();
+  analyze->add_option("--out", aq.outDir, "output directory (default: PATH/analysis; LF_DEM: analysis_<run> beside it)");
+  analyze->add_option("--set", aq.sets, "an analysis setting, e.g. --set analysis.z_average=\"all\"")->take_all();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -171,6 +177,10 @@ int appMain(int argc, char** argv) {
     }
     if (*rigidity) return rigidityCommand(rq);
     if (*fit) return fitCommand(fq);
+    if (*analyze) {
+      aq.version = std::string(kVersion) + " (git " + kGitRevision + ")";
+      return analyzeCommand(aq);
+    }
     if (*sweep) {
       std::error_code ec;
       sq.executable = std::filesystem::read_symlink("/proc/self/exe", ec).string();

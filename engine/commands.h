@@ -1,5 +1,5 @@
 // The subcommands beyond `run` and `init`, each in its own file: rigidity (rigidity_command.cpp), sweep
-// (sweep.cpp) and fit (fit_command.cpp). Each returns the exit status and throws InputError for bad input.
+// (sweep.cpp), fit (fit_command.cpp) and analyze (analyze_command.cpp). Each returns the exit status and throws InputError for bad input.
 #pragma once
 #include <cmath>
 #include <string>
@@ -38,5 +38,13 @@ struct FitRequest {
   long seed = 1;
 };
 int fitCommand(const FitRequest& r);
+
+struct AnalyzeRequest {
+  std::string path;               // a thicket run directory, or an LF_DEM output (directory or data_ file)
+  std::string outDir;             // "" = PATH/analysis (LF_DEM: analysis_<run> beside its data_ file)
+  std::vector<std::string> sets;  // analysis.* and run.transient (and contact.mu for LF_DEM)
+  std::string version;
+};
+int analyzeCommand(const AnalyzeRequest& r);
 
 }  // namespace thicket

@@ -73,6 +73,8 @@ const std::vector<KeyInfo>& keyTable() {
       {"analysis.alpha", &Scene::alpha, {}},
       {"analysis.beta", &Scene::beta, {}},
       {"analysis.sliding_is_locked", &Scene::sliding_is_locked, {}},
+      {"analysis.z_average", &Scene::z_average, {"all", "contacting", "non_rattler"}},
+      {"analysis.rattler_contacts", &Scene::rattler_contacts, {}},
       {"analysis.rigidity_interval", &Scene::rigidity_interval, {}},
       {"output.schedule", &Scene::schedule, {"strain", "steps", "log"}},
       {"output.interval", &Scene::interval, {}},

@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "engine/packing_io.h"
@@ -15,6 +16,27 @@ struct File {
     if (id >= 0) H5Fclose(id);
   }
 };
+
+// Opens for reading, as a SWMR reader first (a file left open for writing by a killed run reads too).
+hid_t openForReading(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+  if (id < 0) id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (id < 0) throw InputError(path + ": not a readable HDF5 file");
+  return id;
+}
+
+template <typename T>
+T readAttribute(hid_t object, const char* name, hid_t type, T fallback) {
+  if (H5Aexists(object, name) <= 0) return fallback;
+  const hid_t a = H5Aopen(object, name, H5P_DEFAULT);
+  T v = fallback;
+  if (a >= 0) {
+    H5Aread(a, type, &v);
+    H5Aclose(a);
+  }
+  return v;
+}
 
 template <typename T>
 std::vector<T> readAll(hid_t parent, const std::string& name, hid_t type, const std::string& path) {
@@ -33,10 +55,7 @@ std::vector<T> readAll(hid_t parent, const std::string& name, hid_t type, const 
 }  // namespace
 
 TrajContacts readTrajContacts(const std::string& path, long snapshot) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  File f{H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT)};
-  if (f.id < 0) f.id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f.id < 0) throw InputError(path + ": not a readable HDF5 file");
+  File f{openForReading(path)};
   TrajContacts t;
   t.list.source = path;
   t.list.particles = static_cast<int>(readAll<double>(f.id, "particles/trajectory/radius", H5T_NATIVE_DOUBLE, path).size());
@@ -71,6 +90,69 @@ TrajContacts readTrajContacts(const std::string& path, long snapshot) {
   const std::vector<double> edges = readAll<double>(f.id, "particles/trajectory/box/edges/value", H5T_NATIVE_DOUBLE, path);
   t.monolayer = edges.size() >= static_cast<size_t>(9 * (t.snapshot + 1)) && edges[9 * t.snapshot + 4] == 0.0;
   return t;
+}
+
+StoredObservables readObservables(const std::string& path, const std::vector<std::string>& names) {
+  File f{openForReading(path)};
+  StoredObservables o;
+  bool first = true;
+  for (const std::string& n : names) {
+    const std::string group = "observables/" + n;
+    if (H5Lexists(f.id, "observables", H5P_DEFAULT) <= 0) throw InputError(path + ": no /observables (not a rheo.h5?)");
+    if (H5Lexists(f.id, group.c_str(), H5P_DEFAULT) <= 0) continue;
+    std::vector<double> v = readAll<double>(f.id, group + "/value", H5T_NATIVE_DOUBLE, path);
+    if (first) {
+      const std::vector<long long> step = readAll<long long>(f.id, group + "/step", H5T_NATIVE_LLONG, path);
+      o.step.assign(step.begin(), step.end());
+      o.time = readAll<double>(f.id, group + "/time", H5T_NATIVE_DOUBLE, path);
+      first = false;
+    }
+    // a killed writer may leave one series a record longer than another: keep the common records
+    const std::size_t n0 = std::min({v.size(), o.step.size(), o.time.size()});
+    v.resize(n0);
+    o.value[n] = std::move(v);
+  }
+  std::size_t common = std::min(o.step.size(), o.time.size());
+  for (const auto& [n, v] : o.value) common = std::min(common, v.size());
+  o.step.resize(common);
+  o.time.resize(common);
+  for (auto& [n, v] : o.value) v.resize(common);
+  return o;
+}
+
+std::vector<ContactNetwork> readContactNetworks(const std::string& path, int* particles) {
+  File f{openForReading(path)};
+  const int n = static_cast<int>(readAll<double>(f.id, "particles/trajectory/radius", H5T_NATIVE_DOUBLE, path).size());
+  if (particles) *particles = n;
+  std::vector<ContactNetwork> out;
+  if (H5Lexists(f.id, "contacts", H5P_DEFAULT) <= 0) return out;
+  for (long k = 0;; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "contacts/%06ld", k);
+    if (H5Lexists(f.id, name, H5P_DEFAULT) <= 0) break;
+    const hid_t g = H5Gopen2(f.id, name, H5P_DEFAULT);
+    if (g < 0) break;
+    ContactNetwork c;
+    try {
+      c.i = readAll<int>(g, "i", H5T_NATIVE_INT, path);
+      c.j = readAll<int>(g, "j", H5T_NATIVE_INT, path);
+      c.state = readAll<int>(g, "state", H5T_NATIVE_INT, path);
+    } catch (const InputError&) {  // a snapshot a killed run left half written ends the list
+      H5Gclose(g);
+      break;
+    }
+    c.step = readAttribute<long long>(g, "step", H5T_NATIVE_LLONG, 0);
+    c.time = readAttribute<double>(g, "time", H5T_NATIVE_DOUBLE, 0.0);
+    c.strain = readAttribute<double>(g, "strain", H5T_NATIVE_DOUBLE, 0.0);
+    H5Gclose(g);
+    if (c.i.size() != c.j.size() || c.i.size() != c.state.size())
+      throw InputError(path + ": " + name + ": i, j, state differ in length");
+    for (std::size_t p = 0; p < c.i.size(); ++p)
+      if (c.i[p] < 0 || c.j[p] < 0 || c.i[p] >= n || c.j[p] >= n || c.i[p] == c.j[p])
+        throw InputError(path + ": " + name + ": contact " + std::to_string(p) + " has bad indices");
+    out.push_back(std::move(c));
+  }
+  return out;
 }
 
 }  // namespace thicket

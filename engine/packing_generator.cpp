@@ -25,6 +25,12 @@ struct Random {
 
 constexpr double kInflation = 1.01;  // minimise with radii 1% larger, so real gaps end open
 constexpr double kTargetGap = 2e-3;  // smallest real reduced gap accepted
+// Above the direct limit the packing is compressed from it in small steps, each relaxed with radii 0.2 %
+// larger (1 % would put 0.83 above the bidisperse jamming point) until every gap exceeds 1e-3.
+constexpr double kDenseInflation = 1.002;
+constexpr double kDenseTargetGap = 1e-3;
+constexpr double kCompressionStep = 0.005;  // area or volume fraction per compression step
+constexpr int kMaxIterations = 200000;      // FIRE iterations per relaxation
 
 struct Minimiser {
   Packing& p;
@@ -32,9 +38,10 @@ struct Minimiser {
   PairList list;
   std::vector<Vec3> atBuild;
   PairCriterion crit;
+  double inflation;
 
-  explicit Minimiser(Packing& packing) : p(packing) {
-    crit.rangeFactor = 2.0 * kInflation;
+  Minimiser(Packing& packing, double inflate) : p(packing), inflation(inflate) {
+    crit.rangeFactor = 2.0 * inflation;
     crit.skin = 0.4;
     v.assign(p.size(), Vec3::Zero());
     f = v;
@@ -62,7 +69,7 @@ struct Minimiser {
       const Vec3 d = p.box.separation(p.position[i], p.position[j], z);
       const double r = d.norm(), contact = p.radius[i] + p.radius[j];
       minGap = std::min(minGap, 2 * r / contact - 2);
-      const double overlap = kInflation * contact - r;
+      const double overlap = inflation * contact - r;
       if (overlap > 0 && r > 0) {
         const Vec3 push = overlap * d / r;
         f[i] -= push;
@@ -74,6 +81,52 @@ struct Minimiser {
     return minGap;
   }
 };
+
+// FIRE (Bitzek et al. 2006) with unit masses and stiffness on radii times inflation, until the smallest real
+// reduced gap reaches targetGap; false if it does not within kMaxIterations.
+bool relax(Packing& p, double inflation, double targetGap) {
+  const int n = p.size();
+  Minimiser m(p, inflation);
+  double dt = 0.05, alpha = 0.1;
+  const double dtMax = 0.3;
+  int sinceNegative = 0;
+  for (int it = 0; it < kMaxIterations; ++it) {
+    const double minGap = m.forces();
+    if (minGap >= targetGap) return true;
+    double power = 0, vn = 0, fn = 0;
+    for (int i = 0; i < n; ++i) {
+      power += m.f[i].dot(m.v[i]);
+      vn += m.v[i].squaredNorm();
+      fn += m.f[i].squaredNorm();
+    }
+    vn = std::sqrt(vn);
+    fn = std::sqrt(fn);
+    if (power > 0) {
+      for (int i = 0; i < n; ++i) m.v[i] = (1 - alpha) * m.v[i] + (fn > 0 ? alpha * vn / fn : 0.0) * m.f[i];
+      if (++sinceNegative > 5) {
+        dt = std::min(dt * 1.1, dtMax);
+        alpha *= 0.99;
+      }
+    } else {
+      for (auto& v : m.v) v.setZero();
+      dt *= 0.5;
+      alpha = 0.1;
+      sinceNegative = 0;
+    }
+    for (int i = 0; i < n; ++i) {
+      m.v[i] += dt * m.f[i];
+      Vec3 step = dt * m.v[i];
+      const double s = step.norm();
+      if (s > 0.1) step *= 0.1 / s;  // no jumps through neighbours from the random start
+      p.position[i] += step;
+      p.box.wrap(p.position[i]);
+    }
+    m.maybeRebuild();
+  }
+  return false;
+}
+
+double directLimit(int dimension) { return dimension == 2 ? kDirectPhi2D : kDirectPhi3D; }
 
 }  // namespace
 
@@ -91,7 +144,7 @@ Packing generatePacking(const PackingRequest& q) {
                      std::to_string(q.n) + ")");
   const double maxPhi = q.dimension == 2 ? kMaxPhi2D : kMaxPhi3D;
   if (!(q.phi > 0 && q.phi <= maxPhi))
-    throw InputError("phi must be in (0, " + std::to_string(maxPhi).substr(0, 4) + "] in " +
+    throw InputError("phi must be in (0, " + std::string(q.dimension == 2 ? "0.835" : "0.635") + "] in " +
                      std::to_string(q.dimension) + "D (got " + std::to_string(q.phi) + ")");
   if (!(q.sizeRatio >= 1 && q.sizeRatio <= 4)) throw InputError("size_ratio must be in [1, 4]");
   if (q.numberMixing && !(q.numberFractionLarge >= 0 && q.numberFractionLarge <= 1))
@@ -103,50 +156,29 @@ Packing generatePacking(const PackingRequest& q) {
   p.radius.insert(p.radius.end(), large, q.sizeRatio);
   double content = 0;
   for (double a : p.radius) content += q.dimension == 2 ? M_PI * a * a : (4.0 / 3.0) * M_PI * a * a * a;
-  const double L = q.dimension == 2 ? std::sqrt(content / q.phi) : std::cbrt(content / q.phi);
-  p.box = Box{L, q.dimension == 2 ? 0.0 : L, L, 0.0};
+  const double phi0 = std::min(q.phi, directLimit(q.dimension));  // where the random start is relaxed
+  const double L0 = q.dimension == 2 ? std::sqrt(content / phi0) : std::cbrt(content / phi0);
+  p.box = Box{L0, q.dimension == 2 ? 0.0 : L0, L0, 0.0};
   Random rng{q.seed * 0x2545F4914F6CDD1Dull + 12345};
   for (int i = 0; i < q.n; ++i) {
-    const double x = rng.uniform() * L, y = rng.uniform() * L, z = rng.uniform() * L;
+    const double x = rng.uniform() * L0, y = rng.uniform() * L0, z = rng.uniform() * L0;
     p.position.emplace_back(x, q.dimension == 2 ? 0.0 : y, z);
   }
-  // FIRE (Bitzek et al. 2006) with unit masses and stiffness.
-  Minimiser m(p);
-  double dt = 0.05, alpha = 0.1;
-  const double dtMax = 0.3;
-  int sinceNegative = 0;
-  for (int it = 0; it < 200000; ++it) {
-    const double minGap = m.forces();
-    if (minGap >= kTargetGap) return p;
-    double power = 0, vn = 0, fn = 0;
-    for (int i = 0; i < q.n; ++i) {
-      power += m.f[i].dot(m.v[i]);
-      vn += m.v[i].squaredNorm();
-      fn += m.f[i].squaredNorm();
+  if (q.phi <= directLimit(q.dimension)) {
+    if (relax(p, kInflation, kTargetGap)) return p;
+  } else if (relax(p, kInflation, kTargetGap)) {
+    // compress affinely toward phi, relaxing after every step
+    double phi = directLimit(q.dimension);
+    while (phi < q.phi) {
+      const double next = std::min(q.phi, phi + kCompressionStep);
+      const double side = q.dimension == 2 ? std::sqrt(content / next) : std::cbrt(content / next);
+      const double s = side / p.box.lx;
+      p.box = Box{side, q.dimension == 2 ? 0.0 : side, side, 0.0};
+      for (Vec3& x : p.position) x *= s;
+      if (!relax(p, kDenseInflation, kDenseTargetGap)) break;
+      phi = next;
     }
-    vn = std::sqrt(vn);
-    fn = std::sqrt(fn);
-    if (power > 0) {
-      for (int i = 0; i < q.n; ++i) m.v[i] = (1 - alpha) * m.v[i] + (fn > 0 ? alpha * vn / fn : 0.0) * m.f[i];
-      if (++sinceNegative > 5) {
-        dt = std::min(dt * 1.1, dtMax);
-        alpha *= 0.99;
-      }
-    } else {
-      for (auto& v : m.v) v.setZero();
-      dt *= 0.5;
-      alpha = 0.1;
-      sinceNegative = 0;
-    }
-    for (int i = 0; i < q.n; ++i) {
-      m.v[i] += dt * m.f[i];
-      Vec3 step = dt * m.v[i];
-      const double s = step.norm();
-      if (s > 0.1) step *= 0.1 / s;  // no jumps through neighbours from the random start
-      p.position[i] += step;
-      p.box.wrap(p.position[i]);
-    }
-    m.maybeRebuild();
+    if (phi >= q.phi) return p;
   }
   throw std::runtime_error("the packing generator did not converge at phi = " + std::to_string(q.phi));
 }

@@ -1,5 +1,6 @@
 // Random non-overlapping bidisperse packings: random placement, then FIRE minimisation of a soft
-// harmonic overlap energy on slightly inflated radii, until every real gap is open.
+// harmonic overlap energy on slightly inflated radii, until every real gap is open; dense packings are
+// then compressed in small affine steps, each relaxed the same way.
 #pragma once
 #include <cstdint>
 
@@ -17,8 +18,11 @@ struct PackingRequest {
   std::uint64_t seed = 1;
 };
 
-// Largest fractions the generator accepts (comfortably below random close packing).
-constexpr double kMaxPhi2D = 0.80, kMaxPhi3D = 0.60;
+// Largest fractions the generator accepts (below random close packing of the 1:1.4 mixtures, about 0.84
+// in 2D and 0.64 in 3D). Up to the direct limits a random placement is relaxed at once; above them it is
+// compressed from there.
+constexpr double kMaxPhi2D = 0.835, kMaxPhi3D = 0.635;
+constexpr double kDirectPhi2D = 0.80, kDirectPhi3D = 0.60;
 constexpr int kMaxGeneratedParticles = 100000;
 
 // Throws InputError for out-of-range requests, std::runtime_error if the minimisation does not converge.

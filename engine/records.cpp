@@ -8,7 +8,12 @@ const std::vector<std::string>& observableNames() {
   static const std::vector<std::string> names = {
       "strain", "shear_rate", "viscosity", "shear_stress", "dt", "max_overlap", "Z", "Z_L", "Z_NL", "chi",
       "activation", "sliding_fraction", "contacts_frictionless", "contacts_locked", "contacts_sliding",
-      "stress_hydrodynamic", "stress_contact", "stress_solvent", "normal_stress_difference_1", "pressure", "kn"};
+      "stress_hydrodynamic", "stress_contact", "stress_solvent", "normal_stress_difference_1", "pressure", "kn",
+      // every Z average (analysis.z_average picks the one above), and the counts that rebuild them
+      "Z_all", "Z_L_all", "Z_NL_all", "chi_all", "Z_contacting", "Z_L_contacting", "Z_NL_contacting", "chi_contacting",
+      "Z_non_rattler", "Z_L_non_rattler", "Z_NL_non_rattler", "chi_non_rattler", "particles_contacting",
+      "particles_non_rattler", "contacts_frictionless_non_rattler", "contacts_locked_non_rattler",
+      "contacts_sliding_non_rattler"};
   return names;
 }
 
@@ -17,7 +22,7 @@ std::vector<double> recordValues(const RecordInput& in) {
   const double rate = ev.shearRate, unit = 6 * M_PI;  // internal stress -> sigma/sigma0
   const Mat3& S = ev.stress;
   const ContactCensus& c = in.census;
-  return {in.strain,
+  std::vector<double> v = {in.strain,
           rate,
           unit * S(0, 2) / rate,
           unit * S(0, 2),
@@ -38,6 +43,13 @@ std::vector<double> recordValues(const RecordInput& in) {
           unit * (S(0, 0) - S(2, 2)),
           -unit * S.trace() / 3,
           in.kn};
+  for (const ZCounts& z : c.by) v.insert(v.end(), {z.Z, z.ZL, z.ZNL, z.chi});
+  const ZCounts& contacting = c.by[static_cast<int>(ZAverage::kContacting)];
+  const ZCounts& backbone = c.by[static_cast<int>(ZAverage::kNonRattler)];
+  v.insert(v.end(), {static_cast<double>(contacting.particles), static_cast<double>(backbone.particles),
+                     static_cast<double>(backbone.frictionless), static_cast<double>(backbone.locked),
+                     static_cast<double>(backbone.sliding)});
+  return v;
 }
 
 ContactSnapshot contactSnapshot(const PairSet& p, const std::vector<double>& a, double kn, const std::vector<int>& label) {

@@ -188,7 +188,8 @@ class RunLoop {
     ContactCensus c;
     {
       Timers::Scope t(&timers_, Region::kAnalyzer);
-      c = contactCensus(dyn_.pairs().state, dyn_.packing().size(), weights_, s_.sliding_is_locked);
+      const PairSet& p = dyn_.pairs();
+      c = contactCensus(p.list.first, p.list.second, p.state, dyn_.packing().size(), census_);
       if (rigidity_ && (L_.nextRigidity < 0 || strain >= L_.nextRigidity - eps_)) recordRigidity(strain);
     }
     Timers::Scope t(&timers_, Region::kOutput);
@@ -394,7 +395,8 @@ class RunLoop {
       if (sMax.size() % 2 == 0) median = 0.5 * (median + *std::max_element(sMax.begin(), sMax.begin() + sMax.size() / 2));
       j.number("s_max_fraction_median", median).integer("rigidity_records", static_cast<long>(sMax.size()));
     }
-    j.number("alpha", weights_.alpha).number("beta", weights_.beta).number("kn_final", dyn_.model().kn);
+    j.number("alpha", weights_.alpha).number("beta", weights_.beta).string("z_average", s_.z_average);
+    j.integer("rattler_contacts", s_.rattler_contacts).number("kn_final", dyn_.model().kn);
     j.integer("pair_list_builds", dyn_.rebuilds()).integer("symbolic_analyses", dyn_.analyses());
     rusage use{};
     getrusage(RUSAGE_SELF, &use);
@@ -411,6 +413,7 @@ class RunLoop {
   const Scene& s_;
   const bool implicitSprings_ = s_.springs == "implicit";  // contact.springs, read once
   ChiWeights weights_;
+  CensusOptions census_{weights_, s_.sliding_is_locked, zAverageOf(s_.z_average), static_cast<int>(s_.rattler_contacts)};
   RunOptions o_;
   Clock::time_point t0_;
   Timers timers_;

@@ -69,6 +69,9 @@ struct Scene {
   double alpha = -1.0;             // > 0: fixed alpha; else 1/(2d)
   double beta = -1.0;              // > 0: fixed beta; else 1/Z_J(mu) from the table
   bool sliding_is_locked = false;  // count sliding contacts (state 3) as locked (the paper's Fig. S1B)
+  std::string z_average = "non_rattler";  // particles Z is averaged over: "all", "contacting", "non_rattler"
+                                   // (docs/physics-choices.md); every average is streamed to rheo.h5
+  long rattler_contacts = 2;       // non_rattler: fewer contacts than this (any class) make a rattler
   double rigidity_interval = 0.1;  // 2D: strain between pebble-game records in rigidity.h5 (0: off; 3D: none)
   // [output]
   std::string schedule = "strain";  // rheo.h5 records: "strain" (every interval), "steps", "log"

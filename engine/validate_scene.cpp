@@ -21,7 +21,7 @@ void validateScene(Scene& s) {
             "must be between 2 and " + std::to_string(kMaxGeneratedParticles));
     const double maxPhi = s.dimension == 2 ? kMaxPhi2D : kMaxPhi3D;
     require(s, s.phi > 0 && s.phi <= maxPhi, "system.phi",
-            std::string("must be in (0, ") + (s.dimension == 2 ? "0.80" : "0.60") + "] in " +
+            std::string("must be in (0, ") + (s.dimension == 2 ? "0.835" : "0.635") + "] in " +
                 std::to_string(s.dimension) + "D");
   }
   require(s, s.size_ratio >= 1 && s.size_ratio <= 4, "system.size_ratio", "must be in [1, 4]");
@@ -71,6 +71,8 @@ void validateScene(Scene& s) {
           "must be in [1, 100000]");
   require(s, !(s.solver_linear == "cg" && s.factor_reuse > 1), "solver.factor_reuse",
           "must be 1 with solver.linear = \"cg\" (factor reuse preconditions by an earlier Cholesky factor)");
+  require(s, s.rattler_contacts >= 1 && s.rattler_contacts <= 12, "analysis.rattler_contacts",
+          "must be in [1, 12] (a particle with fewer contacts is a rattler; 2 by default)");
   require(s, s.rigidity_interval >= 0, "analysis.rigidity_interval", "must be >= 0 (0: off)");
   require(s, s.snapshot_interval >= 0, "output.snapshot_interval", "must be >= 0 (0: no snapshots)");
 }

@@ -32,6 +32,7 @@ add_test(NAME determinism COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/t
 add_test(NAME sweep COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep.py $<TARGET_FILE:thicket>)
 add_test(NAME figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_figures.py $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
 add_test(NAME fit_rigidity_cli COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_fit_rigidity_cli.py $<TARGET_FILE:thicket>)
+add_test(NAME analyze COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_analyze.py $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
 add_test(NAME faults COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_faults.py $<TARGET_FILE:thicket>)
 set_tests_properties(faults PROPERTIES TIMEOUT 600)
 

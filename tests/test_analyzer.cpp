@@ -37,12 +37,21 @@ TEST(Analyzer, BadJammingTablesNameTheLine) {
   EXPECT_NE(message(head + "2,0,-4,0\n").find("positive finite Z_J"), std::string::npos);
 }
 
+namespace {
+CensusOptions optionsFor(int d, ZAverage a, bool slidingIsLocked = false) {
+  return CensusOptions{ChiWeights{1.0 / (2 * d), d == 2 ? 1 / 3.1 : 1 / 4.15}, slidingIsLocked, a, 2};
+}
+}  // namespace
+
 TEST(Analyzer, CensusOnAHandBuiltContactSet) {
-  // states of listed pairs: 0 = near pair, not a contact
-  const std::vector<int> states = {0, 1, 1, 2, 3, 2, 0};
+  // 10 particles; listed pairs (first, second, state), state 0 = near pair, not a contact. The contacts form
+  // a triangle 0-1-2 (states 1, 2, 2), a tail 2-3 (3) and an isolated pair 4-5 (1); 6-9 touch nothing.
+  const std::vector<int> first = {6, 0, 1, 0, 2, 4, 7}, second = {7, 1, 2, 2, 3, 5, 8};
+  const std::vector<int> states = {0, 1, 2, 2, 3, 1, 0};
   for (int d : {2, 3}) {
-    const ChiWeights w{1.0 / (2 * d), d == 2 ? 1 / 3.1 : 1 / 4.15};
-    const ContactCensus c = contactCensus(states, 10, w, false);
+    const CensusOptions all = optionsFor(d, ZAverage::kAll);
+    const ChiWeights w = all.weights;
+    const ContactCensus c = contactCensus(first, second, states, 10, all);
     EXPECT_EQ(c.contacts, 5);
     EXPECT_EQ(c.frictionless, 2);
     EXPECT_EQ(c.locked, 2);
@@ -53,18 +62,79 @@ TEST(Analyzer, CensusOnAHandBuiltContactSet) {
     EXPECT_DOUBLE_EQ(c.chi, w.alpha * 0.6 + w.beta * 0.4);
     EXPECT_DOUBLE_EQ(c.activation, 0.4);
     EXPECT_DOUBLE_EQ(c.slidingFraction, 0.2);
-    const ContactCensus s = contactCensus(states, 10, w, true);  // sliding counted as locked
-    EXPECT_DOUBLE_EQ(s.ZL, 0.6);
+    // contacting: the 6 particles 0-5 share the same 5 contacts
+    const ZCounts& touching = c.by[static_cast<int>(ZAverage::kContacting)];
+    EXPECT_EQ(touching.particles, 6);
+    EXPECT_DOUBLE_EQ(touching.Z, 10.0 / 6);
+    EXPECT_DOUBLE_EQ(touching.ZL, 4.0 / 6);
+    EXPECT_DOUBLE_EQ(touching.ZNL, 6.0 / 6);
+    // non_rattler (fewer than 2 contacts): 3 goes, then 4 and 5; the triangle stays with its 3 contacts
+    const ZCounts& backbone = c.by[static_cast<int>(ZAverage::kNonRattler)];
+    EXPECT_EQ(backbone.particles, 3);
+    EXPECT_EQ(backbone.frictionless, 1);
+    EXPECT_EQ(backbone.locked, 2);
+    EXPECT_EQ(backbone.sliding, 0);
+    EXPECT_DOUBLE_EQ(backbone.Z, 2.0);
+    EXPECT_DOUBLE_EQ(backbone.ZL, 4.0 / 3);
+    EXPECT_DOUBLE_EQ(backbone.ZNL, 2.0 / 3);
+    EXPECT_DOUBLE_EQ(backbone.chi, w.alpha * 2.0 / 3 + w.beta * 4.0 / 3);
+    // the chosen average is the one that feeds Z, Z_L, Z_NL, chi
+    const ContactCensus n = contactCensus(first, second, states, 10, optionsFor(d, ZAverage::kNonRattler));
+    EXPECT_DOUBLE_EQ(n.chi, backbone.chi);
+    EXPECT_DOUBLE_EQ(n.activation, 2.0 / 3);
+    EXPECT_EQ(n.contacts, 5);  // the raw counts stay those of all contacts
+    const ContactCensus t = contactCensus(first, second, states, 10, optionsFor(d, ZAverage::kContacting));
+    EXPECT_DOUBLE_EQ(t.ZL, 4.0 / 6);
+    const ContactCensus s = contactCensus(first, second, states, 10, optionsFor(d, ZAverage::kAll, true));
+    EXPECT_DOUBLE_EQ(s.ZL, 0.6);  // sliding counted as locked
     EXPECT_DOUBLE_EQ(s.ZNL, 0.4);
     EXPECT_DOUBLE_EQ(s.chi, w.alpha * 0.4 + w.beta * 0.6);
     EXPECT_DOUBLE_EQ(s.slidingFraction, 0.2);
   }
 }
 
+TEST(Analyzer, RattlerRemovalCascadesAndHonoursItsThreshold) {
+  // a chain 0-1-2-3 hanging off a square 3-4-5-6 with one diagonal 4-6 (all frictionless)
+  const std::vector<int> first = {0, 1, 2, 3, 4, 5, 6, 4}, second = {1, 2, 3, 4, 5, 6, 3, 6};
+  const std::vector<int> states(first.size(), 1);
+  CensusOptions o = optionsFor(2, ZAverage::kNonRattler);
+  const ContactCensus two = contactCensus(first, second, states, 7, o);
+  const ZCounts& b2 = two.by[static_cast<int>(ZAverage::kNonRattler)];
+  EXPECT_EQ(b2.particles, 4);  // the chain peels off one particle at a time
+  EXPECT_EQ(b2.frictionless, 5);
+  EXPECT_DOUBLE_EQ(b2.Z, 2.5);
+  o.rattlerContacts = 3;  // the d + 1 count of a frictionless disk: 1, 2 and 5 have 2, and the rest peels
+  const ZCounts& b3 = contactCensus(first, second, states, 7, o).by[static_cast<int>(ZAverage::kNonRattler)];
+  EXPECT_EQ(b3.particles, 0);
+  EXPECT_DOUBLE_EQ(b3.Z, 0.0);
+}
+
+TEST(Analyzer, CensusFromStoredCountsMatchesTheLiveOne) {
+  const std::vector<int> first = {0, 1, 0, 2, 4}, second = {1, 2, 2, 3, 5};
+  const std::vector<int> states = {3, 2, 2, 1, 1};
+  for (bool locked : {false, true}) {
+    const CensusOptions o = optionsFor(2, ZAverage::kNonRattler, locked);
+    const ContactCensus live = contactCensus(first, second, states, 8, o);
+    const ContactCensus stored = censusFromCounts(live.by, o);
+    for (int a = 0; a < kZAverages; ++a) {
+      EXPECT_EQ(stored.by[a].particles, live.by[a].particles);
+      EXPECT_DOUBLE_EQ(stored.by[a].chi, live.by[a].chi);
+    }
+    EXPECT_DOUBLE_EQ(stored.chi, live.chi);
+    EXPECT_DOUBLE_EQ(stored.activation, live.activation);
+  }
+}
+
+TEST(Analyzer, ZAverageNamesRoundTripAndBadOnesAreInputErrors) {
+  for (int a = 0; a < kZAverages; ++a) EXPECT_EQ(static_cast<int>(zAverageOf(zAverageName(static_cast<ZAverage>(a)))), a);
+  EXPECT_THROW(zAverageOf("rattlers"), InputError);
+}
+
 TEST(Analyzer, NoContactsGivesZeros) {
-  const ContactCensus c = contactCensus({0, 0}, 4, ChiWeights{}, false);
+  const ContactCensus c = contactCensus({0, 1}, {1, 2}, {0, 0}, 4, optionsFor(2, ZAverage::kNonRattler));
   EXPECT_EQ(c.contacts, 0);
   EXPECT_EQ(c.chi, 0.0);
   EXPECT_EQ(c.activation, 0.0);
   EXPECT_EQ(c.slidingFraction, 0.0);
+  EXPECT_EQ(c.by[static_cast<int>(ZAverage::kNonRattler)].particles, 0);
 }

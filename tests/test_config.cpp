@@ -64,7 +64,7 @@ TEST(Config, WrongTypesAndRangesNameTheKey) {
   EXPECT_NE(errorOf("[system]\nn = \"many\"\n").find("key 'system.n' expects an integer, got a string"),
             std::string::npos);
   EXPECT_NE(errorOf("[system]\ndimension = 4\n").find("'system.dimension' must be 2 or 3"), std::string::npos);
-  EXPECT_NE(errorOf("[system]\nphi = 0.9\n").find("'system.phi' must be in (0, 0.80]"), std::string::npos);
+  EXPECT_NE(errorOf("[system]\nphi = 0.9\n").find("'system.phi' must be in (0, 0.835]"), std::string::npos);
   EXPECT_NE(errorOf("[flow]\ncontrol = \"strain\"\n").find("must be one of \"stress\", \"rate\""), std::string::npos);
   EXPECT_NE(errorOf("[contact]\nkn = -1.0\n").find(":2: key 'contact.kn' must be > 0"), std::string::npos);
   EXPECT_NE(errorOf("", {"run.disp_max=0"}).find("--set run.disp_max"), std::string::npos);

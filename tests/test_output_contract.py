@@ -88,15 +88,39 @@ with tempfile.TemporaryDirectory() as tmp:
         check(np.allclose(chi, 0.25 * znl + zl / 3.1, rtol=1e-12, atol=1e-15), "chi = Z_NL/4 + Z_L/Z_J(1) per record")
         check(zl.max() > 0, "locked contacts appear at sigma = 10 sigma0")
         n1, n2, n3 = (o[k]["value"][:] for k in ("contacts_frictionless", "contacts_locked", "contacts_sliding"))
-        check(np.allclose(zl, 2 * n2 / 200) and np.allclose(znl, 2 * (n1 + n3) / 200), "Z_L, Z_NL from the state counts")
-        steps = o["Z_L/step"][:]
+        zla, znla = (o[k]["value"][:] for k in ("Z_L_all", "Z_NL_all"))
+        check(np.allclose(zla, 2 * n2 / 200) and np.allclose(znla, 2 * (n1 + n3) / 200),
+              "Z_L_all, Z_NL_all from the state counts")
+        check(np.array_equal(zl, o["Z_L_non_rattler"]["value"][:]), "Z_L is the non-rattler average by default")
+        steps = list(o["Z_L/step"][:])
+
+        def backbone(i, j, state):  # peel particles with fewer than 2 contacts, independently of the engine
+            keep = state >= 1
+            i, j, state = i[keep], j[keep], state[keep]
+            alive = np.ones(200, bool)
+            while True:
+                live = alive[i] & alive[j]
+                degree = np.bincount(i[live], minlength=200) + np.bincount(j[live], minlength=200)
+                drop = alive & (degree < 2)
+                if not drop.any():
+                    return alive.sum(), state[live]
+                alive &= ~drop
+
         with h5py.File(f"{out}/traj.h5", "r") as t:
             snaps = sorted(t["contacts"].keys())
             check(len(snaps) >= 6, f"traj.h5 holds contact snapshots ({len(snaps)})")
             matched = all(
-                round(zl[list(steps).index(t["contacts"][k].attrs["step"])] * 200 / 2) == (t["contacts"][k]["state"][:] == 2).sum()
+                round(zla[steps.index(t["contacts"][k].attrs["step"])] * 200 / 2) == (t["contacts"][k]["state"][:] == 2).sum()
                 for k in snaps)
-            check(matched, "Z_L equals the state-2 count of the matching /contacts snapshot")
+            check(matched, "Z_L_all equals the state-2 count of the matching /contacts snapshot")
+            agree = True
+            for k in snaps:
+                c = t["contacts"][k]
+                n, st = backbone(c["i"][:], c["j"][:], c["state"][:])
+                r = steps.index(c.attrs["step"])
+                want = 2 * (st == 2).sum() / n if n else 0.0
+                agree &= abs(zl[r] - want) < 1e-12 and o["particles_non_rattler"]["value"][r] == n
+            check(agree, "Z_L (non-rattler) equals an independent peel of each /contacts snapshot")
             check(t["particles/trajectory/position/value"].shape == (len(snaps), 200, 3), "positions per snapshot")
         repo = sys.argv[2] + "/.."
         for tool, target in (("contact_network.py", f"{tmp}/net.png"), ("export_xyz.py", f"{tmp}/run.xyz")):

@@ -50,6 +50,33 @@ TEST(Generator, DenseNonOverlappingAtTheLimits) {
   }
 }
 
+TEST(Generator, CompressesToThePapersDensities) {
+  // above the direct limits (0.80, 0.60) the packing is compressed from there: every gap stays open
+  for (auto [d, n, phi] : {std::tuple{2, 500, 0.83}, {3, 400, 0.63}}) {
+    const Packing p = generatePacking(request(d, n, phi, 3));
+    EXPECT_EQ(p.size(), n);
+    EXPECT_NEAR(p.fraction(), phi, 1e-12);
+    double smallestGap = 1e300;  // every pair, minimum image: the reduced gap 2r/(a_i + a_j) - 2
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        int z;
+        const double r = p.box.separation(p.position[i], p.position[j], z).norm();
+        smallestGap = std::min(smallestGap, 2 * r / (p.radius[i] + p.radius[j]) - 2);
+      }
+    EXPECT_GE(smallestGap, 1e-3) << d << "D phi " << phi;
+    for (const auto& x : p.position) {
+      EXPECT_GE(x.x(), 0);
+      EXPECT_LT(x.x(), p.box.lx);
+      EXPECT_GE(x.z(), 0);
+      EXPECT_LT(x.z(), p.box.lz);
+    }
+    const Packing again = generatePacking(request(d, n, phi, 3));
+    EXPECT_EQ(again.position, p.position);  // the same seed, the same packing
+  }
+  EXPECT_THROW(generatePacking(request(2, 100, 0.84)), InputError);
+  EXPECT_THROW(generatePacking(request(3, 100, 0.64)), InputError);
+}
+
 TEST(Generator, EqualAreaOrVolumeFractionsByDefault) {
   EXPECT_EQ(largeCount(request(3, 200, 0.45)), 53);  // as LF_DEM's N = 200 packing: 147 small, 53 large
   EXPECT_EQ(largeCount(request(2, 500, 0.78)), 169);  // 500 / (1 + 1.96)

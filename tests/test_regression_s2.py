@@ -30,7 +30,9 @@ def run(work, method):
         sys.exit(f"run failed: {r.stderr[-300:]}")
     with h5py.File(f"{out}/rheo.h5", "r", libver="latest", swmr=True) as h:
         steps = h["observables/strain/step"][:]
-        return steps, {n: h[f"observables/{n}/value"][:] for n in names}
+        # the stored numbers are averages over all particles: compare those, whatever analysis.z_average is
+        source = {"Z": "Z_all", "Z_L": "Z_L_all", "Z_NL": "Z_NL_all", "chi": "chi_all"}
+        return steps, {n: h[f"observables/{source.get(n, n)}/value"][:] for n in names}
 
 
 work = tempfile.mkdtemp(prefix=f"thicket_regression_{os.getpid()}_")
