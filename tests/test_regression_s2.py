@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """S2-sized regression (issue 6): 65 steps of the S2 scene (2D N = 2000, phi = 0.78, mu = 1, sigma/sigma0 = 10,
 fresh packing of seed 2), every observable at every 20th step against tests/data/regression_s2.csv to
-1e-12 (|a - b| <= 1e-12 max(|a|, 1)): an approximation-free optimisation must pass it. It is run with
+1e-12 (|a - b| <= 1e-12 max(|a|, 1)): an approximation-free optimisation must pass it. The stored numbers
+were made at kn = 200 per unit stress (the default until issue 19), which the run pins. It is run with
 each CHOLMOD method (supernodal, simplicial, auto), which are exact to that level.
     /usr/bin/python3 tests/test_regression_s2.py THICKET ROOT [--write]   (--write stores new numbers)"""
 import csv
@@ -25,7 +26,8 @@ def run(work, method):
     r = subprocess.run([thicket, "run", os.path.join(root, "bench", "scenes", "s2.toml"), "--out", out,
                         "--set", "run.strain_end=0.02", "--set", "output.schedule=\"steps\"",
                         "--set", "output.step_interval=20", "--set", "output.snapshot_interval=0",
-                        "--set", f"solver.method=\"{method}\"", "--threads", "2"], capture_output=True, text=True)
+                        "--set", f"solver.method=\"{method}\"", "--set", "contact.kn=200.0",
+                        "--threads", "2"], capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit(f"run failed: {r.stderr[-300:]}")
     with h5py.File(f"{out}/rheo.h5", "r", libver="latest", swmr=True) as h:

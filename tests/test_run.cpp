@@ -95,7 +95,10 @@ TEST(Run, CriticalLoadThickens2DAnd3D) {
                                              d == 2 ? "system.n=150" : "system.n=120",
                                              d == 2 ? "system.phi=0.76" : "system.phi=0.55", "contact.mu=1",
                                              "flow.stress=" + stress, d == 2 ? "run.strain_end=0.25" : "run.strain_end=0.3",
-                                             "output.progress_seconds=0"};
+                                             "output.progress_seconds=0",
+                                             // stiffer than the default (53.05): from a fresh packing its
+                                             // frictional network builds up within these short runs
+                                             "contact.kn=200"};
       ASSERT_EQ(run(sets, dir), 0) << d << "D stress " << stress;
       EXPECT_NE(slurp(dir + "/summary.json").find("\"status\": \"completed\""), std::string::npos);
       const auto overlap = fixture::readSeries(dir + "/rheo.h5", "/observables/max_overlap/value");
