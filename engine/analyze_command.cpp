@@ -20,6 +20,7 @@
 #include "engine/lfdem_output.h"
 #include "engine/packing_io.h"
 #include "engine/pebble_game.h"
+#include "engine/records.h"
 #include "engine/run.h"
 #include "engine/steady_state.h"
 
@@ -42,19 +43,13 @@ struct FinishedRun {
   std::vector<double> rigidityStrain, sMaxFraction;  // a stored pebble game when there are no networks
 };
 
-const std::vector<std::string>& censusNames() {
-  static const std::vector<std::string> n = {
-      "strain", "shear_rate", "viscosity", "Z", "Z_L", "Z_NL", "chi", "activation", "sliding_fraction",
-      "contacts_frictionless", "contacts_locked", "contacts_sliding", "Z_all", "Z_L_all", "Z_NL_all", "chi_all",
-      "Z_contacting", "Z_L_contacting", "Z_NL_contacting", "chi_contacting", "Z_non_rattler", "Z_L_non_rattler",
-      "Z_NL_non_rattler", "chi_non_rattler", "particles_contacting", "particles_non_rattler",
-      "contacts_frictionless_non_rattler", "contacts_locked_non_rattler", "contacts_sliding_non_rattler"};
-  return n;
-}
-
-const std::vector<std::string>& rigidityNames() {
-  static const std::vector<std::string> n = {"strain",          "s_max",        "s_max_fraction", "rigid_clusters",
-                                             "redundant_bonds", "free_pebbles", "bonds"};
+// rheo.h5 of an analysis: where the census stands (strain, shear rate, viscosity), then the census.
+const std::vector<std::string>& analysisNames() {
+  static const std::vector<std::string> n = [] {
+    std::vector<std::string> v = {"strain", "shear_rate", "viscosity"};
+    v.insert(v.end(), censusNames().begin(), censusNames().end());
+    return v;
+  }();
   return n;
 }
 
@@ -187,17 +182,12 @@ int analyzeRun(FinishedRun r, const Scene& s, const std::string& outDir, const s
   const std::vector<std::size_t> at = nearestRecords(r.rheology.strain, r.strain);
   History h;  // the census series on the census records
   {
-    ObservableWriter out(outDir + "/rheo.h5", censusNames(), resolved, version);
+    ObservableWriter out(outDir + "/rheo.h5", analysisNames(), resolved, version);
     for (std::size_t k = 0; k < census.size(); ++k) {
       const ContactCensus& c = census[k];
-      std::vector<double> v = {r.strain[k], r.rheology.shearRate[at[k]], r.rheology.viscosity[at[k]], c.Z, c.ZL, c.ZNL,
-                               c.chi, c.activation, c.slidingFraction, static_cast<double>(c.frictionless),
-                               static_cast<double>(c.locked), static_cast<double>(c.sliding)};
-      for (const ZCounts& z : c.by) v.insert(v.end(), {z.Z, z.ZL, z.ZNL, z.chi});
-      const ZCounts& b = c.by[static_cast<int>(ZAverage::kNonRattler)];
-      v.insert(v.end(), {static_cast<double>(c.by[static_cast<int>(ZAverage::kContacting)].particles),
-                         static_cast<double>(b.particles), static_cast<double>(b.frictionless),
-                         static_cast<double>(b.locked), static_cast<double>(b.sliding)});
+      std::vector<double> v = {r.strain[k], r.rheology.shearRate[at[k]], r.rheology.viscosity[at[k]]};
+      const std::vector<double> tail = censusValues(c);
+      v.insert(v.end(), tail.begin(), tail.end());
       out.append(r.step[k], r.time[k], v);
       h.strain.push_back(r.strain[k]);
       h.time.push_back(r.time[k]);
@@ -216,13 +206,10 @@ int analyzeRun(FinishedRun r, const Scene& s, const std::string& outDir, const s
       std::vector<RigidContact> bonds;
       for (std::size_t p = 0; p < n.i.size(); ++p)
         if (bondsOfState(n.state[p]) > 0) bonds.push_back({n.i[p], n.j[p], bondsOfState(n.state[p])});
-      const RigidityResult g = playPebbleGame(r.particles, bonds);
-      const double fraction = static_cast<double>(g.sMax()) / r.particles;
-      rig.append(n.step, n.time, {n.strain, static_cast<double>(g.sMax()), fraction,
-                                  static_cast<double>(g.clusterSizes.size()), static_cast<double>(g.redundantBonds),
-                                  static_cast<double>(g.freePebbles), static_cast<double>(g.bonds)});
+      const std::vector<double> values = rigidityValues(n.strain, playPebbleGame(r.particles, bonds), r.particles);
+      rig.append(n.step, n.time, values);
       r.rigidityStrain.push_back(n.strain);
-      r.sMaxFraction.push_back(fraction);
+      r.sMaxFraction.push_back(values[2]);
     }
     rig.flush();
   }

@@ -6,10 +6,17 @@
 #include "engine/analyzer.h"
 #include "engine/dynamics.h"
 #include "engine/h5_writer.h"
+#include "engine/pebble_game.h"
 
 namespace thicket {
 
 const std::vector<std::string>& observableNames();
+// The analyzer's part of a record (a subset of observableNames(), in this order), and its values.
+const std::vector<std::string>& censusNames();
+std::vector<double> censusValues(const ContactCensus& census);
+// The records of rigidity.h5 (2D pebble game).
+const std::vector<std::string>& rigidityNames();
+std::vector<double> rigidityValues(double strain, const RigidityResult& result, int particles);
 
 struct RecordInput {
   const Evaluation* ev;

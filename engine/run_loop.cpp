@@ -157,12 +157,6 @@ class RunLoop {
   }
 
   static bool rigidityOn(const Scene& s) { return D == 3 && s.rigidity_interval > 0; }
-  static const std::vector<std::string>& rigidityNames() {
-    static const std::vector<std::string> n = {"strain",          "s_max",        "s_max_fraction", "rigid_clusters",
-                                               "redundant_bonds", "free_pebbles", "bonds"};
-    return n;
-  }
-
   // The (3,3) pebble game on the live frictional contacts (analysis.md §5), on its own strain schedule.
   void recordRigidity(double strain) {
     std::vector<RigidContact> contacts;
@@ -172,11 +166,9 @@ class RunLoop {
         contacts.push_back({p.list.first[k], p.list.second[k], bondsOfState(p.state[k])});
     const int n = dyn_.packing().size();
     const RigidityResult r = playPebbleGame(n, contacts);
-    const double fraction = static_cast<double>(r.sMax()) / n;
-    rigidity_->append(L_.step, dyn_.time(),
-                      {strain, static_cast<double>(r.sMax()), fraction, static_cast<double>(r.clusterSizes.size()),
-                       static_cast<double>(r.redundantBonds), static_cast<double>(r.freePebbles),
-                       static_cast<double>(r.bonds)});
+    const std::vector<double> values = rigidityValues(strain, r, n);
+    const double fraction = values[2];
+    rigidity_->append(L_.step, dyn_.time(), values);
     ++L_.rigidityRecords;
     L_.hist.rigidityStrain.push_back(strain);
     L_.hist.sMaxFraction.push_back(fraction);
