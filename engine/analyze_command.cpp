@@ -17,6 +17,7 @@
 #include "engine/h5_reader.h"
 #include "engine/h5_writer.h"
 #include "engine/json.h"
+#include "engine/json_read.h"
 #include "engine/lfdem_output.h"
 #include "engine/packing_io.h"
 #include "engine/pebble_game.h"
@@ -123,12 +124,11 @@ FinishedRun fromThicket(const std::string& dir) {
       r.sMaxFraction = g.value.at("s_max_fraction");
     }
   }
-  std::ifstream summary(dir + "/summary.json");
+  std::ifstream summary(dir + "/summary.json");  // the run's own status (a run still going has none yet)
   std::stringstream text;
   text << summary.rdbuf();
-  const std::string s = text.str();
-  const auto k = s.find("\"status\": \"");
-  if (k != std::string::npos) r.status = s.substr(k + 11, s.find('"', k + 11) - k - 11);
+  std::map<std::string, JsonValue> j;
+  if (parseFlatJson(text.str(), &j) && j.count("status") && j["status"].isString) r.status = j["status"].text;
   return r;
 }
 
@@ -287,12 +287,12 @@ int analyzeCommand(const AnalyzeRequest& q) {
   if (l.fraction > 0) sets.push_back("system.phi=" + asLiteral(l.fraction));
   if (l.mu >= 0) sets.push_back("contact.mu=" + asLiteral(l.mu));
   sets.insert(sets.end(), q.sets.begin(), q.sets.end());
-  Scene s = sceneFromOverrides(sets);
   if (!(l.stress > 0)) throw InputError(l.interactionFile + ": no positive '# target stress' (a stress-controlled run is needed)");
-  if (l.mu < 0 && std::none_of(q.sets.begin(), q.sets.end(), [](const std::string& x) { return x.rfind("contact.mu=", 0) == 0; }))
+  Scene s = sceneFromOverrides(sets);
+  const bool muGiven = std::any_of(q.sets.begin(), q.sets.end(), [](const std::string& x) { return x.rfind("contact.mu=", 0) == 0; });
+  if (l.mu < 0 && !muGiven)  // the scene's mu stays at 1, LF_DEM's default
     std::fprintf(stderr, "warning: %s: no input_ file with mu_static; using LF_DEM's default mu = 1 (--set contact.mu=...)\n",
                  l.dataFile.c_str());
-  if (l.mu < 0) s.mu = std::none_of(q.sets.begin(), q.sets.end(), [](const std::string& x) { return x.rfind("contact.mu=", 0) == 0; }) ? 1.0 : s.mu;
   const fs::path data = l.dataFile;
   const std::string out = q.outDir.empty()
                               ? (data.parent_path() / ("analysis_" + data.stem().string().substr(5))).string()

@@ -149,6 +149,16 @@ try:
     check(r.returncode == 1 and "analysis.* keys" in r.stderr, "a non-analysis key is refused with exit 1")
     r = run("analyze", work)
     check(r.returncode == 1 and "neither a thicket run directory" in r.stderr, "a directory of neither kind: exit 1")
+    bad = os.path.join(work, "lf_bad")
+    shutil.copytree(lf, bad)
+    with open(os.path.join(bad, f"int_{stem}.dat"), "a") as f:
+        f.write("3 4 7 0 0 0 0\n")
+    r = run("analyze", bad, "--out", os.path.join(work, "lf_bad_out"))
+    check(r.returncode == 1 and f"int_{stem}.dat:" in r.stderr and "contact state" in r.stderr,
+          "a bad contact state in int_ names the file and line, exit 1")
+    os.remove(os.path.join(bad, f"int_{stem}.dat"))
+    r = run("analyze", bad, "--out", os.path.join(work, "lf_bad_out"))
+    check(r.returncode == 1 and "out_data_interaction" in r.stderr, "a missing int_ file says how LF_DEM writes one")
     r = run("analyze", rd, "--set", 'analysis.z_average="some"')
     check(r.returncode == 1 and "z_average" in r.stderr, "a bad z_average names the key")
 finally:
