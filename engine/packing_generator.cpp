@@ -164,11 +164,9 @@ Packing generatePacking(const PackingRequest& q) {
     const double x = rng.uniform() * L0, y = rng.uniform() * L0, z = rng.uniform() * L0;
     p.position.emplace_back(x, q.dimension == 2 ? 0.0 : y, z);
   }
-  if (q.phi <= directLimit(q.dimension)) {
-    if (relax(p, kInflation, kTargetGap)) return p;
-  } else if (relax(p, kInflation, kTargetGap)) {
-    // compress affinely toward phi, relaxing after every step
-    double phi = directLimit(q.dimension);
+  if (relax(p, kInflation, kTargetGap)) {
+    // above the direct limit: compress affinely toward phi, relaxing after every step
+    double phi = phi0;
     while (phi < q.phi) {
       const double next = std::min(q.phi, phi + kCompressionStep);
       const double side = q.dimension == 2 ? std::sqrt(content / next) : std::cbrt(content / next);
