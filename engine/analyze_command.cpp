@@ -70,7 +70,7 @@ std::string asLiteral(double v) {
   return b;
 }
 
-FinishedRun fromThicket(const std::string& dir) {
+FinishedRun fromThicket(const std::string& dir, const Scene& scene) {
   FinishedRun r;
   r.source = dir;
   r.code = "thicket";
@@ -113,7 +113,6 @@ FinishedRun fromThicket(const std::string& dir) {
                      "snapshots to count from");
   }
   // the particle count: the traj.h5 radii, else the resolved scene's n
-  Scene scene = loadScene(dir + "/scene.resolved.toml", {});
   r.dimension = static_cast<int>(scene.dimension);
   if (r.particles == 0) r.particles = static_cast<int>(scene.n);
   for (auto& c : r.counts) c[0].particles = r.particles;
@@ -274,8 +273,8 @@ int analyzeCommand(const AnalyzeRequest& q) {
     const std::string out = q.outDir.empty() ? (path / "analysis").string() : q.outDir;
     if (fs::exists(out, ec) && fs::equivalent(out, path, ec))
       throw InputError(out + ": is the run directory itself; analyze writes beside it (--out another directory)");
-    Scene s = loadScene((path / "scene.resolved.toml").string(), q.sets);
-    return analyzeRun(fromThicket(path.string()), s, out, q.version);
+    const Scene s = loadScene((path / "scene.resolved.toml").string(), q.sets);
+    return analyzeRun(fromThicket(path.string(), s), s, out, q.version);
   }
   if (!isLfdemOutput(q.path))
     throw InputError(q.path + ": neither a thicket run directory (rheo.h5) nor an LF_DEM output (data_*.dat)");
