@@ -24,6 +24,7 @@
 #include "engine/records.h"
 #include "engine/run.h"
 #include "engine/steady_state.h"
+#include "engine/summary_fields.h"
 
 namespace fs = std::filesystem;
 
@@ -221,35 +222,14 @@ int analyzeRun(FinishedRun r, const Scene& s, const std::string& outDir, const s
   j.number("strain", r.rheology.strain.back() - r.rheology.strain.front());
   j.integer("particles", r.particles).integer("dimension", r.dimension);
   j.number("mu", s.mu).number("stress", s.stress);
-  if (eta.ok) j.number("eta_r", eta.value).number("eta_r_err", eta.error).integer("eta_r_blocks", eta.blocks);
-  else j.null("eta_r").null("eta_r_err").string("eta_r_note", eta.note);
-  const std::pair<const char*, const std::vector<double>*> averaged[] = {
-      {"Z_L", &h.ZL}, {"Z_NL", &h.ZNL}, {"chi", &h.chi}, {"activation", &h.activation}, {"sliding_fraction", &h.sliding}};
-  for (const auto& [name, series] : averaged) {
-    const SteadyValue v = steadyAverage(h, *series, transientEnd);
-    if (v.ok) j.number(name, v.value).number(std::string(name) + "_err", v.error);
-    else j.null(name).null(std::string(name) + "_err");
-  }
-  // chi of every average, so that one analysis compares them
-  for (int a = 0; a < kZAverages; ++a) {
+  putViscosity(j, eta);
+  putCensusAverages(j, h, transientEnd);
+  for (int a = 0; a < kZAverages; ++a) {  // chi of every average, so that one analysis compares them
     std::vector<double> chi;
     for (const ContactCensus& c : census) chi.push_back(c.by[a].chi);
-    const SteadyValue v = steadyAverage(h, chi, transientEnd);
-    const std::string key = std::string("chi_") + zAverageName(static_cast<ZAverage>(a));
-    if (v.ok) j.number(key, v.value).number(key + "_err", v.error);
-    else j.null(key).null(key + "_err");
+    putSteady(j, std::string("chi_") + zAverageName(static_cast<ZAverage>(a)), steadyAverage(h, chi, transientEnd));
   }
-  std::vector<double> sMax;
-  for (std::size_t k = 0; k < r.rigidityStrain.size(); ++k)
-    if (r.rigidityStrain[k] >= transientEnd - 1e-9) sMax.push_back(r.sMaxFraction[k]);
-  if (sMax.empty()) {
-    j.null("s_max_fraction_median");
-  } else {
-    std::sort(sMax.begin(), sMax.end());
-    const std::size_t m = sMax.size();
-    j.number("s_max_fraction_median", m % 2 ? sMax[m / 2] : 0.5 * (sMax[m / 2 - 1] + sMax[m / 2]));
-    j.integer("rigidity_records", static_cast<long>(m));
-  }
+  putSMaxMedian(j, r.rigidityStrain, r.sMaxFraction, transientEnd, 1e-9);
   j.number("alpha", options.weights.alpha).number("beta", options.weights.beta).string("z_average", s.z_average);
   j.integer("rattler_contacts", s.rattler_contacts).integer("census_records", static_cast<long>(census.size()));
   if (!j.writeAtomically(outDir + "/summary.json")) throw std::runtime_error(outDir + "/summary.json: cannot write");

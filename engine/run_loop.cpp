@@ -24,6 +24,7 @@
 #include "engine/schedule.h"
 #include "engine/spatial_order.h"
 #include "engine/steady_state.h"
+#include "engine/summary_fields.h"
 #include "engine/stiffness.h"
 
 namespace thicket {
@@ -368,25 +369,9 @@ class RunLoop {
     if (checkpointStep_ >= 0)
       j.integer("checkpoint_step", checkpointStep_).number("checkpoint_strain", checkpointStrain_);
     j.number("strain", dyn_.packing().strain - L_.strain0).integer("steps", L_.step).number("wall_seconds", seconds);
-    if (eta.ok) j.number("eta_r", eta.value).number("eta_r_err", eta.error).integer("eta_r_blocks", eta.blocks);
-    else j.null("eta_r").null("eta_r_err").string("eta_r_note", eta.note);
-    const std::pair<const char*, const std::vector<double>*> averaged[] = {
-        {"Z_L", &h.ZL}, {"Z_NL", &h.ZNL}, {"chi", &h.chi}, {"activation", &h.activation}, {"sliding_fraction", &h.sliding}};
-    for (const auto& [name, series] : averaged) {
-      const SteadyValue v = steadyAverage(h, *series, transientEnd);
-      if (v.ok) j.number(name, v.value).number(std::string(name) + "_err", v.error);
-      else j.null(name).null(std::string(name) + "_err");
-    }
-    std::vector<double> sMax;
-    for (size_t k = 0; k < h.rigidityStrain.size(); ++k)
-      if (h.rigidityStrain[k] >= transientEnd - eps_) sMax.push_back(h.sMaxFraction[k]);
-    if (sMax.empty()) j.null("s_max_fraction_median");
-    else {
-      std::nth_element(sMax.begin(), sMax.begin() + sMax.size() / 2, sMax.end());
-      double median = sMax[sMax.size() / 2];
-      if (sMax.size() % 2 == 0) median = 0.5 * (median + *std::max_element(sMax.begin(), sMax.begin() + sMax.size() / 2));
-      j.number("s_max_fraction_median", median).integer("rigidity_records", static_cast<long>(sMax.size()));
-    }
+    putViscosity(j, eta);
+    putCensusAverages(j, h, transientEnd);
+    putSMaxMedian(j, h.rigidityStrain, h.sMaxFraction, transientEnd, eps_);
     j.number("alpha", weights_.alpha).number("beta", weights_.beta).string("z_average", s_.z_average);
     j.integer("rattler_contacts", s_.rattler_contacts).number("kn_final", dyn_.model().kn);
     j.integer("pair_list_builds", dyn_.rebuilds()).integer("symbolic_analyses", dyn_.analyses());
