@@ -148,6 +148,7 @@ ContactCensus censusFromCounts(const ZCounts (&by)[kZAverages], const CensusOpti
 ContactCensus contactCensus(const std::vector<int>& first, const std::vector<int>& second,
                             const std::vector<int>& state, int n, const CensusOptions& o) {
   std::vector<int> degree(n, 0);
+  std::vector<std::vector<int>> touching(n);
   ZCounts by[kZAverages];
   auto tally = [](ZCounts& z, int s) {
     z.frictionless += s == contact::kFrictionless;
@@ -158,18 +159,14 @@ ContactCensus contactCensus(const std::vector<int>& first, const std::vector<int
     if (state[k] < contact::kFrictionless) continue;
     ++degree[first[k]];
     ++degree[second[k]];
+    touching[first[k]].push_back(second[k]);
+    touching[second[k]].push_back(first[k]);
     tally(by[0], state[k]);
   }
   by[0].particles = n;
   by[1] = by[0];
   by[1].particles = static_cast<int>(std::count_if(degree.begin(), degree.end(), [](int z) { return z > 0; }));
   // rattlers: peel particles with fewer than rattlerContacts contacts until none is left
-  std::vector<std::vector<int>> touching(n);
-  for (std::size_t k = 0; k < state.size(); ++k)
-    if (state[k] >= contact::kFrictionless) {
-      touching[first[k]].push_back(second[k]);
-      touching[second[k]].push_back(first[k]);
-    }
   std::vector<char> removed(n, 0);
   std::vector<int> queue;
   for (int i = 0; i < n; ++i)
