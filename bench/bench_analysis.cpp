@@ -4,8 +4,8 @@
 
 #include <cstdint>
 
-#include "engine/collapse_fit.h"
-#include "engine/pebble_game.h"
+#include "engine/analysis/collapse_fit.h"
+#include "engine/analysis/pebble_game.h"
 
 namespace thicket {
 namespace {

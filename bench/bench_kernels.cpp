@@ -1,12 +1,12 @@
 // Micro benchmarks per kernel and one whole step, on S2 and S3 (bench/scenes.h). Argument: dimension.
 #include <benchmark/benchmark.h>
 
-#include "engine/block_jacobi.h"
-#include "engine/dynamics.h"
-#include "engine/forces.h"
-#include "engine/pcg.h"
-#include "engine/neighbors.h"
-#include "engine/stress.h"
+#include "engine/linalg/block_jacobi.h"
+#include "engine/physics/dynamics.h"
+#include "engine/physics/forces.h"
+#include "engine/linalg/pcg.h"
+#include "engine/physics/neighbors.h"
+#include "engine/physics/stress.h"
 #include "scenes.h"
 
 using namespace thicket;
@@ -39,7 +39,7 @@ void PairUpdate(benchmark::State& st) {
   st.counters["pairs"] = s.size();
 }
 
-// The stress split (engine/stress.cpp) over the scene's pairs, with made-up column velocities (the cost
+// The stress split (engine/physics/stress.cpp) over the scene's pairs, with made-up column velocities (the cost
 // does not depend on their values).
 void StressSum(benchmark::State& st) {
   const Packing& p = bench::scenePacking(static_cast<int>(st.range(0)));

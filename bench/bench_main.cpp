@@ -4,9 +4,9 @@
 #include <cstring>
 #include <vector>
 
-#include "engine/allocator.h"
-#include "engine/parallel.h"
-#include "engine/threads.h"
+#include "engine/linalg/allocator.h"
+#include "engine/core/parallel.h"
+#include "engine/app/threads.h"
 
 int main(int argc, char** argv) {
   const int threads = thicket::settleThreadEnvironment(argc, argv).kernels;

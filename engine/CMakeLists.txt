@@ -1,21 +1,52 @@
-configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/engine/version.h @ONLY)
+# One static library per subsystem folder (engine/LAYERS: which folder links which), thicket_engine as
+# all of them together for the tests and benchmarks, and the thicket program from app/main.cpp.
+configure_file(app/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/engine/app/version.h @ONLY)
 # The default jamming table (a copy of ../shared/data/jamming_contact_numbers.csv), compiled in.
 file(READ ${CMAKE_SOURCE_DIR}/data/jamming_contact_numbers.csv THICKET_JAMMING_TABLE)
-configure_file(jamming_table.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/jamming_table.cpp @ONLY)
+configure_file(analysis/jamming_table.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/jamming_table.cpp @ONLY)
 
-add_library(thicket_engine STATIC
-  neighbors.cpp pairs.cpp hydro.cpp forces.cpp stress.cpp dynamics.cpp pcg.cpp block_jacobi.cpp
-  solver_cholmod.cpp solver_dense.cpp
-  packing_io.cpp packing_generator.cpp spatial_order.cpp
-  config.cpp validate_scene.cpp steady_state.cpp h5_writer.cpp timing.cpp
-  run.cpp run_loop.cpp threads.cpp openmp_inline.cpp app.cpp analyzer.cpp records.cpp checkpoint.cpp allocator.cpp
-  pebble_game.cpp contact_list_io.cpp h5_reader.cpp rigidity_command.cpp
-  config_sweep.cpp sweep.cpp sweep_collect.cpp collapse_fit.cpp fit_command.cpp
-  analyze_command.cpp lfdem_output.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/generated/jamming_table.cpp)
-target_include_directories(thicket_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
-target_link_libraries(thicket_engine PUBLIC thicket_kernels TBB::tbb ${CMAKE_DL_LIBS} PRIVATE CHOLMOD::CHOLMOD ${HDF5_C_LIBRARIES}
-  tomlplusplus::tomlplusplus CLI11::CLI11 Threads::Threads)
+set(core_SOURCES core/timing.cpp)
+set(linalg_SOURCES linalg/allocator.cpp linalg/block_jacobi.cpp linalg/openmp_inline.cpp linalg/pcg.cpp
+  linalg/solver_cholmod.cpp linalg/solver_dense.cpp)
+set(physics_SOURCES physics/dynamics.cpp physics/forces.cpp physics/hydro.cpp physics/neighbors.cpp
+  physics/packing_generator.cpp physics/pairs.cpp physics/spatial_order.cpp physics/stress.cpp)
+set(analysis_SOURCES analysis/analyzer.cpp analysis/collapse_fit.cpp analysis/pebble_game.cpp
+  analysis/steady_state.cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/jamming_table.cpp)
+set(io_SOURCES io/checkpoint.cpp io/contact_list_io.cpp io/h5_reader.cpp io/h5_writer.cpp io/lfdem_output.cpp
+  io/packing_io.cpp)
+set(config_SOURCES config/config.cpp config/config_sweep.cpp config/validate_scene.cpp)
+set(run_SOURCES run/records.cpp run/run.cpp run/run_loop.cpp)
+set(sweep_SOURCES sweep/sweep.cpp sweep/sweep_collect.cpp)
+set(app_SOURCES app/analyze_command.cpp app/app.cpp app/fit_command.cpp app/rigidity_command.cpp app/threads.cpp)
 
-add_executable(thicket main.cpp)
-target_link_libraries(thicket PRIVATE thicket_engine)
+# The one doorway per library: each is linked by the one folder that includes it.
+set(core_LIBRARIES PUBLIC thicket_kernels TBB::tbb)
+set(linalg_LIBRARIES PRIVATE CHOLMOD::CHOLMOD ${CMAKE_DL_LIBS})
+set(io_LIBRARIES PRIVATE ${HDF5_C_LIBRARIES})
+set(config_LIBRARIES PRIVATE tomlplusplus::tomlplusplus)
+set(app_LIBRARIES PRIVATE CLI11::CLI11 Threads::Threads)
+
+file(STRINGS LAYERS layer_lines REGEX "^[a-z]+:")
+set(THICKET_ENGINE_LAYERS "")
+foreach(line IN LISTS layer_lines)
+  string(REGEX REPLACE ":.*" "" layer "${line}")
+  string(REGEX REPLACE "^[a-z]+:[ ]*" "" uses "${line}")
+  separate_arguments(uses)
+  add_library(thicket_${layer} STATIC ${${layer}_SOURCES})
+  target_include_directories(thicket_${layer} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  foreach(dep IN LISTS uses)
+    target_link_libraries(thicket_${layer} PUBLIC thicket_${dep})
+  endforeach()
+  if(${layer}_LIBRARIES)
+    target_link_libraries(thicket_${layer} ${${layer}_LIBRARIES})
+  endif()
+  list(APPEND THICKET_ENGINE_LAYERS thicket_${layer})
+endforeach()
+target_include_directories(thicket_io PRIVATE ${HDF5_INCLUDE_DIRS})
+target_include_directories(thicket_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+add_library(thicket_engine INTERFACE)
+target_link_libraries(thicket_engine INTERFACE ${THICKET_ENGINE_LAYERS})
+
+add_executable(thicket app/main.cpp)
+target_link_libraries(thicket PRIVATE thicket_app)

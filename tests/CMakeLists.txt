@@ -13,7 +13,7 @@ target_compile_definitions(thicket_tests PRIVATE
   THICKET_SHARED_DIR="${THICKET_SHARED_DIR}")
 
 include(GoogleTest)
-# CHOLMOD's OpenMP and BLAS threads are capped as the thicket program caps them (engine/threads.h).
+# CHOLMOD's OpenMP and BLAS threads are capped as the thicket program caps them (engine/app/threads.h).
 gtest_discover_tests(thicket_tests
   PROPERTIES ENVIRONMENT "OMP_THREAD_LIMIT=1;OPENBLAS_NUM_THREADS=1"
   DISCOVERY_TIMEOUT 60)
@@ -45,3 +45,9 @@ if(THICKET_SANITIZE MATCHES "thread")
   set_tests_properties(tsan_canary PROPERTIES WILL_FAIL TRUE ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1")
 endif()
 add_test(NAME regression_s2 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_regression_s2.py $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
+
+# The layout: engine/ folders include only what engine/LAYERS allows; kernels/ compiles with Eigen alone.
+add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${CMAKE_SOURCE_DIR})
+get_target_property(THICKET_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+add_test(NAME kernels_alone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_kernels_alone.sh ${CMAKE_CXX_COMPILER}
+  ${THICKET_EIGEN_INCLUDE} ${CMAKE_SOURCE_DIR})

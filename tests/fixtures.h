@@ -2,9 +2,9 @@
 #pragma once
 #include <algorithm>
 
-#include "engine/neighbors.h"
-#include "engine/packing_generator.h"
-#include "engine/pairs.h"
+#include "engine/physics/neighbors.h"
+#include "engine/physics/packing_generator.h"
+#include "engine/physics/pairs.h"
 
 namespace thicket::fixture {
 

@@ -1,8 +1,8 @@
 // The analyzer on hand-built contact sets, and the jamming table (analysis.md §1-§2).
 #include <gtest/gtest.h>
 
-#include "engine/analyzer.h"
-#include "engine/packing_io.h"
+#include "engine/analysis/analyzer.h"
+#include "engine/io/packing_io.h"
 
 using namespace thicket;
 

@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "engine/box.h"
+#include "engine/core/box.h"
 
 using namespace thicket;
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "engine/collapse_fit.h"
+#include "engine/analysis/collapse_fit.h"
 
 namespace thicket {
 namespace {

@@ -6,8 +6,8 @@
 
 #include <unistd.h>
 
-#include "engine/config.h"
-#include "engine/packing_io.h"
+#include "engine/config/config.h"
+#include "engine/io/packing_io.h"
 
 using namespace thicket;
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <gtest/gtest.h>
 
-#include "engine/dynamics.h"
+#include "engine/physics/dynamics.h"
 #include "fixtures.h"
 
 using namespace thicket;

@@ -6,8 +6,8 @@
 #include <Eigen/Eigenvalues>
 #include <random>
 
-#include "engine/dynamics.h"
-#include "engine/packing_generator.h"
+#include "engine/physics/dynamics.h"
+#include "engine/physics/packing_generator.h"
 #include "kernels/friction.h"
 
 using namespace thicket;

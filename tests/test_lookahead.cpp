@@ -1,4 +1,4 @@
-// The pair list built ahead (Dynamics::setLookahead, engine/dynamics.h): the same trajectory as the list
+// The pair list built ahead (Dynamics::setLookahead, engine/physics/dynamics.h): the same trajectory as the list
 // rebuilt in line, to round-off, and a state saved while a list is on its way (through checkpoint.h5)
 // continues bit for bit.
 #include <gtest/gtest.h>
@@ -9,7 +9,8 @@
 #include <cstdio>
 #include <string>
 
-#include "engine/dynamics.h"
+#include "engine/io/checkpoint.h"
+#include "engine/physics/dynamics.h"
 #include "fixtures.h"
 
 using namespace thicket;

@@ -5,9 +5,9 @@
 #include <Eigen/Cholesky>
 #include <random>
 
-#include "engine/dynamics.h"
-#include "engine/hydro.h"
-#include "engine/solver.h"
+#include "engine/physics/dynamics.h"
+#include "engine/physics/hydro.h"
+#include "engine/linalg/solver.h"
 #include "fixtures.h"
 
 using namespace thicket;

@@ -6,8 +6,9 @@
 
 #include <unistd.h>
 
-#include "engine/packing_generator.h"
-#include "engine/packing_io.h"
+#include "engine/physics/packing_generator.h"
+#include "engine/io/packing_io.h"
+#include "engine/physics/neighbors.h"
 #include "test_data.h"
 
 using namespace thicket;

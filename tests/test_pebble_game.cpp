@@ -7,9 +7,9 @@
 #include <string>
 #include <unistd.h>
 
-#include "engine/contact_list_io.h"
-#include "engine/packing_io.h"
-#include "engine/pebble_game.h"
+#include "engine/io/contact_list_io.h"
+#include "engine/io/packing_io.h"
+#include "engine/analysis/pebble_game.h"
 
 namespace thicket {
 namespace {

@@ -10,8 +10,8 @@
 #include <unistd.h>
 #include <sstream>
 
-#include "engine/config.h"
-#include "engine/run.h"
+#include "engine/config/config.h"
+#include "engine/run/run.h"
 #include "h5_read.h"
 #include "test_data.h"
 

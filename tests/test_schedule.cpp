@@ -1,9 +1,9 @@
-// Output schedules: by strain, by steps, log-spaced (engine/schedule.h).
+// Output schedules: by strain, by steps, log-spaced (engine/run/schedule.h).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "engine/schedule.h"
+#include "engine/run/schedule.h"
 
 using namespace thicket;
 

@@ -1,7 +1,7 @@
-// The CHOLMOD doorway: OpenMP regions run inline (engine/openmp_inline.h) give the same factor, bit for
-// bit, as libgomp's, and so does the matrix permuted once per pattern; CHOLMOD's statistics clock is the doorway's stand-in; conjugate gradients on an earlier factor and on the diagonal blocks (engine/pcg.h,
-// engine/block_jacobi.h) against direct solves, and the same bits at one and two threads; serialBeside's
-// waiting (engine/parallel.h).
+// The CHOLMOD doorway: OpenMP regions run inline (engine/linalg/openmp_inline.h) give the same factor, bit for
+// bit, as libgomp's, and so does the matrix permuted once per pattern; CHOLMOD's statistics clock is the doorway's stand-in; conjugate gradients on an earlier factor and on the diagonal blocks (engine/linalg/pcg.h,
+// engine/linalg/block_jacobi.h) against direct solves, and the same bits at one and two threads; serialBeside's
+// waiting (engine/core/parallel.h).
 #include <dlfcn.h>
 #include <gtest/gtest.h>
 
@@ -11,11 +11,11 @@
 #include <stdexcept>
 #include <thread>
 
-#include "engine/block_jacobi.h"
-#include "engine/dynamics.h"
-#include "engine/openmp_inline.h"
-#include "engine/parallel.h"
-#include "engine/pcg.h"
+#include "engine/linalg/block_jacobi.h"
+#include "engine/physics/dynamics.h"
+#include "engine/linalg/openmp_inline.h"
+#include "engine/core/parallel.h"
+#include "engine/linalg/pcg.h"
 #include "fixtures.h"
 
 extern "C" void GOMP_parallel(void (*body)(void*), void* data, unsigned threads, unsigned flags);
@@ -135,7 +135,7 @@ TEST(CholmodDoorway, PermutedOnceGivesCholmodsOwnFactorBitForBit) {
   }
 }
 
-// Conjugate gradients on an earlier factor (engine/pcg.h).
+// Conjugate gradients on an earlier factor (engine/linalg/pcg.h).
 namespace {
 
 // A symmetric positive definite matrix on a banded pattern (upper triangle), scaled entries.
@@ -320,7 +320,7 @@ TEST(Pcg, ReusedFactorGivesTheDirectVelocities) {
   EXPECT_EQ(reuse.solverCounts().fallbacks, 0);
 }
 
-// Block Jacobi (engine/block_jacobi.h): exact on a block-diagonal matrix, refuses a block that is not
+// Block Jacobi (engine/linalg/block_jacobi.h): exact on a block-diagonal matrix, refuses a block that is not
 // positive definite.
 TEST(BlockJacobi, InvertsABlockDiagonalMatrixExactly) {
   SparsePattern pattern;  // two 3 x 3 blocks, upper triangle
@@ -460,7 +460,7 @@ TEST(BlockJacobi, RunVelocitiesMatchCholeskyAndAMissedSolveFallsBack) {
   EXPECT_EQ(capped.solverCounts().factorisations, 3);
 }
 
-// serialBeside (engine/parallel.h): both jobs run once at 1, 2 and 3 threads, with active and passive
+// serialBeside (engine/core/parallel.h): both jobs run once at 1, 2 and 3 threads, with active and passive
 // waiting; a serial job that throws ends the side job's wait (the exception reaches the caller, nothing
 // hangs).
 TEST(SerialBeside, BothJobsRunAtAnyThreadCountAndAThrowEndsTheWait) {

@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "engine/steady_state.h"
+#include "engine/analysis/steady_state.h"
 
 using namespace thicket;
 

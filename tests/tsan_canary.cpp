@@ -2,7 +2,7 @@
 // parallelFor. Built only with THICKET_SANITIZE=thread; its ctest expects TSan to fail it.
 #include <cstdio>
 
-#include "engine/parallel.h"
+#include "engine/core/parallel.h"
 
 int main() {
   long sum = 0;

@@ -1,7 +1,7 @@
 // The contact-list readers and the pebble game on what they accept: a result or an InputError.
-#include "engine/contact_list_io.h"
-#include "engine/packing_io.h"
-#include "engine/pebble_game.h"
+#include "engine/io/contact_list_io.h"
+#include "engine/io/packing_io.h"
+#include "engine/analysis/pebble_game.h"
 #include "fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,5 +1,6 @@
 // The packing readers (LF_DEM text and the project's own format): a packing or an InputError.
-#include "engine/packing_io.h"
+#include "engine/io/packing_io.h"
+#include "engine/physics/neighbors.h"
 #include "fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,0 +1,76 @@
+// The embedded analyzer (analysis.md §1-§2): contact classes from the live pair states, Z, Z_L, Z_NL, the
+// constraint ratio chi = alpha Z_NL + beta Z_L, the activation f = Z_L/(Z_L + Z_NL) and the sliding
+// fraction, computed in the engine at every output record.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "engine/physics/pairs.h"
+
+namespace thicket {
+
+// Z_J(mu) of dry frictional packings (../shared/data/jamming_contact_numbers.csv by default; a copy is
+// compiled in). Linear in log10(mu) between rows with positive finite mu; below the smallest positive mu
+// the mu = 0 row; above the largest finite mu that row's value, and the inf row for mu = inf.
+class JammingTable {
+ public:
+  static JammingTable parse(const std::string& text, const std::string& source);  // throws InputError
+  static JammingTable builtIn();
+  static JammingTable read(const std::string& path);
+  double contactNumber(int dimension, double mu) const;
+  std::string source() const { return source_; }
+
+ private:
+  struct Row {
+    int d;
+    double mu, zj;
+  };
+  std::vector<Row> rows_;
+  std::string source_;
+};
+
+struct ChiWeights {
+  double alpha = 0.25, beta = 1.0 / 3;
+};
+
+// Over which particles Z, Z_L and Z_NL are averaged (analysis.md §2). All three are computed at every record;
+// the chosen one feeds chi and the summary.
+//   all:         every particle, rattlers included (Z = 2 N_contacts / N, LF_DEM's "contact number");
+//   contacting:  the particles with at least one contact ("Znet" of the paper group's analysis codes);
+//   non_rattler: the particles left after iteratively removing those with fewer than rattlerContacts
+//                contacts (any class), and the contacts among them (the backbone jamming counts refer to).
+enum class ZAverage { kAll = 0, kContacting = 1, kNonRattler = 2 };
+constexpr int kZAverages = 3;
+const char* zAverageName(ZAverage a);        // "all", "contacting", "non_rattler"
+ZAverage zAverageOf(const std::string& name);  // throws InputError
+
+struct CensusOptions {
+  ChiWeights weights;
+  bool slidingIsLocked = false;   // state 3 counted as locked (the paper's Fig. S1B)
+  ZAverage average = ZAverage::kNonRattler;
+  int rattlerContacts = 2;        // non_rattler: a particle with fewer contacts than this is a rattler
+};
+
+// The contacts of one particle set, by state, and the counts per particle derived from them.
+struct ZCounts {
+  int particles = 0, frictionless = 0, locked = 0, sliding = 0;  // states 1, 2, 3
+  double Z = 0, ZL = 0, ZNL = 0, chi = 0, activation = 0, slidingFraction = 0;
+};
+
+// The derived values of a set from its counts (Z = 0 for an empty set).
+ZCounts deriveCounts(int particles, int frictionless, int locked, int sliding, const CensusOptions& o);
+
+struct ContactCensus {
+  int contacts = 0, frictionless = 0, locked = 0, sliding = 0;  // all contacts, states 1, 2, 3
+  double Z = 0, ZL = 0, ZNL = 0, chi = 0, activation = 0, slidingFraction = 0;  // the chosen average
+  ZCounts by[kZAverages];  // every average, indexed by ZAverage
+};
+
+// Counts over the contact pairs (state >= 1) of a pair list (first[k], second[k], state[k]) of n particles.
+ContactCensus contactCensus(const std::vector<int>& first, const std::vector<int>& second,
+                            const std::vector<int>& state, int n, const CensusOptions& o);
+
+// The census from counts already taken (a stored run): by[a] holds particles and state counts of each set.
+ContactCensus censusFromCounts(const ZCounts (&by)[kZAverages], const CensusOptions& o);
+
+}  // namespace thicket

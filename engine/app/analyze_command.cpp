@@ -1,0 +1,282 @@
+// thicket analyze PATH: the analyzer on a finished run (interface.md). PATH is a thicket run directory (its
+// rheo.h5 and, for the pebble game, traj.h5 or rigidity.h5) or an LF_DEM output (data_ and int_ files).
+// It writes OUT/rheo.h5 (the census observables at the census records, with strain, shear rate and
+// viscosity), OUT/rigidity.h5 in 2D when contact networks are at hand, and OUT/summary.json with the
+// steady-state averages, as a live run would.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "engine/analysis/analyzer.h"
+#include "engine/app/commands.h"
+#include "engine/config/config.h"
+#include "engine/io/h5_reader.h"
+#include "engine/io/h5_writer.h"
+#include "engine/io/json.h"
+#include "engine/io/json_read.h"
+#include "engine/io/lfdem_output.h"
+#include "engine/core/errors.h"
+#include "engine/analysis/pebble_game.h"
+#include "engine/run/records.h"
+#include "engine/run/run.h"
+#include "engine/analysis/steady_state.h"
+#include "engine/run/summary_fields.h"
+
+namespace fs = std::filesystem;
+
+namespace thicket {
+namespace {
+
+// What the analyzer needs of a finished run, whichever code wrote it.
+struct FinishedRun {
+  std::string source, code, status = "completed";
+  int dimension = 2, particles = 0;
+  History rheology;  // strain, time, shear rate, viscosity of every rheology record
+  // the census records: raw counts per average (thicket's streamed counts) or, when counts is empty,
+  // the contact networks themselves
+  std::vector<long> step;
+  std::vector<double> time, strain;
+  std::vector<std::array<ZCounts, kZAverages>> counts;
+  std::vector<ContactNetwork> networks;  // census (when counts is empty) and pebble game (2D)
+  std::vector<double> rigidityStrain, sMaxFraction;  // a stored pebble game when there are no networks
+};
+
+// rheo.h5 of an analysis: where the census stands (strain, shear rate, viscosity), then the census.
+const std::vector<std::string>& analysisNames() {
+  static const std::vector<std::string> n = [] {
+    std::vector<std::string> v = {"strain", "shear_rate", "viscosity"};
+    v.insert(v.end(), censusNames().begin(), censusNames().end());
+    return v;
+  }();
+  return n;
+}
+
+// The keys analyze takes: the analysis section, the transient, and (LF_DEM runs) mu.
+void checkSets(const std::vector<std::string>& sets, bool lfdem) {
+  for (const std::string& s : sets) {
+    const std::string key = s.substr(0, s.find('='));
+    if (key.rfind("analysis.", 0) == 0 || key == "run.transient" || (lfdem && key == "contact.mu")) continue;
+    throw InputError("thicket analyze --set " + s + ": analyze takes analysis.* keys and run.transient" +
+                     (lfdem ? " (and contact.mu for an LF_DEM run)" : "") + ", not '" + key + "'");
+  }
+}
+
+std::string asLiteral(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+FinishedRun fromThicket(const std::string& dir, const Scene& scene) {
+  FinishedRun r;
+  r.source = dir;
+  r.code = "thicket";
+  const std::string rheo = dir + "/rheo.h5";
+  std::vector<std::string> names = {"strain", "shear_rate", "viscosity", "contacts_frictionless", "contacts_locked",
+                                    "contacts_sliding", "particles_contacting", "particles_non_rattler",
+                                    "contacts_frictionless_non_rattler", "contacts_locked_non_rattler",
+                                    "contacts_sliding_non_rattler"};
+  const StoredObservables o = readObservables(rheo, names);
+  for (const char* need : {"strain", "shear_rate", "viscosity"})
+    if (!o.has(need)) throw InputError(rheo + ": no observable '" + need + "'");
+  if (o.step.size() < 2) throw InputError(rheo + ": fewer than two records");
+  r.rheology.strain = o.value.at("strain");
+  r.rheology.time = o.time;
+  r.rheology.shearRate = o.value.at("shear_rate");
+  r.rheology.viscosity = o.value.at("viscosity");
+  std::error_code ec;
+  const bool traj = fs::exists(dir + "/traj.h5", ec);
+  if (traj) r.networks = readContactNetworks(dir + "/traj.h5", &r.particles);
+  const bool streamed = o.has("particles_non_rattler") && o.has("contacts_locked");
+  if (streamed) {
+    r.step = o.step;
+    r.time = o.time;
+    r.strain = r.rheology.strain;
+    for (std::size_t k = 0; k < o.step.size(); ++k) {
+      auto at = [&](const char* n) { return static_cast<int>(std::lround(o.value.at(n)[k])); };
+      std::array<ZCounts, kZAverages> c;
+      c[0].frictionless = c[1].frictionless = at("contacts_frictionless");
+      c[0].locked = c[1].locked = at("contacts_locked");
+      c[0].sliding = c[1].sliding = at("contacts_sliding");
+      c[1].particles = at("particles_contacting");
+      c[2].particles = at("particles_non_rattler");
+      c[2].frictionless = at("contacts_frictionless_non_rattler");
+      c[2].locked = at("contacts_locked_non_rattler");
+      c[2].sliding = at("contacts_sliding_non_rattler");
+      r.counts.push_back(c);
+    }
+  } else if (r.networks.empty()) {
+    throw InputError(rheo + ": written by a thicket without the streamed Z averages, and no traj.h5 contact "
+                     "snapshots to count from");
+  }
+  // the particle count: the traj.h5 radii, else the resolved scene's n
+  r.dimension = static_cast<int>(scene.dimension);
+  if (r.particles == 0) r.particles = static_cast<int>(scene.n);
+  for (auto& c : r.counts) c[0].particles = r.particles;
+  if (r.networks.empty() && fs::exists(dir + "/rigidity.h5", ec)) {
+    const StoredObservables g = readObservables(dir + "/rigidity.h5", {"strain", "s_max_fraction"});
+    if (g.has("strain") && g.has("s_max_fraction")) {
+      r.rigidityStrain = g.value.at("strain");
+      r.sMaxFraction = g.value.at("s_max_fraction");
+    }
+  }
+  std::ifstream summary(dir + "/summary.json");  // the run's own status (a run still going has none yet)
+  std::stringstream text;
+  text << summary.rdbuf();
+  std::map<std::string, JsonValue> j;
+  if (parseFlatJson(text.str(), &j) && j.count("status") && j["status"].isString) r.status = j["status"].text;
+  return r;
+}
+
+FinishedRun fromLfdem(const LfdemRun& l) {
+  FinishedRun r;
+  r.source = l.dataFile;
+  r.code = "LF_DEM";
+  r.dimension = l.dimension;
+  r.particles = l.particles;
+  r.rheology.strain = l.strain;
+  r.rheology.time = l.time;
+  r.rheology.shearRate = l.shearRate;
+  r.rheology.viscosity = l.viscosity;
+  r.networks = l.networks;
+  return r;
+}
+
+// The rheology record nearest in strain to each census record.
+std::vector<std::size_t> nearestRecords(const std::vector<double>& rheologyStrain, const std::vector<double>& strain) {
+  std::vector<std::size_t> out;
+  for (double s : strain) {
+    const auto it = std::lower_bound(rheologyStrain.begin(), rheologyStrain.end(), s);
+    std::size_t k = it - rheologyStrain.begin();
+    if (k == rheologyStrain.size() || (k > 0 && std::abs(rheologyStrain[k - 1] - s) < std::abs(rheologyStrain[k] - s))) --k;
+    out.push_back(k);
+  }
+  return out;
+}
+
+int analyzeRun(FinishedRun r, const Scene& s, const std::string& outDir, const std::string& version) {
+  const CensusOptions options{chiWeightsOf(s), s.sliding_is_locked, zAverageOf(s.z_average),
+                              static_cast<int>(s.rattler_contacts)};
+  std::vector<ContactCensus> census;
+  if (!r.counts.empty()) {
+    for (const auto& c : r.counts) {
+      ZCounts by[kZAverages];
+      std::copy(c.begin(), c.end(), by);
+      census.push_back(censusFromCounts(by, options));
+    }
+  } else {
+    for (const ContactNetwork& n : r.networks) {
+      census.push_back(contactCensus(n.i, n.j, n.state, r.particles, options));
+      r.step.push_back(n.step);
+      r.time.push_back(n.time);
+      r.strain.push_back(n.strain);
+    }
+  }
+  if (census.empty()) throw InputError(r.source + ": no contact records to analyse");
+  fs::create_directories(outDir);
+  const std::string resolved = resolvedToml(s) + "\n# analysed by thicket analyze from " + r.source + " (" + r.code + ")\n";
+  const std::vector<std::size_t> at = nearestRecords(r.rheology.strain, r.strain);
+  History h;  // the census series on the census records
+  {
+    ObservableWriter out(outDir + "/rheo.h5", analysisNames(), resolved, version);
+    for (std::size_t k = 0; k < census.size(); ++k) {
+      const ContactCensus& c = census[k];
+      std::vector<double> v = {r.strain[k], r.rheology.shearRate[at[k]], r.rheology.viscosity[at[k]]};
+      const std::vector<double> tail = censusValues(c);
+      v.insert(v.end(), tail.begin(), tail.end());
+      out.append(r.step[k], r.time[k], v);
+      h.strain.push_back(r.strain[k]);
+      h.time.push_back(r.time[k]);
+      h.ZL.push_back(c.ZL);
+      h.ZNL.push_back(c.ZNL);
+      h.chi.push_back(c.chi);
+      h.activation.push_back(c.activation);
+      h.sliding.push_back(c.slidingFraction);
+    }
+    out.flush();
+  }
+  // the pebble game on every network (2D), or the stored one
+  if (r.dimension == 2 && !r.networks.empty()) {
+    ObservableWriter rig(outDir + "/rigidity.h5", rigidityNames(), resolved, version);
+    for (const ContactNetwork& n : r.networks) {
+      std::vector<RigidContact> bonds;
+      for (std::size_t p = 0; p < n.i.size(); ++p)
+        if (bondsOfState(n.state[p]) > 0) bonds.push_back({n.i[p], n.j[p], bondsOfState(n.state[p])});
+      const std::vector<double> values = rigidityValues(n.strain, playPebbleGame(r.particles, bonds), r.particles);
+      rig.append(n.step, n.time, values);
+      r.rigidityStrain.push_back(n.strain);
+      r.sMaxFraction.push_back(values[2]);
+    }
+    rig.flush();
+  }
+  // steady-state averages over strain >= first record + transient
+  const double transientEnd = r.rheology.strain.front() + s.transient;
+  const bool stressControlled = s.control == "stress";
+  const SteadyValue eta = steadyViscosity(r.rheology, transientEnd, stressControlled, s.stress);
+  JsonObject j;
+  j.string("status", r.status).string("analyzed_from", r.source).string("code", r.code);
+  j.number("strain", r.rheology.strain.back() - r.rheology.strain.front());
+  j.integer("particles", r.particles).integer("dimension", r.dimension);
+  j.number("mu", s.mu).number("stress", s.stress);
+  putViscosity(j, eta);
+  putCensusAverages(j, h, transientEnd);
+  for (int a = 0; a < kZAverages; ++a) {  // chi of every average, so that one analysis compares them
+    std::vector<double> chi;
+    for (const ContactCensus& c : census) chi.push_back(c.by[a].chi);
+    putSteady(j, std::string("chi_") + zAverageName(static_cast<ZAverage>(a)), steadyAverage(h, chi, transientEnd));
+  }
+  putSMaxMedian(j, r.rigidityStrain, r.sMaxFraction, transientEnd, 1e-9);
+  j.number("alpha", options.weights.alpha).number("beta", options.weights.beta).string("z_average", s.z_average);
+  j.integer("rattler_contacts", s.rattler_contacts).integer("census_records", static_cast<long>(census.size()));
+  if (!j.writeAtomically(outDir + "/summary.json")) throw std::runtime_error(outDir + "/summary.json: cannot write");
+  std::printf("analyzed %s (%s, %dD, N = %d): %zu census records\n", r.source.c_str(), r.code.c_str(), r.dimension,
+              r.particles, census.size());
+  if (eta.ok) std::printf("eta_r = %.6g +- %.3g\n", eta.value, eta.error);
+  else std::printf("eta_r: none (%s)\n", eta.note.c_str());
+  std::printf("output: %s\n", outDir.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int analyzeCommand(const AnalyzeRequest& q) {
+  std::error_code ec;
+  const fs::path path = q.path;
+  if (!fs::exists(path, ec)) throw InputError(q.path + ": no such file or directory");
+  const bool thicketRun = fs::is_directory(path, ec) && fs::exists(path / "rheo.h5", ec);
+  if (thicketRun) {
+    checkSets(q.sets, false);
+    const std::string out = q.outDir.empty() ? (path / "analysis").string() : q.outDir;
+    if (fs::exists(out, ec) && fs::equivalent(out, path, ec))
+      throw InputError(out + ": is the run directory itself; analyze writes beside it (--out another directory)");
+    const Scene s = loadScene((path / "scene.resolved.toml").string(), q.sets);
+    return analyzeRun(fromThicket(path.string(), s), s, out, q.version);
+  }
+  if (!isLfdemOutput(q.path))
+    throw InputError(q.path + ": neither a thicket run directory (rheo.h5) nor an LF_DEM output (data_*.dat)");
+  checkSets(q.sets, true);
+  const LfdemRun l = readLfdemRun(q.path);
+  std::vector<std::string> sets = {"system.dimension=" + std::to_string(l.dimension),
+                                   "system.n=" + std::to_string(l.particles), "flow.control=\"stress\"",
+                                   "flow.stress=" + asLiteral(l.stress)};
+  if (l.fraction > 0) sets.push_back("system.phi=" + asLiteral(l.fraction));
+  if (l.mu >= 0) sets.push_back("contact.mu=" + asLiteral(l.mu));
+  sets.insert(sets.end(), q.sets.begin(), q.sets.end());
+  if (!(l.stress > 0)) throw InputError(l.interactionFile + ": no positive '# target stress' (a stress-controlled run is needed)");
+  Scene s = sceneFromOverrides(sets);
+  const bool muGiven = std::any_of(q.sets.begin(), q.sets.end(), [](const std::string& x) { return x.rfind("contact.mu=", 0) == 0; });
+  if (l.mu < 0 && !muGiven)  // the scene's mu stays at 1, LF_DEM's default
+    std::fprintf(stderr, "warning: %s: no input_ file with mu_static; using LF_DEM's default mu = 1 (--set contact.mu=...)\n",
+                 l.dataFile.c_str());
+  const fs::path data = l.dataFile;
+  const std::string out = q.outDir.empty()
+                              ? (data.parent_path() / ("analysis_" + data.stem().string().substr(5))).string()
+                              : q.outDir;
+  return analyzeRun(fromLfdem(l), s, out, q.version);
+}
+
+}  // namespace thicket

@@ -1,0 +1,213 @@
+// The command line (the doorway to CLI11): run, init, --version.
+#include <CLI/CLI.hpp>
+#include <tbb/version.h>
+
+#include <dlfcn.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "engine/io/checkpoint.h"
+#include "engine/linalg/allocator.h"
+#include "engine/core/parallel.h"
+#include "engine/app/commands.h"
+#include "engine/sweep/sweep.h"
+#include "engine/config/config.h"
+#include "engine/run/run_loop.h"
+#include "engine/io/h5_writer.h"
+#include "engine/physics/packing_generator.h"
+#include "engine/io/packing_io.h"
+#include "engine/run/run.h"
+#include "engine/linalg/solver.h"
+#include "engine/app/threads.h"
+#include "engine/app/version.h"
+
+namespace thicket {
+
+// The BLAS library the process actually resolved (Debian's libblas.so.3 is an alternative), via dladdr.
+std::string blasLibrary() {
+  void* sym = dlsym(RTLD_DEFAULT, "dgemm_");
+  Dl_info info;
+  std::string name = sym && dladdr(sym, &info) && info.dli_fname ? info.dli_fname : "not resolved";
+  using Config = char* (*)();
+  if (auto cfg = reinterpret_cast<Config>(dlsym(RTLD_DEFAULT, "openblas_get_config"))) name += " (" + std::string(cfg()) + ")";
+  return name;
+}
+
+std::string versionText() {
+  return std::string("thicket ") + kVersion + " (git " + kGitRevision + ")\n" + "TBB " + TBB_VERSION_STRING +
+         "\n" + cholmodVersion() + "\n" + hdf5Version() + "\nBLAS: " + blasLibrary() + ", threads " +
+         (std::getenv("OPENBLAS_NUM_THREADS") ? std::getenv("OPENBLAS_NUM_THREADS") : "unset") + "\n";
+}
+
+// thicket run --resume DIR: the scene is DIR/scene.resolved.toml (plus --set, e.g. a longer run.strain_end),
+// which must match the one the checkpoint was written under.
+int resumeRun(const std::string& dir, const std::vector<std::string>& sets, const std::string& outDir,
+              const std::string& scenePath, RunOptions o) {
+  if (!outDir.empty() || !scenePath.empty())
+    throw InputError("thicket run --resume DIR takes neither a scene file nor --out: it continues DIR");
+  Scene scene = loadScene(dir + "/scene.resolved.toml", sets);
+  const Checkpoint c = readCheckpoint(dir + "/checkpoint.h5");
+  const std::string key = checkpointSceneKey(scene);
+  if (key != c.scene) {
+    std::istringstream a(key), b(c.scene);
+    std::string la, lb;
+    while (std::getline(a, la) && std::getline(b, lb) && la == lb) {}
+    throw InputError(dir + "/checkpoint.h5: written under another scene (scene '" + la + "', checkpoint '" + lb + "')");
+  }
+  if (c.dyn.packing.size() != scene.n || c.dyn.packing.dimension != scene.dimension)
+    throw InputError(dir + "/checkpoint.h5: its particles do not match the scene");
+  o.outDir = dir;
+  o.resume = &c;
+  return runScene(scene, o);
+}
+
+int appMain(int argc, char** argv) {
+  const ThreadBudget budget = settleThreadEnvironment(argc, argv);
+  hdf5NoCleanupAtExit();
+  keepFreedMemory();
+  const int threads = budget.kernels;
+  CLI::App app{"thicket: task-parallel LF-DEM for dense suspensions under shear"};
+  app.require_subcommand(0, 1);
+  bool version = false;
+  app.add_flag("--version", version, "version, git revision and library versions");
+
+  auto* run = app.add_subcommand("run", "one simulation from a scene file");
+  std::string scenePath, outDir;
+  std::vector<std::string> sets;
+  int threadArg = 0;
+  long seed = -1;
+  std::string resumeDir;
+  run->add_option("scene", scenePath, "scene file (TOML)");
+  run->add_option("--resume", resumeDir, "continue the run in DIR from its checkpoint.h5, appending to its files");
+  run->add_option("--set", sets, "override a scene key, e.g. --set contact.kn=5000")->take_all();
+  run->add_option("--out", outDir, "output directory (default: the scene file's name)");
+  int solverThreads = 1;
+  run->add_option("--threads", threadArg, "threads for the TBB kernels (default: all cores)");
+  run->add_option("--solver-threads", solverThreads, "threads for CHOLMOD's OpenMP and BLAS (default 1)");
+  run->add_option("--seed", seed, "seed of the generated packing (overrides system.seed)");
+  bool overwrite = false;
+  run->add_flag("--overwrite", overwrite, "replace an earlier run in the output directory");
+  bool activeWaitArg = false;
+  run->add_flag("--active-wait", activeWaitArg,
+                "a second thread spins beside the serial factorisation and solve instead of sleeping (2D Cholesky)");
+
+  auto* init = app.add_subcommand("init", "write a random non-overlapping bidisperse packing");
+  PackingRequest q;
+  std::string initOut, format = "lfdem";
+  double numberFraction = -1;
+  init->add_option("--dimension,-d", q.dimension, "2 (monolayer, x-z plane) or 3")->default_val(2);
+  init->add_option("--n,-n", q.n, "number of particles")->default_val(500);
+  init->add_option("--phi", q.phi, "area (2D) or volume (3D) fraction")->default_val(0.78);
+  init->add_option("--size-ratio", q.sizeRatio, "radius ratio of large to small")->default_val(1.4);
+  init->add_option("--number-fraction", numberFraction,
+                   "number fraction of large particles (default: equal area/volume fractions)");
+  init->add_option("--seed", q.seed, "random seed")->default_val(1);
+  init->add_option("--out,-o", initOut, "output file")->required();
+  init->add_option("--format", format, "lfdem (LF_DEM text) or thicket")
+      ->check(CLI::IsMember({"lfdem", "thicket"}))->default_val("lfdem");
+  init->add_option("--threads", threadArg, "threads");
+  init->add_option("--solver-threads", solverThreads, "unused by init");
+
+  auto* rigidity = app.add_subcommand("rigidity", "the (3,3) pebble game on a 2D contact list; prints JSON");
+  RigidityRequest rq;
+  rigidity->add_option("file", rq.path, "contact list: a traj.h5, or a RigidLibrary lattice or simulation file")->required();
+  rigidity->add_option("--format", rq.format, "rigidlibrary-lattice, rigidlibrary-sim or traj-h5 (default: from the file)")
+      ->check(CLI::IsMember({"rigidlibrary-lattice", "rigidlibrary-sim", "traj-h5"}));
+  rigidity->add_option("--snapshot", rq.snapshot, "traj.h5: the snapshot (negative counts from the end; default -1, the last)");
+  rigidity->add_option("--particles", rq.particles, "number of disks (default: the largest index + 1)");
+  rigidity->add_flag("--members", rq.members, "also list the disks of each cluster");
+
+  auto* sweep = app.add_subcommand("sweep", "run a grid of state points, several at once; writes summary.csv");
+  SweepRequest sq;
+  sweep->add_option("sweep", sq.sweepFile, "sweep file (TOML: [scene] and [grid])");
+  sweep->add_option("-j,--jobs", sq.jobs, "points run at once (default 1)");
+  sweep->add_option("--out", sq.outDir, "sweep directory (default: the sweep file's name)");
+  sweep->add_option("--threads", sq.threads, "cores shared by the points (default: all); each point gets threads/jobs");
+  sweep->add_option("--plan", sq.plan, "slurm: write DIR/sweep.slurm (a job array, one point per task) instead of running");
+  sweep->add_option("--point", sq.point, "run only this point (what a Slurm array task does)");
+  sweep->add_option("--collect", sq.collectDir, "merge the finished points of DIR into DIR/summary.csv");
+  sweep->add_option("--solver-threads", solverThreads, "threads for CHOLMOD and BLAS in each point (default 1)");
+
+  auto* fit = app.add_subcommand("fit", "the collapse fit of a sweep's summary.csv; writes fit.json and landscape.h5");
+  FitRequest fq;
+  fit->add_option("summary", fq.summary, "summary.csv (columns d, mu, eta_r, Z_L, Z_NL; others ignored)")->required();
+  fit->add_option("--out", fq.outDir, "output directory (default: the summary's)");
+  fit->add_option("--grid", fq.grid, "grid points per axis (default 101)");
+  fit->add_option("--alpha-min", fq.alphaLo, "alpha range (default 1/(2d) - 0.05 to 1/(2d) + 0.05)");
+  fit->add_option("--alpha-max", fq.alphaHi);
+  fit->add_option("--beta-min", fq.betaLo, "beta range (default 1/(2d) - 0.03 to 1/(d+1) + 0.03)");
+  fit->add_option("--beta-max", fq.betaHi);
+  fit->add_option("--best-fraction", fq.bestFraction, "T = the loss spread of this best fraction of the grid (default 0.05)");
+  fit->add_option("--tail-quantile", fq.tailQuantile, "the diverging tail: log10 eta_r above this quantile per mu (default 0.5)");
+  fit->add_option("--status", fq.statusFilter, "use rows with this status only (default completed; \"\": all)");
+  fit->add_option("--restarts", fq.restarts, "restarts of the second-layer Nelder-Mead (default 8)");
+  fit->add_option("--seed", fq.seed, "seed of the restarts (default 1)");
+
+  auto* analyze = app.add_subcommand("analyze", "the analyzer on a finished run (thicket or LF_DEM); writes rheo.h5 and summary.json");
+  AnalyzeRequest aq;
+  analyze->add_option("path", aq.path, "a thicket run directory, or an LF_DEM output (directory or data_ file)")->required();
+  analyze->add_option("--out", aq.outDir, "output directory (default: PATH/analysis; LF_DEM: analysis_<run> beside it)");
+  analyze->add_option("--set", aq.sets, "an analysis setting, e.g. --set analysis.z_average=\"all\"")->take_all();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 1;
+  }
+  if (version) {
+    std::cout << versionText();
+    return 0;
+  }
+  const ThreadLimit limit(threads);
+  setActiveWait(activeWaitArg && budget.solver == 1);  // BLAS threads would share the core with the spinner
+  try {
+    if (*run) {
+      if (seed >= 0) sets.push_back("system.seed=" + std::to_string(seed));
+      RunOptions o;
+      o.threads = threads;
+      o.version = std::string(kVersion) + " (git " + kGitRevision + ")";
+      o.overwrite = overwrite;
+      if (!resumeDir.empty()) return resumeRun(resumeDir, sets, outDir, scenePath, o);
+      if (scenePath.empty()) throw InputError("thicket run: give a scene file, or --resume DIR");
+      Scene scene = loadScene(scenePath, sets);
+      o.outDir = outDir.empty() ? std::filesystem::path(scenePath).stem().string() : outDir;
+      return runScene(scene, o);
+    }
+    if (*rigidity) return rigidityCommand(rq);
+    if (*fit) return fitCommand(fq);
+    if (*analyze) {
+      aq.version = std::string(kVersion) + " (git " + kGitRevision + ")";
+      return analyzeCommand(aq);
+    }
+    if (*sweep) {
+      std::error_code ec;
+      sq.executable = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+      if (ec) sq.executable = argv[0];
+      return sweepCommand(sq);
+    }
+    if (*init) {
+      if (numberFraction >= 0) {
+        q.numberMixing = true;
+        q.numberFractionLarge = numberFraction;
+      }
+      const Packing p = generatePacking(q);
+      if (format == "lfdem") writeLfdemPacking(p, initOut); else writeThicketPacking(p, initOut);
+      std::printf("wrote %s: %dD, N = %d (%d large), phi = %.4f, box %.4f x %.4f x %.4f\n", initOut.c_str(),
+                  p.dimension, p.size(), largeCount(q), p.fraction(), p.box.lx, p.box.ly, p.box.lz);
+      return 0;
+    }
+    std::cout << app.help();
+    return 0;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 3;
+  }
+}
+
+}  // namespace thicket

@@ -1,0 +1,67 @@
+// thicket rigidity FILE: the (3,3) pebble game on a contact list, printed as JSON (interface.md).
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "engine/app/commands.h"
+#include "engine/io/h5_reader.h"
+#include "engine/io/json.h"
+#include "engine/core/errors.h"
+
+namespace thicket {
+namespace {
+
+std::string detectFormat(const std::string& path) {
+  if (path.size() > 3 && path.compare(path.size() - 3, 3, ".h5") == 0) return "traj-h5";
+  std::ifstream f(path);
+  if (!f) throw InputError(path + ": cannot open");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.find_first_not_of(" \t\r") != std::string::npos && line[line.find_first_not_of(" \t")] != '#')
+      return line.find(',') != std::string::npos ? "rigidlibrary-lattice" : "rigidlibrary-sim";
+  throw InputError(path + ": empty file");
+}
+
+}  // namespace
+
+int rigidityCommand(const RigidityRequest& q) {
+  const std::string format = q.format.empty() ? detectFormat(q.path) : q.format;
+  ContactList list;
+  JsonObject j;
+  j.string("source", q.path).string("format", format);
+  if (format == "traj-h5") {
+    const TrajContacts t = readTrajContacts(q.path, q.snapshot);
+    if (!t.monolayer)
+      throw InputError(q.path + ": a 3D run; the (3,3) pebble game is for 2D disks, and no deterministic pebble "
+                       "game exists for 3D frictional spheres, so thicket does not run one");
+    list = t.list;
+    j.integer("snapshot", t.snapshot).integer("snapshots", t.snapshots).number("strain", t.strain);
+  } else {
+    list = readContactList(q.path, format);
+  }
+  if (q.particles > 0) {
+    if (q.particles < list.particles)
+      throw InputError("--particles " + std::to_string(q.particles) + " is below the largest index + 1 in " + q.path +
+                       " (" + std::to_string(list.particles) + ")");
+    list.particles = q.particles;
+  }
+  const RigidityResult r = playPebbleGame(list.particles, list.contacts);
+  j.integer("particles", r.particles).integer("contacts", r.contacts).integer("bonds", r.bonds);
+  j.integer("redundant_bonds", r.redundantBonds).integer("free_pebbles", r.freePebbles);
+  j.integer("s_max", r.sMax()).number("s_max_fraction", r.particles ? double(r.sMax()) / r.particles : 0.0);
+  j.numbers("clusters", r.clusterSizes);
+  if (q.members) {
+    JsonObject m;
+    for (size_t c = 0; c < r.clusterSizes.size(); ++c) {
+      std::vector<int> disks;
+      for (int x = 0; x < r.particles; ++x)
+        if (r.clusterOf[x] == static_cast<int>(c)) disks.push_back(x);
+      m.numbers(std::to_string(c), disks);
+    }
+    j.object("members", m);
+  }
+  std::cout << j.text();
+  return 0;
+}
+
+}  // namespace thicket

@@ -1,0 +1,42 @@
+// The doorway to toml++: scene files and --set overrides into a typed Scene; unknown keys and wrong types
+// are errors naming the file, line and key (and the nearest known key).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "engine/config/scene.h"
+
+namespace thicket {
+
+// Parses the file, applies "key=value" overrides, the preset, and validates. Throws InputError.
+Scene loadScene(const std::string& path, const std::vector<std::string>& overrides);
+// A scene from defaults plus overrides only (tests, sweeps).
+Scene sceneFromOverrides(const std::vector<std::string>& overrides);
+// Range and consistency checks with messages naming the key; called by loadScene.
+void validateScene(Scene& s);
+// Every key with its value, as TOML.
+std::string resolvedToml(const Scene& s);
+// All known dotted keys.
+std::vector<std::string> knownKeys();
+
+}  // namespace thicket
+
+namespace thicket {
+
+// The known key nearest to a misspelt one (for messages).
+std::string nearestSceneKey(const std::string& key);
+
+// A sweep file (interface.md): a base scene ([scene] inline, or scene = "base.toml") and a [grid] whose keys
+// are dotted scene keys with lists of values; the points are their product, the first key varying slowest.
+struct SweepSpec {
+  std::string source;      // the sweep file
+  std::string sceneFile;   // scene = "file" (absolute), or empty for an inline [scene]
+  std::string sceneText;   // the inline scene as TOML (relative configuration paths made absolute)
+  std::vector<std::string> keys;
+  std::vector<std::vector<std::string>> literals;  // per key: each value as a TOML literal, for --set
+  std::vector<std::vector<std::string>> labels;    // per key: each value for directory names and tables
+};
+// Throws InputError naming the file, line and key (unknown keys, empty or missing grid, wrong types).
+SweepSpec loadSweep(const std::string& path);
+
+}  // namespace thicket

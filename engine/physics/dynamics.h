@@ -1,0 +1,177 @@
+// The state of a run and the one velocity evaluation per Euler step (physics.md §4.5, §4.6, §4.10):
+// pair kernel -> assembly -> factorise once -> both right-hand sides solved together -> stress split ->
+// shear rate from the flow control -> velocities; then the move. D = unknowns per particle (3 or 6).
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/physics/dynamics_state.h"
+#include "engine/physics/forces.h"
+#include "engine/physics/hydro.h"
+#include "engine/physics/list_ahead.h"
+#include "engine/core/particles.h"
+#include "engine/linalg/pcg.h"
+#include "engine/linalg/solver.h"
+#include "engine/physics/stress.h"
+#include "engine/core/timing.h"
+
+namespace thicket {
+
+struct FlowControl {
+  bool stressControlled = true;
+  double stress = 0;  // target shear stress, internal units F0/a^2 (sigma/sigma0 / (6 pi))
+  double rate = 0;    // imposed shear rate (rate control), units of sigma0/eta0
+};
+
+// Factorising less often (bench/README.md, "Factor reuse"): a factor serves up to maxEvaluations velocity
+// evaluations; the ones after the first solve by conjugate gradients preconditioned with it (engine/linalg/pcg.h).
+// A solve that misses the tolerance within maxIterations refactorises at once. The factor's matrix goes into
+// the checkpoint, so a resumed run continues bit for bit.
+struct FactorReuse {
+  int maxEvaluations = 1;  // 1: factorise at every evaluation (direct solves only)
+  double tolerance = 1e-8;  // ||b - R x|| / ||b|| per right-hand side
+  int maxIterations = 6;
+};
+
+// Conjugate gradients preconditioned by the diagonal blocks (solver.linear = "cg"; bench/README.md,
+// "third pass"): no factorisation at all while each solve meets the tolerance within
+// maxIterations; one that does not is redone by a Cholesky factorisation in the same evaluation. Stateless
+// from step to step, so a resumed run continues bit for bit without extra checkpoint data.
+struct IterativeSolve {
+  bool enabled = false;
+  double tolerance = 1e-8;  // ||b - R x|| / ||b|| per right-hand side (bench/README.md, "fourth pass")
+  int maxIterations = 2000;
+};
+
+struct SolverCounts {
+  long factorisations = 0, iterativeSolves = 0, iterations = 0, fallbacks = 0;
+};
+
+struct Evaluation {
+  bool ok = true;
+  std::string failure;  // why the evaluation failed (factorisation, NaN)
+  double shearRate = 0;
+  StressSplit split;
+  StressParts parts;  // the split by origin (hydrodynamic, contact, solvent)
+  Mat3 stress = Mat3::Zero();  // total at the chosen rate, internal units
+  double maxSpeed = 0;         // largest non-affine translational speed
+  double maxSliding = 0;       // largest tangential contact-point speed (friction on)
+};
+
+template <int D>
+class Dynamics {
+ public:
+  Dynamics(Packing packing, const Model& model, std::unique_ptr<LinearSolver> solver, double skin,
+           Timers* timers = nullptr);
+
+  // fullStress false: only the x z entries of the stresses (all the shear rate needs; the records need all)
+  Evaluation evaluate(const FlowControl& flow, bool fullStress = true);
+  // Euler: moves the particles with the velocities of the last evaluation and refreshes the pairs.
+  void advance(double dt, double shearRate);
+  // Predictor-corrector (physics.md §4.6): predict() moves to X' = X_n + U- dt and updates the listed pairs;
+  // after evaluate() at X', correct() moves to X_n + (U- + U+)/2 dt and updates the pairs from their state
+  // at X_n. Strain and offset end at the average rate (LF_DEM keeps the predictor's rate there).
+  void predict(double dt, double shearRate);
+  void correct(double dt, double rateMinus, double ratePlus);
+
+  const Packing& packing() const { return packing_; }
+  const PairSet& pairs() const { return pairs_; }
+  const Model& model() const { return model_; }
+  const std::vector<Vec3>& nonAffineVelocity() const { return u_; }
+  const std::vector<Vec3>& velocity() const { return U_; }
+  const std::vector<Vec3>& angularVelocity() const { return W_; }
+  long analyses() const { return analyses_; }
+  double factorNonzeros() const { return solver_->factorNonzeros(); }
+  long rebuilds() const { return rebuilds_; }
+  void setFactorReuse(const FactorReuse& r) { reuse_ = r; }
+  // The pair list built ahead (engine/physics/list_ahead.h; on by default, for direct solves with a factor at every
+  // evaluation): when, at the rate of the last step, the list would use up its skin within
+  // kLookaheadMargin x (kLookaheadSteps + 1) steps, the next one is built from the positions of now, beside
+  // the factorisations, and replaces the current list kLookaheadSteps steps later. A list used up before
+  // then is rebuilt in line, as with the option off. Either way every pair within reach is in the list.
+  void setLookahead(bool on) { lookahead_ = on; }
+  static constexpr long kLookaheadSteps = 3;
+  static constexpr double kLookaheadMargin = 1.25;
+  long listsBuiltAhead() const { return builtAhead_; }  // the rebuilds that switched to a list built ahead
+  void setIterativeSolve(const IterativeSolve& s) { iterative_ = s; }
+  const SolverCounts& solverCounts() const { return counts_; }
+  double time() const { return time_; }
+
+  // Lower-level pieces, exposed for tests and benchmarks.
+  const BlockLayout<D>& layout() const { return layout_; }
+  const std::vector<double>& matrixValues() const { return values_; }
+  void assemble();                       // R_FU values (and the symbolic analysis when the pattern is new)
+  bool factorize();                      // false if not positive definite
+  void solve(const std::vector<double>& rhs, std::vector<double>& x, int ncols);
+  void rebuildPairList();
+  // Everything that determines the continuation (checkpoint.h5); restoreState continues bit for bit.
+  DynamicsState saveState() const;
+  void restoreState(DynamicsState state);
+  // contact.springs = "implicit": the step the next evaluation takes the springs over (0: explicit).
+  void setSpringStep(double dt) { model_.springStep = dt; }
+  // Contact stiffness during the run (adaptive stiffness); pairs pick it up at their next update.
+  void setStiffness(double kn, double kt) {
+    model_.kn = kn;
+    model_.frictionLaw.kt = kt;
+  }                // a new pair list (history carried), then a pair update with dt = 0
+
+ private:
+  double skinUsed() const;  // the motion that counts against the list's skin (a rebuild at >= skin)
+  void relist();  // a new pair list and matrix layout; the pairs need an update before use
+  void adoptList(PairList list, BlockLayout<D> layout, std::vector<Vec3> drift, double strain);
+  // After a move: switch to the list built ahead when it is due, rebuild in line, or start building one.
+  void listAfterMove(double strainStep);
+  void buildListAhead(typename ListAhead<D>::Snapshot s);
+  void switchToListAhead();
+  double maxSlidingSpeed(double shearRate) const;
+  bool factorizeValues(const std::vector<double>& values);
+  bool solveVelocityColumns();  // R_FU sol = rhs for both columns, by a new factor or by PCG on the last one
+  bool solveByBlockJacobiCg();  // the same by solver.linear = "cg"; false: not converged
+  bool solveOnNewFactor();      // both columns on the factor just made
+  void analyseDirect();         // CHOLMOD's symbolic analysis of the current pattern
+  void refreshCsr();            // the full-storage copy of the pattern for the conjugate-gradient products
+
+  Packing packing_;
+  Model model_;
+  std::unique_ptr<LinearSolver> solver_;
+  PairCriterion criterion_;
+  Timers* timers_;
+  PairSet pairs_;
+  BlockLayout<D> layout_;
+  bool analysed_ = false;
+  AssemblyScratch<D> scratch_;
+  std::vector<double> values_, rhs_, sol_;
+  WrenchBuffer contactCol_, rateCol_;
+  ColumnVelocities columns_;
+  std::vector<Vec3> u_, U_, W_, drift_;
+  struct StepStart {  // the state at X_n kept by the predictor
+    std::vector<Vec3> x, U, W, u;
+    std::vector<int> crossed;
+    PairSet pairs;
+    double offset = 0;
+  } start_;
+  FactorReuse reuse_;
+  SolverCounts counts_;
+  std::vector<double> factorValues_, pendingFactor_;  // the factor's matrix; one restored from a checkpoint
+  long factorAge_ = 0, pendingAge_ = 0;               // evaluations the current factor has served
+  bool factorCurrent_ = false;                        // a factor of the current pattern exists
+  // The factor as it was before the last evaluation: a checkpoint taken after an evaluation, before the
+  // move (end of run, signal), must let the resumed run redo that evaluation with the same factor.
+  std::vector<double> preEvalValues_;
+  long preEvalAge_ = 0;
+  bool preEvalCaptured_ = false, movedSinceEvaluation_ = true;
+  PcgScratch pcg_;
+  IterativeSolve iterative_;
+  std::unique_ptr<LinearSolver> jacobi_;
+  SymmetricCsr csr_;
+  bool csrCurrent_ = false;
+  double strainSinceRebuild_ = 0, time_ = 0, listReach_ = 0;
+  long analyses_ = 0, rebuilds_ = 0;
+  ListAhead<D> ahead_;
+  bool lookahead_ = true;
+  long builtAhead_ = 0;
+  double skinUsedBefore_ = 0;  // skinUsed() after the last move: its rise decides when to build ahead
+};
+
+}  // namespace thicket

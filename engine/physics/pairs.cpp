@@ -1,0 +1,142 @@
+#include "engine/physics/pairs.h"
+#include "engine/core/parallel.h"
+
+
+#include <algorithm>
+
+namespace thicket {
+
+void installPairList(PairSet& p, PairList list, const std::vector<double>& a) {
+  const int m = list.size();
+  std::vector<int> state(m, contact::kNone), zoff(m, 0);
+  std::vector<Vec3> stretch(m, Vec3::Zero()), normal(m, Vec3::UnitX());
+  // Both lists are sorted by (first, second): merge to carry the history across the rebuild.
+  for (int k = 0, o = 0; k < m && o < p.size();) {
+    const auto newKey = std::make_pair(list.first[k], list.second[k]);
+    const auto oldKey = std::make_pair(p.list.first[o], p.list.second[o]);
+    if (newKey == oldKey) {
+      state[k] = p.state[o];
+      stretch[k] = p.stretch[o];
+      normal[k] = p.normal[o];
+      zoff[k] = p.zOffset[o];
+      ++k;
+      ++o;
+    } else if (newKey < oldKey) {
+      ++k;
+    } else {
+      ++o;
+    }
+  }
+  p.list = std::move(list);
+  p.state = std::move(state);
+  p.stretch = std::move(stretch);
+  p.normal = std::move(normal);
+  p.zOffset = std::move(zoff);
+  p.scalars.resize(m);
+  parallelFor(0, m, 512, [&](const IndexRange& r) {
+    for (int k = r.begin(); k != r.end(); ++k)
+      p.scalars[k] = lub::geometricScalars(a[p.list.first[k]], a[p.list.second[k]]);
+  });
+  p.rij.resize(m);
+  p.gap.resize(m);
+  p.kind.resize(m);
+  p.factors.resize(m);
+  p.resistance.resize(m);
+  p.tangential.assign(m, Vec3::Zero());
+}
+
+namespace {
+
+// The reduced-gap cutoff of lubrication (physics.md §2.1): xi_max when 0.5 < a_i/a_j < 2, else the range
+// a_i + a_j + xi_max min(a_i, a_j), i.e. xi_max min(a_i, a_j)/abar.
+double lubricationCutoff(double ai, double aj, double maxGap) {
+  const double ratio = ai / aj;
+  if (ratio > 0.5 && ratio < 2.0) return maxGap;
+  return maxGap * std::min(ai, aj) / (0.5 * (ai + aj));
+}
+
+// Tangential part of a contact (physics.md §3.3, §3.4): increment with the old geometry, then the law.
+void tangentialUpdate(PairSet& p, int k, int i, int j, const Vec3& oldNormal, int oldZOffset, bool wasContact,
+                      double abar, double fn, const Box& box, const std::vector<double>& a, const Model& m,
+                      const PairMotion* motion) {
+  const friction::Parameters& law = m.frictionLaw;
+  if (law.law == friction::Law::kCriticalLoad && fn < law.f0) {  // below F0: nothing to pay for
+    p.stretch[k].setZero();
+    p.tangential[k].setZero();
+    p.state[k] = contact::kFrictionless;
+    return;
+  }
+  Vec3 stretch = motion && motion->base ? (*motion->base)[k] : p.stretch[k];
+  if (!wasContact) {
+    stretch.setZero();  // a new contact starts unstretched (physics.md §3.1)
+  } else if (motion && motion->dt != 0.0) {
+    const auto& U = *motion->U;
+    const auto& W = *motion->W;
+    const Vec3 ujImage = U[j] + Vec3(oldZOffset * motion->shearRate * box.lz, 0, 0);
+    stretch += friction::slidingVelocity(oldNormal, a[i], a[j], U[i], W[i], ujImage, W[j]) * motion->dt;
+  }
+  const auto r = friction::frictionLaw(law, stretch, p.normal[k], abar, fn);
+  p.stretch[k] = r.stretch;
+  p.tangential[k] = r.state >= contact::kLocked ? r.force : Vec3::Zero();
+  p.state[k] = r.state;
+}
+
+}  // namespace
+
+void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a,
+                 const Model& m, const PairMotion* motion) {
+  const contact::DashpotCoefficients dash =
+      contact::dashpotCoefficients(m.kn, m.relaxationTime, m.delta, m.tangential(), m.friction);
+  parallelFor(0, p.size(), 512, [&](const IndexRange& r) {
+    for (int k = r.begin(); k != r.end(); ++k) {
+      const int i = p.list.first[k], j = p.list.second[k];
+      const Vec3 oldNormal = p.normal[k];
+      const int oldZOffset = p.zOffset[k];
+      const bool wasContact = p.state[k] != contact::kNone;
+      const Vec3 d = box.separation(x[i], x[j], p.zOffset[k]);
+      const double dist = d.norm();
+      const double abar = 0.5 * (a[i] + a[j]);
+      const double xi = dist / abar - 2.0;
+      p.rij[k] = d;
+      p.normal[k] = d / dist;
+      p.gap[k] = xi;
+      if (xi <= 0.0) {  // contact: the dashpot replaces lubrication (physics.md §3.1, §3.6)
+        p.kind[k] = PairKind::kContact;
+        p.factors[k] = {0.0, 0.0};
+        p.resistance[k] = lub::scaledResistance(p.scalars[k], dash.cn, dash.ct);
+        if (dash.ct == 0.0) p.resistance[k] = lub::squeezeOnly(p.resistance[k]);
+        if (m.friction) {
+          const double fn = contact::normalSpringForce(m.kn, abar, xi);
+          tangentialUpdate(p, k, i, j, oldNormal, oldZOffset, wasContact, abar, fn, box, a, m, motion);
+        } else {
+          p.state[k] = contact::kFrictionless;
+        }
+      } else {
+        p.state[k] = contact::kNone;
+        p.stretch[k].setZero();
+        p.tangential[k].setZero();
+        if (xi < lubricationCutoff(a[i], a[j], m.maxGap) && m.lubrication != LubricationModel::kNone) {
+          p.kind[k] = PairKind::kLubrication;
+          p.factors[k] = lub::gapFactors(xi, m.delta);
+          p.resistance[k] = lub::scaledResistance(p.scalars[k], p.factors[k].fX, p.factors[k].fY);
+          if (!m.tangential()) p.resistance[k] = lub::squeezeOnly(p.resistance[k]);
+        } else {
+          p.kind[k] = PairKind::kIdle;
+          p.factors[k] = {0.0, 0.0};
+          p.resistance[k] = lub::ResistanceScalars{};
+        }
+      }
+    }
+  });
+}
+
+double maxOverlap(const PairSet& p) {
+  return parallelMax(p.size(), 2048, [&](int lo, int hi) {
+    double m = 0;
+    for (int k = lo; k < hi; ++k)
+      if (p.kind[k] == PairKind::kContact) m = std::max(m, -p.gap[k]);
+    return m;
+  });
+}
+
+}  // namespace thicket
