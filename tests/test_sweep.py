@@ -2,7 +2,7 @@
 """thicket sweep (issue 5): a 4-point grid of tiny scenes runs; killed (SIGKILL of the sweep) and started
 again it resumes and gives the same summary.csv as an uninterrupted sweep; --plan slurm writes a job array
 whose tasks, run here one by one, and --collect give that summary too; a failing point (a corrupt packing,
-a physics stop) is recorded and the sweep goes on."""
+a physics stop) is recorded and the sweep goes on; each point gets the threads the sweep was asked for."""
 import csv
 import os
 import shutil
@@ -121,6 +121,34 @@ try:
     # 5. another sweep's directory is refused
     r = subprocess.run([thicket, "sweep", failing, "--out", a], capture_output=True, text=True)
     check(r.returncode == 1 and "holds another sweep's points" in r.stderr, "a directory of another sweep is refused")
+
+    # 6. each point gets the threads the sweep was asked for (not the sweep's own, inherited)
+    def thread_line(run_dir):
+        with open(os.path.join(run_dir, "scene.resolved.toml")) as f:
+            return next((x.strip() for x in f if x.startswith("# threads:")), "")
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("OMP_THREAD_LIMIT", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "THICKET_THREADS_SETTLED")}
+    t = os.path.join(work, "threads")
+    with open(os.path.join(work, "two.toml"), "w") as f:
+        f.write(SWEEP.replace("strain_end = 0.6", "strain_end = 0.05").split("[grid]")[0] + '[grid]\n"contact.mu" = [0.3, 1.0]\n')
+    r = subprocess.run([thicket, "sweep", os.path.join(work, "two.toml"), "-j", "1", "--threads", "2",
+                        "--solver-threads", "2", "--out", t], capture_output=True, text=True, env=env)
+    lines = [thread_line(os.path.join(t, x["run_dir"])) for x in rows(f"{t}/summary.csv")]
+    check(r.returncode == 0 and len(lines) == 2 and all(
+        x == "# threads: 2 (TBB kernels), 2 (--solver-threads); CHOLMOD OpenMP limit 2, BLAS 2" for x in lines),
+        f"--threads 2 --solver-threads 2: each point runs 2 kernel threads and 2 solver threads ({lines})")
+    r = subprocess.run([thicket, "sweep", os.path.join(work, "two.toml"), "-j", "1", "--threads", "2",
+                        "--out", t + "1"], capture_output=True, text=True, env=env)
+    lines = [thread_line(os.path.join(t + "1", x["run_dir"])) for x in rows(f"{t}1/summary.csv")]
+    check(r.returncode == 0 and len(lines) == 2 and all(
+        x == "# threads: 2 (TBB kernels), 1 (--solver-threads); CHOLMOD OpenMP limit 1, BLAS 1" for x in lines),
+        f"by default each point runs 1 solver thread ({lines})")
+    r = subprocess.run([thicket, "sweep", os.path.join(work, "two.toml"), "-j", "1", "--threads", "2",
+                        "--solver-threads", "2", "--out", t + "u"], capture_output=True, text=True,
+                       env=dict(env, OMP_THREAD_LIMIT="1"))
+    lines = [thread_line(os.path.join(t + "u", x["run_dir"])) for x in rows(f"{t}u/summary.csv")]
+    check(r.returncode == 0 and len(lines) == 2 and all("2 (--solver-threads); CHOLMOD OpenMP limit 1, BLAS 2" in x for x in lines),
+          f"an OMP_THREAD_LIMIT the user exported reaches the points unchanged ({lines})")
 finally:
     shutil.rmtree(work, ignore_errors=True)
 

@@ -109,7 +109,6 @@ int appMain(int argc, char** argv) {
   init->add_option("--format", format, "lfdem (LF_DEM text) or thicket")
       ->check(CLI::IsMember({"lfdem", "thicket"}))->default_val("lfdem");
   init->add_option("--threads", threadArg, "threads");
-  init->add_option("--solver-threads", solverThreads, "unused by init");
 
   auto* rigidity = app.add_subcommand("rigidity", "the (3,3) pebble game on a 2D contact list; prints JSON");
   RigidityRequest rq;
@@ -129,7 +128,7 @@ int appMain(int argc, char** argv) {
   sweep->add_option("--plan", sq.plan, "slurm: write DIR/sweep.slurm (a job array, one point per task) instead of running");
   sweep->add_option("--point", sq.point, "run only this point (what a Slurm array task does)");
   sweep->add_option("--collect", sq.collectDir, "merge the finished points of DIR into DIR/summary.csv");
-  sweep->add_option("--solver-threads", solverThreads, "threads for CHOLMOD and BLAS in each point (default 1)");
+  sweep->add_option("--solver-threads", sq.solverThreads, "threads for CHOLMOD and BLAS in each point (default 1)");
 
   auto* fit = app.add_subcommand("fit", "the collapse fit of a sweep's summary.csv; writes fit.json and landscape.h5");
   FitRequest fq;
@@ -168,6 +167,7 @@ int appMain(int argc, char** argv) {
       if (seed >= 0) sets.push_back("system.seed=" + std::to_string(seed));
       RunOptions o;
       o.threads = threads;
+      o.solverThreads = budget.solver;
       o.version = std::string(kVersion) + " (git " + kGitRevision + ")";
       o.overwrite = overwrite;
       if (!resumeDir.empty()) return resumeRun(resumeDir, sets, outDir, scenePath, o);

@@ -1,5 +1,6 @@
 #include "engine/app/threads.h"
 
+#include "engine/core/thread_environment.h"
 #include "engine/linalg/openmp_inline.h"
 
 #include <unistd.h>
@@ -31,12 +32,15 @@ ThreadBudget settleThreadEnvironment(int argc, char** argv) {
   b.solver = std::max(1, optionValue(argc, argv, "--solver-threads"));
   const char* openmp = std::getenv("THICKET_CHOLMOD_OPENMP");  // "library": libgomp's regions (for comparison)
   setOpenmpInline((b.solver == 1 || !blasUsesOpenmp()) && !(openmp && std::strcmp(openmp, "library") == 0));
-  if (std::getenv("THICKET_THREADS_SETTLED")) return b;
+  if (std::getenv(kSettledVariable)) return b;
   const std::string t = std::to_string(b.solver);
-  setenv("OMP_THREAD_LIMIT", t.c_str(), 0);
-  setenv("OMP_NUM_THREADS", t.c_str(), 0);
-  setenv("OPENBLAS_NUM_THREADS", t.c_str(), 0);
-  setenv("THICKET_THREADS_SETTLED", "1", 1);
+  std::string set;  // the variables set here (not exported by the user), for forgetSettledThreadEnvironment
+  for (const char* name : {"OMP_THREAD_LIMIT", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"}) {
+    if (std::getenv(name)) continue;
+    setenv(name, t.c_str(), 1);
+    set += std::string(set.empty() ? "" : ",") + name;
+  }
+  setenv(kSettledVariable, set.empty() ? "," : set.c_str(), 1);
   execv("/proc/self/exe", argv);
   return b;  // exec failed: run on with what the runtime already has
 }

@@ -14,6 +14,7 @@ struct Checkpoint;
 struct RunOptions {
   std::string outDir;
   int threads = 1;
+  int solverThreads = 1;  // --solver-threads: CHOLMOD's OpenMP regions and BLAS
   std::string version = "unknown";
   const Checkpoint* resume = nullptr;  // continue from this checkpoint (thicket run --resume)
   bool overwrite = false;              // replace an earlier run in outDir (otherwise refused)

@@ -38,12 +38,12 @@ std::string engineNotes(const Scene& s, const Model& m, int D, const RunOptions&
   char b[1536];
   std::snprintf(b, sizeof b,
                 "\n# --- chosen by the engine (comments; not keys) ---\n"
-                "# unknowns per particle: %d\n# threads: %d (TBB kernels); CHOLMOD OpenMP limit %s, BLAS %s (--solver-threads)\n"
+                "# unknowns per particle: %d\n# threads: %d (TBB kernels), %d (--solver-threads); CHOLMOD OpenMP limit %s, BLAS %s\n"
                 "# solver: %s\n"
                 "# stiffness used: kn = %.10g F0/a (kn_scaling = \"%s\")\n"
                 "# friction machinery: %s\n"
                 "# out-of-plane unknowns: %s\n",
-                D, o.threads, std::getenv("OMP_THREAD_LIMIT") ? std::getenv("OMP_THREAD_LIMIT") : "unset",
+                D, o.threads, o.solverThreads, std::getenv("OMP_THREAD_LIMIT") ? std::getenv("OMP_THREAD_LIMIT") : "unset",
                 std::getenv("OPENBLAS_NUM_THREADS") ? std::getenv("OPENBLAS_NUM_THREADS") : "unset",
                 s.solver_linear == "cg" ? "block-Jacobi conjugate gradients (solver.linear), Cholesky when a solve misses solver.cg_tolerance"
                                         : "CHOLMOD Cholesky (solver.method, solver.ordering), symbolic analysis reused while the pair list lasts",

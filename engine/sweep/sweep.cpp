@@ -19,6 +19,7 @@
 #include <sstream>
 #include <thread>
 
+#include "engine/core/thread_environment.h"
 #include "engine/io/json.h"
 #include "engine/core/errors.h"
 #include "engine/core/timing.h"
@@ -118,7 +119,8 @@ class SweepRunner {
       if (st != "pending") args.push_back("--overwrite");  // started, but killed before its first checkpoint
       for (const auto& s : points_[k].sets) args.insert(args.end(), {"--set", s});
     }
-    args.insert(args.end(), {"--threads", std::to_string(perPoint_), "--solver-threads", "1"});
+    args.insert(args.end(), {"--threads", std::to_string(perPoint_), "--solver-threads",
+                             std::to_string(std::max(1, q_.solverThreads))});
     fs::remove(fs::path(d) / "sweep_status.json");
     const pid_t parent = getpid();
     const pid_t pid = fork();
@@ -132,6 +134,7 @@ class SweepRunner {
         dup2(log, STDERR_FILENO);
         close(log);
       }
+      forgetSettledThreadEnvironment();  // the child settles its own budget from its arguments
       std::vector<char*> argv;
       for (auto& a : args) argv.push_back(a.data());
       argv.push_back(nullptr);
@@ -224,7 +227,8 @@ void writeSlurmScript(const SweepRequest& q, size_t points) {
     << "#SBATCH --cpus-per-task=" << std::max(1, q.threads) << "\n"
     << "#SBATCH --output=" << out << "/slurm-%A_%a.log\n"
     << "exec " << q.executable << " sweep " << sweep << " --out " << out
-    << " --point \"$SLURM_ARRAY_TASK_ID\" --threads \"${SLURM_CPUS_PER_TASK:-1}\"\n";
+    << " --point \"$SLURM_ARRAY_TASK_ID\" --threads \"${SLURM_CPUS_PER_TASK:-1}\" --solver-threads "
+    << std::max(1, q.solverThreads) << "\n";
   if (!f) throw InputError(script.string() + ": cannot write");
   fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
   std::printf("wrote %s: %zu array tasks; submit with sbatch, then thicket sweep --collect %s\n", script.c_str(), points,

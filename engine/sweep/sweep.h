@@ -33,6 +33,7 @@ std::string pointStatus(const std::string& pointDir, bool* hasCheckpoint);
 struct SweepRequest {
   std::string sweepFile, outDir;
   int jobs = 1, threads = 0;  // threads: the cores to share (0: all)
+  int solverThreads = 1;      // each point's --solver-threads (CHOLMOD OpenMP and BLAS)
   std::string plan;           // "slurm": write the job-array script instead of running
   long point = -1;            // run this one point (a Slurm array task)
   std::string collectDir;     // merge finished points of DIR into DIR/summary.csv
