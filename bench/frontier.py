@@ -50,7 +50,6 @@ RUNS = [  # name, --set overrides; the first is the reference
     ("kn 100", ["contact.kn=100.0"]),
     ("h_min (regularization) 1e-2", ["lubrication.regularization=1e-2"]),
     ("supernode_relax 3 (exact: the chaos yardstick)", ["solver.supernode_relax=3.0"]),
-    ("factor reuse 4, pcg 1e-6", ["solver.factor_reuse=4", "solver.pcg_tolerance=1e-6", "solver.pcg_max_iterations=20"]),
     ("block-Jacobi cg, tolerance 1e-10", ["solver.linear=\"cg\"", "solver.cg_tolerance=1e-10"]),
     ("block-Jacobi cg, tolerance 1e-5", ["solver.linear=\"cg\"", "solver.cg_tolerance=1e-5"]),
     ("block-Jacobi cg, tolerance 1e-6", ["solver.linear=\"cg\"", "solver.cg_tolerance=1e-6"]),

@@ -1,8 +1,7 @@
 #!/usr/bin/python3
 """The same scene and seed give bit-identical rheo.h5 values and final state at 1, 2 and 3 TBB threads, for a
 2D and a 3D frictional run solved by Cholesky, a 3D one solved by conjugate gradients and a 2D one with implicit
-contact springs (gathers instead of scatters, sums over fixed chunks in chunk order, fixed-chunk pair lists);
-the 2D runs also at 2 threads with --active-wait."""
+contact springs (gathers instead of scatters, sums over fixed chunks in chunk order, fixed-chunk pair lists)."""
 import json
 import subprocess
 import sys
@@ -22,12 +21,10 @@ with tempfile.TemporaryDirectory() as tmp:
                     f"[contact]\nsprings = \"{springs}\"\n[run]\n"
                     f"strain_end = 0.1\n[solver]\nlinear = \"{linear}\"\n[output]\nprogress_seconds = 0\n")
         runs = []
-        # 3 on 2 cores: more threads than cores, other chunk-to-thread assignments; 2D Cholesky also at 2
-        # threads with --active-wait (a worker spins beside the factorisation and the solve)
-        variants = [(t, []) for t in (1, 2, 3)] + ([(2, ["--active-wait"])] if d == 2 else [])
-        for t, extra in variants:
-            out = f"{tmp}/d{d}_{linear}_{springs}_t{t}{'_active' if extra else ''}"
-            code = subprocess.run([thicket, "run", scene, "--out", out, "--threads", str(t)] + extra,
+        # 3 on 2 cores: more threads than cores, other chunk-to-thread assignments
+        for t in (1, 2, 3):
+            out = f"{tmp}/d{d}_{linear}_{springs}_t{t}"
+            code = subprocess.run([thicket, "run", scene, "--out", out, "--threads", str(t)],
                                   capture_output=True).returncode
             runs.append((out, code))
         ok = all(code == 0 for _, code in runs)
@@ -43,8 +40,7 @@ with tempfile.TemporaryDirectory() as tmp:
             ok = json.load(open(f"{runs[0][0]}/summary.json"))["pcg_solves"] > 0
         solver = "conjugate gradients" if linear == "cg" else "Cholesky"  # 2D "auto" is Cholesky
         what = f"{d}D, {solver}" + (", implicit springs" if springs == "implicit" else "")
-        threads = "1, 2 and 3 threads" + (" and 2 with --active-wait" if d == 2 else "")
-        print(("ok   " if ok else "FAIL ") + f"{what}: {threads} give bit-identical streams and final state")
+        print(("ok   " if ok else "FAIL ") + f"{what}: 1, 2 and 3 threads give bit-identical streams and final state")
         (passed if ok else failures).append(what)
 print(f"determinism: {len(passed)} passed, {len(failures)} failed")
 sys.exit(1 if failures else 0)

@@ -88,19 +88,7 @@ with tempfile.TemporaryDirectory() as tmp:
     check(code == 130 and '"interrupted"' in open(f"{term}/summary.json").read(), "SIGTERM: status interrupted, exit 130")
     check(run("--resume", term).returncode == 0 and same(ref, term) is None, "SIGTERM + resume equals the uninterrupted run")
 
-    # Factor reuse: the checkpoint carries the factor's matrix, so PCG on the old factor resumes bit for bit.
-    reuse = ("--set", "solver.factor_reuse=3", "--set", "solver.pcg_max_iterations=30")
-    ref3, half3 = f"{tmp}/ref_reuse", f"{tmp}/half_reuse"
-    check(run(scene, "--out", ref3, *reuse).returncode == 0, "uninterrupted run with factor reuse")
-    check(run(scene, "--out", half3, *reuse, "--set", "run.strain_end=0.15").returncode == 0, "first half, factor reuse")
-    check(run("--resume", half3, "--set", "run.strain_end=0.3").returncode == 0, "resume, factor reuse")
     import json
-    counts = json.load(open(f"{ref3}/summary.json"))
-    check(counts["pcg_solves"] > 0 and counts["factorisations"] < counts["steps"],
-          f"the reuse run solved by PCG ({counts['pcg_solves']} PCG solves, {counts['factorisations']} factorisations)")
-    diff = same(ref3, half3)
-    check(diff is None, f"factor reuse: half + resume equals the uninterrupted run bit for bit ({diff or 'identical'})")
-
     # Implicit springs: the checkpoint carries the step the next evaluation linearises the springs over
     # (loop/spring_dt), so the resumed run continues bit for bit.
     imp = ("--set", 'contact.springs="implicit"', "--set", "run.disp_max=2e-3")

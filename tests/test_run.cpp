@@ -121,22 +121,19 @@ TEST(Run, StrainEndZeroEvaluatesTheInitialStateOnce) {
   EXPECT_EQ(jsonNumber(slurp(dir + "/summary.json"), "steps"), 0);
 }
 
-// solver.linear = "auto" resolves to conjugate gradients in 3D (unless factor reuse asks for a factor), to
+// solver.linear = "auto" resolves to conjugate gradients in 3D, to
 // Cholesky in 2D; the choice is written into scene.resolved.toml and the evaluation counts follow it. The
 // ordering, supernode relax and pair skin resolve per dimension too.
 TEST(Run, AutoSolverIsConjugateGradientsIn3DAndCholeskyIn2D) {
   struct Case {
     const char* dimension;
-    const char* reuse;
     const char* expect;
   };
-  for (const Case& c : {Case{"system.dimension=3", "solver.factor_reuse=1", "linear = 'cg'"},
-                        Case{"system.dimension=3", "solver.factor_reuse=2", "linear = 'cholesky'"},
-                        Case{"system.dimension=2", "solver.factor_reuse=1", "linear = 'cholesky'"}}) {
+  for (const Case& c : {Case{"system.dimension=3", "linear = 'cg'"}, Case{"system.dimension=2", "linear = 'cholesky'"}}) {
     const std::string dir = freshDir("auto_solver");
-    ASSERT_EQ(run({c.dimension, c.reuse, "system.n=300", "system.phi=0.5", "run.strain_end=0", "output.progress_seconds=0"}, dir), 0);
+    ASSERT_EQ(run({c.dimension, "system.n=300", "system.phi=0.5", "run.strain_end=0", "output.progress_seconds=0"}, dir), 0);
     const std::string resolved = slurp(dir + "/scene.resolved.toml");
-    EXPECT_NE(resolved.find(c.expect), std::string::npos) << c.dimension << " " << c.reuse;
+    EXPECT_NE(resolved.find(c.expect), std::string::npos) << c.dimension;
     // the dimension's solver defaults (bench/README.md, "sixth pass"): 2D nested dissection, relax 1.5,
     // skin 0.2; 3D CHOLMOD's default ordering, relax 1, skin 0.1
     const bool twoD = std::string(c.dimension) == "system.dimension=2";

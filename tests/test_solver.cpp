@@ -1,8 +1,7 @@
 // The CHOLMOD doorway: OpenMP regions run inline (engine/linalg/openmp_inline.h) give the same factor, bit for
-// bit, as libgomp's, and so does the matrix permuted once per pattern; CHOLMOD's statistics clock is the doorway's stand-in; conjugate gradients on an earlier factor and on the diagonal blocks (engine/linalg/pcg.h,
-// engine/linalg/block_jacobi.h) against direct solves, and the same bits at one and two threads; serialBeside's
-// waiting (engine/core/parallel.h).
-#include <dlfcn.h>
+// bit, as libgomp's; the matrix permuted once per pattern solves as a dense reference; conjugate gradients
+// (engine/linalg/pcg.h, engine/linalg/block_jacobi.h) against direct solves, and the same bits at one and two
+// threads; serialBeside (engine/core/parallel.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,7 +18,6 @@
 #include "fixtures.h"
 
 extern "C" void GOMP_parallel(void (*body)(void*), void* data, unsigned threads, unsigned flags);
-extern "C" double SuiteSparse_time(void);
 
 using namespace thicket;
 
@@ -68,74 +66,46 @@ TEST(OpenmpInline, FactorIsBitIdenticalToLibgomps) {
   for (std::size_t k = 0; k < inlined.size(); ++k) ASSERT_EQ(inlined[k], viaLibgomp[k]) << "entry " << k;
 }
 
-// CHOLMOD's statistics clock is the doorway's stand-in (solver_cholmod.cpp): the process resolves the name to
-// it, a supernodal factorisation reads it (twice per BLAS call with Debian's libcholmod) and gets 0, and the
-// factor still solves the system.
-TEST(CholmodDoorway, StatisticsClockIsTheStandIn) {
-  using Clock = double (*)(void);
-  EXPECT_EQ(reinterpret_cast<Clock>(dlsym(RTLD_DEFAULT, "SuiteSparse_time")), &SuiteSparse_time);
-  EXPECT_EQ(SuiteSparse_time(), 0.0);
-  Dynamics<3> dyn(fixture::squeezedPacking(2, 400, 0.78, 0.985), Model{}, makeCholmodSolver(), 0.3);
-  dyn.assemble();
-  const long before = cholmodClockReads();
-  ASSERT_TRUE(dyn.factorize());
-  const long reads = cholmodClockReads() - before;
-  if (reads == 0) GTEST_SKIP() << "this libcholmod reads no clock (built with NTIMER): the stand-in is idle";
-  EXPECT_GT(reads, 10);
-  EXPECT_EQ(reads % 2, 0);
-  const std::vector<double>& v = dyn.matrixValues();
-  const SparsePattern& p = dyn.layout().pattern;
-  std::vector<double> x(p.n, 1.0), b(p.n, 0.0), y;
-  for (int c = 0; c < p.n; ++c)  // b = R x from the upper triangle
-    for (int e = p.colptr[c]; e < p.colptr[c + 1]; ++e) {
-      const int r = p.rowidx[e];
-      b[r] += v[e] * x[c];
-      if (r != c) b[c] += v[e] * x[r];
-    }
-  dyn.solve(b, y, 1);
-  for (int k = 0; k < p.n; ++k) ASSERT_NEAR(y[k], 1.0, 1e-8) << "entry " << k;
-}
-
-// The supernodal matrix handed to CHOLMOD already permuted, as the lower triangle (CholmodOptions::permuteOnce),
-// gives the factor of CHOLMOD's own path (upper triangle, its ordering, two transposes) bit for bit, in 2D
-// and 3D, with CHOLMOD's default ordering and with nested dissection (the 2D run default), over a few steps
-// with pattern changes, and the same factor size.
-TEST(CholmodDoorway, PermutedOnceGivesCholmodsOwnFactorBitForBit) {
+// The supernodal matrix handed to CHOLMOD already permuted, as the lower triangle, solves R x = b as Eigen's
+// dense Cholesky does, in 2D and 3D, with CHOLMOD's default ordering and with nested dissection (the 2D run
+// default), over a few steps with pattern changes. (Bit for bit against CHOLMOD's own path: the regression
+// scene, tests/test_regression_s2.py, runs the supernodal and the simplicial method to 1e-12.)
+TEST(CholmodDoorway, PermutedLowerTriangleSolvesAsTheDenseReference) {
   for (int dim : {2, 3}) for (const char* ordering : {"default", "nesdis"}) {
-    auto run = [&](bool once) {
-      CholmodOptions o;
-      o.permuteOnce = once;
-      o.ordering = ordering;
-      std::vector<double> all;
-      double nnz = 0;
-      auto go = [&](auto dyn) {
-        for (int step = 0; step < 3; ++step) {
-          const Evaluation e = dyn.evaluate(FlowControl{true, 1.0 / (6 * M_PI), 0});
-          EXPECT_TRUE(e.ok);
-          for (const Vec3& u : dyn.velocity()) all.insert(all.end(), u.data(), u.data() + 3);
-          dyn.advance(2e-2, e.shearRate);
+    CholmodOptions o;
+    o.ordering = ordering;
+    auto go = [&](auto dyn) {
+      for (int step = 0; step < 3; ++step) {
+        const Evaluation e = dyn.evaluate(FlowControl{true, 1.0 / (6 * M_PI), 0});
+        ASSERT_TRUE(e.ok);
+        const SparsePattern& p = dyn.layout().pattern;
+        std::vector<double> rhs(2 * p.n), viaCholmod, viaDense(2 * p.n);
+        for (int k = 0; k < 2 * p.n; ++k) rhs[k] = std::sin(0.37 * k + step);
+        dyn.solve(rhs, viaCholmod, 2);
+        std::unique_ptr<LinearSolver> dense = makeDenseSolver();
+        dense->analyze(p);
+        ASSERT_TRUE(dense->factorize(dyn.matrixValues()));
+        dense->solve(rhs.data(), viaDense.data(), 2);
+        double worst = 0, scale = 0;
+        for (int k = 0; k < 2 * p.n; ++k) {
+          worst = std::max(worst, std::abs(viaCholmod[k] - viaDense[k]));
+          scale = std::max(scale, std::abs(viaDense[k]));
         }
-        nnz = dyn.factorNonzeros();
-        EXPECT_GT(dyn.analyses(), 1) << "the pattern changed";
-      };
-      const Packing p = fixture::squeezedPacking(dim, 300, dim == 2 ? 0.78 : 0.55, 0.985);
-      if (dim == 2) {
-        go(Dynamics<3>(p, Model{}, makeCholmodSolver(o), 0.0));
-      } else {
-        go(Dynamics<6>(p, Model{}, makeCholmodSolver(o), 0.0));
+        EXPECT_LT(worst, 1e-10 * scale) << dim << "D, " << ordering << ", step " << step;
+        dyn.advance(2e-2, e.shearRate);
       }
-      return std::pair{all, nnz};
+      EXPECT_GT(dyn.analyses(), 1) << "the pattern changed";
     };
-    const auto [own, ownNnz] = run(false);
-    const auto [once, onceNnz] = run(true);
-    ASSERT_EQ(own.size(), once.size());
-    ASSERT_GT(once.size(), 2000u);
-    EXPECT_EQ(ownNnz, onceNnz);
-    for (std::size_t k = 0; k < once.size(); ++k) ASSERT_EQ(once[k], own[k]) << dim << "D, " << ordering << ", entry " << k;
+    const Packing p = fixture::squeezedPacking(dim, 150, dim == 2 ? 0.78 : 0.55, 0.985);
+    if (dim == 2) {
+      go(Dynamics<3>(p, Model{}, makeCholmodSolver(o), 0.0));
+    } else {
+      go(Dynamics<6>(p, Model{}, makeCholmodSolver(o), 0.0));
+    }
   }
 }
 
-// Conjugate gradients on an earlier factor (engine/linalg/pcg.h).
+// Conjugate gradients (engine/linalg/pcg.h).
 namespace {
 
 // A symmetric positive definite matrix on a banded pattern (upper triangle), scaled entries.
@@ -295,31 +265,6 @@ TEST(Pcg, EarlierFactorConvergesToTheNewMatrixsSolution) {
   for (double v : x0) EXPECT_EQ(v, 0.0);
 }
 
-// In a run: the velocities from PCG on the factor of the step before agree with a fresh factorisation's.
-TEST(Pcg, ReusedFactorGivesTheDirectVelocities) {
-  const Packing p = fixture::squeezedPacking(2, 300, 0.78, 0.985);
-  const FlowControl flow{true, 10.0 / (6 * M_PI), 0};
-  Dynamics<3> reuse(p, Model{}, makeCholmodSolver(), 0.3), direct(p, Model{}, makeCholmodSolver(), 0.3);
-  reuse.setFactorReuse(FactorReuse{4, 1e-10, 50});
-  for (int step = 0; step < 4; ++step) {
-    const Evaluation a = reuse.evaluate(flow), b = direct.evaluate(flow);
-    ASSERT_TRUE(a.ok && b.ok);
-    EXPECT_NEAR(a.shearRate, b.shearRate, 1e-8 * std::abs(b.shearRate)) << "step " << step;
-    double worst = 0, scale = 0;
-    for (int i = 0; i < p.size(); ++i) {
-      worst = std::max(worst, (reuse.nonAffineVelocity()[i] - direct.nonAffineVelocity()[i]).norm());
-      scale = std::max(scale, direct.nonAffineVelocity()[i].norm());
-    }
-    EXPECT_LT(worst, 1e-7 * scale) << "step " << step;
-    const double dt = 1e-3 / std::max(b.maxSpeed, std::abs(b.shearRate));
-    reuse.advance(dt, a.shearRate);
-    direct.advance(dt, b.shearRate);
-  }
-  EXPECT_EQ(reuse.solverCounts().factorisations, 1);
-  EXPECT_EQ(reuse.solverCounts().iterativeSolves, 3);
-  EXPECT_EQ(reuse.solverCounts().fallbacks, 0);
-}
-
 // Block Jacobi (engine/linalg/block_jacobi.h): exact on a block-diagonal matrix, refuses a block that is not
 // positive definite.
 TEST(BlockJacobi, InvertsABlockDiagonalMatrixExactly) {
@@ -460,14 +405,12 @@ TEST(BlockJacobi, RunVelocitiesMatchCholeskyAndAMissedSolveFallsBack) {
   EXPECT_EQ(capped.solverCounts().factorisations, 3);
 }
 
-// serialBeside (engine/core/parallel.h): both jobs run once at 1, 2 and 3 threads, with active and passive
-// waiting; a serial job that throws ends the side job's wait (the exception reaches the caller, nothing
-// hangs).
+// serialBeside (engine/core/parallel.h): both jobs run once at 1, 2 and 3 threads, the serial one on the
+// caller; a job that throws reaches the caller, and nothing hangs.
 TEST(SerialBeside, BothJobsRunAtAnyThreadCountAndAThrowEndsTheWait) {
   for (int threads : {1, 2, 3}) {
     const ThreadLimit limit(threads);
-    for (bool active : {true, false}) {
-      setActiveWait(active);
+    {
       for (int trial = 0; trial < 50; ++trial) {
         std::atomic<int> ran{0};
         const std::thread::id caller = std::this_thread::get_id();
@@ -480,16 +423,12 @@ TEST(SerialBeside, BothJobsRunAtAnyThreadCountAndAThrowEndsTheWait) {
               ran += 1;
             },
             [&] { ran += 10; });
-        ASSERT_EQ(ran.load(), 11) << threads << " threads, active " << active;
+        ASSERT_EQ(ran.load(), 11) << threads << " threads";
         ASSERT_EQ(serialThread, caller) << "the serial job keeps the caller's core (and its cache)";
         EXPECT_THROW(serialBeside([] { throw std::runtime_error("solve failed"); }, [] {}), std::runtime_error);
         EXPECT_THROW(serialBeside([] {}, [] { throw std::runtime_error("contact forces failed"); }),
                      std::runtime_error);
-        std::thread::id phaseThread;
-        serialPhase([&] { phaseThread = std::this_thread::get_id(); });
-        ASSERT_EQ(phaseThread, caller);
       }
     }
   }
-  setActiveWait(false);  // the default
 }

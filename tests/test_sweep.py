@@ -143,6 +143,10 @@ try:
     check(r.returncode == 0 and len(lines) == 2 and all(
         x == "# threads: 2 (TBB kernels), 1 (--solver-threads); CHOLMOD OpenMP limit 1, BLAS 1" for x in lines),
         f"by default each point runs 1 solver thread ({lines})")
+    with open(os.path.join(t + "1", rows(f"{t}1/summary.csv")[0]["run_dir"], "scene.resolved.toml")) as f:
+        regions = next((x.strip() for x in f if x.startswith("# CHOLMOD's OpenMP regions:")), "")
+    check(regions == "# CHOLMOD's OpenMP regions: inline (this program's GOMP_parallel)",
+          f"scene.resolved.toml records the inline OpenMP path at 1 solver thread ({regions!r})")
     r = subprocess.run([thicket, "sweep", os.path.join(work, "two.toml"), "-j", "1", "--threads", "2",
                         "--solver-threads", "2", "--out", t + "u"], capture_output=True, text=True,
                        env=dict(env, OMP_THREAD_LIMIT="1"))

@@ -90,9 +90,6 @@ int appMain(int argc, char** argv) {
   run->add_option("--seed", seed, "seed of the generated packing (overrides system.seed)");
   bool overwrite = false;
   run->add_flag("--overwrite", overwrite, "replace an earlier run in the output directory");
-  bool activeWaitArg = false;
-  run->add_flag("--active-wait", activeWaitArg,
-                "a second thread spins beside the serial factorisation and solve instead of sleeping (2D Cholesky)");
 
   auto* init = app.add_subcommand("init", "write a random non-overlapping bidisperse packing");
   PackingRequest q;
@@ -161,7 +158,6 @@ int appMain(int argc, char** argv) {
     return 0;
   }
   const ThreadLimit limit(threads);
-  setActiveWait(activeWaitArg && budget.solver == 1);  // BLAS threads would share the core with the spinner
   try {
     if (*run) {
       if (seed >= 0) sets.push_back("system.seed=" + std::to_string(seed));

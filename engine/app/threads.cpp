@@ -30,8 +30,7 @@ ThreadBudget settleThreadEnvironment(int argc, char** argv) {
   b.kernels = optionValue(argc, argv, "--threads");
   if (b.kernels <= 0) b.kernels = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   b.solver = std::max(1, optionValue(argc, argv, "--solver-threads"));
-  const char* openmp = std::getenv("THICKET_CHOLMOD_OPENMP");  // "library": libgomp's regions (for comparison)
-  setOpenmpInline((b.solver == 1 || !blasUsesOpenmp()) && !(openmp && std::strcmp(openmp, "library") == 0));
+  setOpenmpInline(b.solver == 1 || !blasUsesOpenmp());
   if (std::getenv(kSettledVariable)) return b;
   const std::string t = std::to_string(b.solver);
   std::string set;  // the variables set here (not exported by the user), for forgetSettledThreadEnvironment

@@ -4,8 +4,7 @@
 // Debian's CHOLMOD opens OpenMP regions of 4 threads whatever OMP_NUM_THREADS says; only OMP_THREAD_LIMIT
 // caps them, and only if set before the OpenMP runtime starts: the program re-executes itself once with
 // OMP_THREAD_LIMIT and OPENBLAS_NUM_THREADS set (values the user exported are kept). With one solver
-// thread, or a BLAS with its own threads, the regions run inline instead (engine/linalg/openmp_inline.h;
-// THICKET_CHOLMOD_OPENMP=library: libgomp's).
+// thread, or a BLAS with its own threads, the regions run inline instead (engine/linalg/openmp_inline.h).
 #pragma once
 
 namespace thicket {

@@ -57,9 +57,6 @@ struct Scene {
   // if AMD fills badly), "amd", "metis", "nesdis"
   std::string solver_ordering = "auto";
   double supernode_relax = 0.0;  // supernode amalgamation factor (CHOLMOD's = 1); <= 0: 1.5 in 2D, 1 in 3D (bench/README.md)
-  long factor_reuse = 1;        // evaluations one factor serves; > 1: PCG on the last factor between (bench/README.md)
-  double pcg_tolerance = 1e-8;  // relative residual of those solves
-  long pcg_max_iterations = 6;  // past this, refactorise
   std::string solver_linear = "auto";  // "cholesky", "cg" (block-Jacobi conjugate gradients), "auto": cg in 3D, cholesky in 2D
   double cg_tolerance = 1e-8;          // ||b - R x|| / ||b|| of those solves (bench/README.md, fourth pass)
   long cg_max_iterations = 2000;       // past this, that evaluation is solved by Cholesky

@@ -61,16 +61,9 @@ void validateScene(Scene& s) {
   require(s, s.checkpoint_steps >= 0, "output.checkpoint_steps", "must be >= 0 (0: off)");
   require(s, s.supernode_relax <= 0 || (s.supernode_relax >= 0.25 && s.supernode_relax <= 50),
           "solver.supernode_relax", "must be in [0.25, 50] (0 or below: the default for the dimension)");
-  require(s, s.factor_reuse >= 1 && s.factor_reuse <= 10000, "solver.factor_reuse",
-          "must be in [1, 10000] (1: factorise at every evaluation)");
-  require(s, s.pcg_tolerance > 0 && s.pcg_tolerance <= 1e-2, "solver.pcg_tolerance", "must be in (0, 1e-2]");
-  require(s, s.pcg_max_iterations >= 1 && s.pcg_max_iterations <= 200, "solver.pcg_max_iterations",
-          "must be in [1, 200]");
   require(s, s.cg_tolerance > 0 && s.cg_tolerance <= 1e-4, "solver.cg_tolerance", "must be in (0, 1e-4]");
   require(s, s.cg_max_iterations >= 1 && s.cg_max_iterations <= 100000, "solver.cg_max_iterations",
           "must be in [1, 100000]");
-  require(s, !(s.solver_linear == "cg" && s.factor_reuse > 1), "solver.factor_reuse",
-          "must be 1 with solver.linear = \"cg\" (factor reuse preconditions by an earlier Cholesky factor)");
   require(s, s.rattler_contacts >= 1 && s.rattler_contacts <= 12, "analysis.rattler_contacts",
           "must be in [1, 12] (a particle with fewer contacts is a rattler; 2 by default)");
   require(s, s.rigidity_interval >= 0, "analysis.rigidity_interval", "must be >= 0 (0: off)");

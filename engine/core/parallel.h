@@ -34,25 +34,6 @@ class ThreadLimit {
   tbb::global_control control_;
 };
 
-// Active waiting (`thicket run --active-wait`; off by default and with BLAS threads): beside a long serial
-// phase (the Cholesky factorisation, its solve) one TBB worker spins instead of sleeping, as OpenMP's
-// OMP_WAIT_POLICY=active does. On the 2-core VM (bench/README.md, "sixth pass") the serial solve ran up to
-// twice as slow while the other core slept in one batch, and no slower in another. It changes no arithmetic.
-inline std::atomic<bool>& activeWaitFlag() {
-  static std::atomic<bool> on{false};
-  return on;
-}
-inline void setActiveWait(bool on) { activeWaitFlag().store(on, std::memory_order_relaxed); }
-inline bool activeWait() { return activeWaitFlag().load(std::memory_order_relaxed); }
-
-inline void spinPause() {
-#if defined(__x86_64__) || defined(__i386__)
-  _mm_pause();
-#else
-  std::this_thread::yield();
-#endif
-}
-
 // A job that runs beside the caller until wait() (serialBeside's side job; the pair list built ahead,
 // engine/physics/list_ahead.h): a TBB task that an idle thread takes (at one thread, the caller runs it when it
 // waits); in a ThreadSanitizer build a std::thread (see above). wait() rethrows what the job threw; the destructor waits too.
@@ -105,43 +86,19 @@ class BackgroundJob {
 
 // serial() on the calling thread and side() beside it as a TBB task, which the other thread takes (or the
 // caller, after serial(), at one thread). The serial phase stays on the caller so that the factorisation
-// and the solve after it run on the same core, with the factor in that core's cache (bench/README.md,
-// "seventh pass": the S2 solve 1.1x faster than with tbb::parallel_invoke, which gave either job to
-// either thread). With active waiting, side's thread then spins until serial() is done; it spins only on
-// a thread other than the caller's, where serial() is running or has run, so the spin ends.
+// and the solve after it run on the same core, with the factor in that core's cache (the S2 solve measured
+// 1.1x faster than with tbb::parallel_invoke, which gave either job to either thread).
 template <class F, class G>
 void serialBeside(const F& serial, const G& side) {
-  std::atomic<bool> done{false};
-  const std::thread::id caller = std::this_thread::get_id();
-  const bool spin = activeWait();
-  auto sideJob = [&] {
-    side();
-    if (!spin || std::this_thread::get_id() == caller) return;
-    while (!done.load(std::memory_order_acquire)) spinPause();
-  };
-  struct MarkDone {  // also when serial() throws: the spinner must never outlive it
-    std::atomic<bool>& done;
-    ~MarkDone() { done.store(true, std::memory_order_release); }
-  };
   BackgroundJob other;
-  other.run(sideJob);
+  other.run([&] { side(); });
   try {
-    const MarkDone mark{done};
     serial();
   } catch (...) {
     other.wait();  // side() reads the caller's frame: it ends before the exception leaves
     throw;
   }
   other.wait();  // rethrows an exception of side()
-}
-
-// serial() alone on the calling thread; with active waiting a worker spins beside it (serialBeside).
-template <class F>
-void serialPhase(const F& serial) {
-  if (activeWait())
-    serialBeside(serial, [] {});
-  else
-    serial();
 }
 
 template <class Body>

@@ -160,8 +160,6 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
     putI(dg, "pair_kind", kind);
     put(dg, "pair_factors", H5T_NATIVE_DOUBLE, p.factors.data(), p.factors.size(), 2);
     put(dg, "pair_resistance", H5T_NATIVE_DOUBLE, p.resistance.data(), p.resistance.size(), 16);
-    putD(dg, "factor_values", D.factorValues);
-    putL(dg, "factor_age", D.factorAge);
     putL(dg, "lookahead_steps", D.lookahead.steps);
     putV(dg, "lookahead_position", D.lookahead.x);
     putV(dg, "lookahead_drift", D.lookahead.drift);
@@ -204,9 +202,9 @@ Checkpoint readCheckpoint(const std::string& path) {
   tDigest = 0;
   try {
     const long version = r.l(f, "format_version");
-    if (version < 2 || version > kCheckpointVersion)
-      throw InputError(path + ": checkpoint format version " + std::to_string(version) + ", this thicket reads 2 to " +
-                       std::to_string(kCheckpointVersion));
+    if (version != kCheckpointVersion)
+      throw InputError(path + ": checkpoint format version " + std::to_string(version) + "; this thicket reads version " +
+                       std::to_string(kCheckpointVersion) + " only (continue the run with the thicket that wrote it, or start it again)");
     const auto scene = r.i(f, "scene");
     c.scene.assign(scene.begin(), scene.end());
     const hid_t lg = H5Gopen2(f, "loop", H5P_DEFAULT);
@@ -226,7 +224,7 @@ Checkpoint readCheckpoint(const std::string& path) {
     L.lastRecordStrain = r.s(lg, "last_record_strain");
     L.stiffnessAverage = r.s(lg, "stiffness_average");
     L.sceneDispMax = r.s(lg, "scene_disp_max");
-    if (version >= 4) L.springDt = r.s(lg, "spring_dt");  // older runs had explicit springs
+    L.springDt = r.s(lg, "spring_dt");
     for (int k = 0; k < kHistorySeries; ++k) *historySeries(L.hist, k) = r.d(lg, kHistory[k]);
     DynamicsState& D = c.dyn;
     D.packing.dimension = static_cast<int>(r.l(dg, "dimension"));
@@ -242,7 +240,7 @@ Checkpoint readCheckpoint(const std::string& path) {
     D.analyses = r.l(dg, "analyses");
     D.packing.position = r.v3(dg, "position");
     D.packing.radius = r.d(dg, "radius");
-    if (version >= 5) D.packing.label = r.i(dg, "label");  // older runs kept the input order
+    D.packing.label = r.i(dg, "label");
     D.drift = r.v3(dg, "drift");
     PairSet& p = D.pairs;
     p.list.first = r.i(dg, "pair_first");
@@ -264,21 +262,15 @@ Checkpoint readCheckpoint(const std::string& path) {
     p.resistance.resize(r.rows(dg, "pair_resistance", 16));
     if (!p.factors.empty()) r.read(dg, "pair_factors", H5T_NATIVE_DOUBLE, p.factors.data());
     if (!p.resistance.empty()) r.read(dg, "pair_resistance", H5T_NATIVE_DOUBLE, p.resistance.data());
-    if (version >= 3) {  // version 2 has no reused factor: the resumed run factorises afresh
-      D.factorValues = r.d(dg, "factor_values");
-      D.factorAge = r.l(dg, "factor_age");
-    }
-    if (version >= 6) {  // older runs rebuilt their pair lists in line
-      D.lookahead.steps = r.l(dg, "lookahead_steps");
-      D.lookahead.x = r.v3(dg, "lookahead_position");
-      D.lookahead.drift = r.v3(dg, "lookahead_drift");
-      D.lookahead.offset = r.s(dg, "lookahead_offset");
-      D.lookahead.strain = r.s(dg, "lookahead_strain");
-      D.skinUsedBefore = r.s(dg, "skin_used_before");
-    }
+    D.lookahead.steps = r.l(dg, "lookahead_steps");
+    D.lookahead.x = r.v3(dg, "lookahead_position");
+    D.lookahead.drift = r.v3(dg, "lookahead_drift");
+    D.lookahead.offset = r.s(dg, "lookahead_offset");
+    D.lookahead.strain = r.s(dg, "lookahead_strain");
+    D.skinUsedBefore = r.s(dg, "skin_used_before");
     H5Gclose(lg);
     H5Gclose(dg);
-    if (version >= 3) {
+    {
       const std::uint64_t computed = tDigest;
       unsigned long long stored = 0;
       if (r.rows(f, "checksum", 1) != 1) throw InputError(path + ": 'checksum' is not a scalar");

@@ -10,7 +10,7 @@
 
 namespace thicket {
 
-constexpr int kCheckpointVersion = 6;  // 2: rigidity records; 3: the reused factor's matrix; 4: spring_dt; 5: particle labels; 6: the pair list built ahead (2-5 still read)
+constexpr int kCheckpointVersion = 7;  // the only version read; another is refused with a message
 
 struct LoopState {
   long step = 0;

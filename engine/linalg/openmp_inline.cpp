@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include <atomic>
+#include <string>
 
 namespace {
 
@@ -43,5 +44,13 @@ bool blasUsesOpenmp() {
 
 void setOpenmpInline(bool on) { inlineRegions.store(on, std::memory_order_relaxed); }
 bool openmpInline() { return inlineRegions.load(std::memory_order_relaxed); }
+
+std::string openmpRegionsPath() {
+  using Entry = void (*)(void (*)(void*), void*, unsigned, unsigned);
+  const auto resolved = reinterpret_cast<Entry>(dlsym(RTLD_DEFAULT, "GOMP_parallel"));
+  if (resolved != &GOMP_parallel) return "libgomp's (this program's GOMP_parallel is not the one resolved)";
+  if (!openmpInline()) return "libgomp's (through this program's GOMP_parallel: several solver threads, BLAS on OpenMP)";
+  return "inline (this program's GOMP_parallel)";
+}
 
 }  // namespace thicket

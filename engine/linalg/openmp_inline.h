@@ -1,11 +1,19 @@
-// CHOLMOD's OpenMP regions, run inline. Debian's CHOLMOD opens an OpenMP parallel region per supernode
-// (clearing maps, scattering, zeroing) with num_threads(4). Even capped at one thread, libgomp builds a
-// team and wakes all waiters with a futex system call at the end of each region: about 4 000 system
-// calls per S2 factorisation, a third of its time (bench/README.md). With inline regions switched on, this
-// program's own GOMP_parallel (the one entry point libcholmod imports) calls the region's body on the
-// calling thread, as a team of one, which the OpenMP standard permits for any region. Switched off, it
-// forwards to libgomp. The parallelism CHOLMOD has is in BLAS (OpenBLAS's own threads), not here.
+// This program's GOMP_parallel, which takes the place of libgomp's for libcholmod.
+// - Replaces: GOMP_parallel, the one OpenMP entry point Debian's libcholmod imports (GCC lowers every
+//   `#pragma omp parallel` to it). The definition in the program wins over libgomp's at symbol resolution.
+// - Why: CHOLMOD opens a parallel region per supernode (clearing maps, scattering, zeroing) with
+//   num_threads(4); even capped at one thread, libgomp builds a team and ends each region with a futex
+//   wake-all, about 4 000 system calls per S2 factorisation, a third of its time.
+// - What it does: with inline regions on, the region's body runs once on the calling thread, a team of one,
+//   which the OpenMP standard permits for any region; off, it forwards to libgomp's. CHOLMOD's parallelism
+//   is in BLAS (OpenBLAS's own threads), not in these regions.
+// - Gain: the S2 factorisation 1.48-1.49x faster, a whole S2 step 1.31-1.33x (1 thread, two alternating
+//   rounds; docs/performance.md), the same bits.
+// - If a library update breaks it: OpenmpInline.RegionRunsOnceOnTheCallingThread and
+//   OpenmpInline.FactorIsBitIdenticalToLibgomps (tests/test_solver.cpp) fail, and scene.resolved.toml says
+//   "libgomp's" (openmpRegionsPath below) where it said "inline".
 #pragma once
+#include <string>
 
 namespace thicket {
 
@@ -15,5 +23,8 @@ void setOpenmpInline(bool on);
 // True when the BLAS in the process threads through OpenMP (or is not OpenBLAS, so it might).
 bool blasUsesOpenmp();
 bool openmpInline();
+// The startup check, for scene.resolved.toml: which GOMP_parallel the process resolves and whether the
+// regions run inline ("inline (this program's GOMP_parallel)", "libgomp's (...)").
+std::string openmpRegionsPath();
 
 }  // namespace thicket

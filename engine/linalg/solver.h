@@ -38,16 +38,9 @@ struct CholmodOptions {
   std::string method = "supernodal";  // "supernodal", "simplicial" or "auto" (CHOLMOD chooses by flops/nnz)
   std::string ordering = "default";   // "default" (CHOLMOD: AMD, METIS too if AMD fills badly), "amd", "metis", "nesdis"
   double relax = 1.0;                 // supernode amalgamation: CHOLMOD's nrelax x relax, zrelax[1,2] x relax
-  // supernodal: hand CHOLMOD the matrix permuted once per pattern, as the lower triangle (same factor, bit for
-  // bit, without CHOLMOD's two transposes per factorisation); false: the upper triangle and CHOLMOD's ordering
-  bool permuteOnce = true;
 };
 std::unique_ptr<LinearSolver> makeCholmodSolver(const CholmodOptions& options = {});
 std::unique_ptr<LinearSolver> makeDenseSolver();
-
-// Reads of CHOLMOD's clock on this thread so far: its statistics' clock is a stand-in that returns 0
-// (solver_cholmod.cpp); the count shows that CHOLMOD's reads reach it.
-long cholmodClockReads();
 
 // "CHOLMOD x.y.z" for --version.
 std::string cholmodVersion();

@@ -9,25 +9,7 @@
 
 #include "engine/linalg/solver.h"
 
-namespace {
-thread_local long clockReads = 0;
-}
-
-// CHOLMOD's clock. Debian's libcholmod reads SuiteSparse_time before and after every BLAS call of a
-// supernodal factorisation, only for its own statistics (cholmod_common's CHOLMOD_CPU_*_TIME), which thicket
-// never reads: about 4 900 reads per S2 factorisation at 31 ns each on the development VM (kvm-clock), 0.15 ms
-// of its 3.5. This definition in the program takes the place of libsuitesparseconfig's, as GOMP_parallel's
-// does in openmp_inline.cpp: it counts the reads on the calling thread and returns 0, so those statistics
-// read zero. Nothing in CHOLMOD's arithmetic depends on them: an S2 run gives the same bits (bench/README.md,
-// ninth pass), and tests/test_solver.cpp checks that the reads reach this function.
-extern "C" double SuiteSparse_time(void) {
-  ++clockReads;
-  return 0.0;
-}
-
 namespace thicket {
-
-long cholmodClockReads() { return clockReads; }
 
 namespace {
 
@@ -96,7 +78,7 @@ class CholmodSolver final : public LinearSolver {
   // Supernodal (the default): CHOLMOD's ordering is computed once per pattern, and the matrix is handed over
   // already permuted, as the lower triangle, with the natural ordering. cholmod_factorize then factorises it
   // as it is; given the upper triangle and an ordering it forms A(p,p) by two transposes at every
-  // factorisation (5 % of an S2 step). Same factor, bit for bit (tests/test_solver.cpp).
+  // factorisation (5 % of an S2 step). The same factor (tests/test_solver.cpp).
   void analyze(const SparsePattern& p) override {
     release();
     a_ = cholmod_allocate_sparse(p.n, p.n, p.nnz(), 1, 1, 1, CHOLMOD_REAL, &c_);  // upper triangle
@@ -106,7 +88,7 @@ class CholmodSolver final : public LinearSolver {
     std::memset(a_->x, 0, sizeof(double) * p.nnz());
     l_ = cholmod_analyze(a_, &c_);
     if (!l_) throw std::runtime_error("CHOLMOD symbolic analysis failed");
-    if (!l_->is_super || !options_.permuteOnce) return;  // simplicial: CHOLMOD's own path
+    if (!l_->is_super) return;  // simplicial: CHOLMOD's own path
     const int n = p.n;
     const int* perm = static_cast<const int*>(l_->Perm);
     perm_.assign(perm, perm + n);
@@ -193,7 +175,7 @@ class CholmodSolver final : public LinearSolver {
 
   CholmodOptions options_;
   cholmod_common c_{};
-  cholmod_sparse* a_ = nullptr;      // upper triangle: CHOLMOD's own path (simplicial, or permuteOnce off)
+  cholmod_sparse* a_ = nullptr;      // upper triangle: CHOLMOD's own path (simplicial)
   cholmod_sparse* lower_ = nullptr;  // supernodal: A(p,p), lower triangle (analyze)
   std::vector<int> perm_, slot_;     // CHOLMOD's ordering p; position of each upper entry in lower_
   cholmod_factor* l_ = nullptr;

@@ -75,7 +75,7 @@ void Dynamics<D>::listAfterMove(double strainStep) {
   skinUsedBefore_ = used;
   if (used >= criterion_.skin) {  // used up before a list built ahead came
     relist();
-  } else if (ahead_.steps() == 0 && lookahead_ && !iterative_.enabled && reuse_.maxEvaluations == 1 &&
+  } else if (ahead_.steps() == 0 && lookahead_ && !iterative_.enabled &&
              used + kLookaheadMargin * (kLookaheadSteps + 1) * rise >= criterion_.skin) {
     buildListAhead({kLookaheadSteps, packing_.position, std::vector<Vec3>(packing_.size(), Vec3::Zero()),
                     packing_.box.offset, 0.0});
@@ -101,7 +101,6 @@ void Dynamics<D>::switchToListAhead() {
   adoptList(std::move(made.list), std::move(made.layout), std::move(drift), strain);
   solver_ = std::move(made.solver);  // its symbolic analysis is the new pattern's
   analysed_ = true;
-  factorCurrent_ = false;
   ++analyses_;
   ++builtAhead_;
 }
@@ -121,13 +120,6 @@ void Dynamics<D>::analyseDirect() {
   solver_->analyze(layout_.pattern);
   analysed_ = true;
   ++analyses_;
-  factorCurrent_ = false;
-  if (!pendingFactor_.empty() && pendingFactor_.size() == values_.size() && reuse_.maxEvaluations > 1) {
-    // the factor a resumed run had: the same matrix gives the same factor, bit for bit
-    const std::vector<double> restored = std::move(pendingFactor_);
-    if (factorizeValues(restored)) factorAge_ = pendingAge_;
-  }
-  pendingFactor_.clear();
 }
 
 template <int D>
@@ -142,22 +134,10 @@ void Dynamics<D>::refreshCsr() {
 }
 
 template <int D>
-bool Dynamics<D>::factorizeValues(const std::vector<double>& values) {
-  Timers::Scope t(timers_, Region::kFactorisation);
-  if (!preEvalCaptured_) {
-    preEvalValues_ = std::move(factorValues_);
-    preEvalCaptured_ = true;
-  }
-  factorCurrent_ = solver_->factorize(values);
-  factorAge_ = 0;
-  ++counts_.factorisations;
-  if (factorCurrent_ && reuse_.maxEvaluations > 1) factorValues_ = values;
-  return factorCurrent_;
-}
-
-template <int D>
 bool Dynamics<D>::factorize() {
-  return factorizeValues(values_);
+  Timers::Scope t(timers_, Region::kFactorisation);
+  ++counts_.factorisations;
+  return solver_->factorize(values_);
 }
 
 template <int D>
@@ -179,19 +159,6 @@ bool Dynamics<D>::solveVelocityColumns() {
     if (solveByBlockJacobiCg()) return true;
     ++counts_.fallbacks;  // redo this evaluation's solve by Cholesky
     if (!analysed_) analyseDirect();
-  } else if (reuse_.maxEvaluations > 1 && factorCurrent_ && factorAge_ < reuse_.maxEvaluations) {
-    Timers::Scope t(timers_, Region::kIterative);
-    refreshCsr();
-    sol_.resize(rhs_.size());
-    const PcgResult r = preconditionedCg(csr_, values_, *solver_, rhs_.data(), sol_.data(), 2,
-                                         reuse_.tolerance, reuse_.maxIterations, pcg_);
-    ++counts_.iterativeSolves;
-    counts_.iterations += r.iterations;
-    if (r.converged) {
-      ++factorAge_;
-      return true;
-    }
-    ++counts_.fallbacks;
   }
   return factorize() && solveOnNewFactor();
 }
@@ -199,7 +166,6 @@ bool Dynamics<D>::solveVelocityColumns() {
 template <int D>
 bool Dynamics<D>::solveOnNewFactor() {
   solve(rhs_, sol_, 2);
-  factorAge_ = 1;
   return true;
 }
 
@@ -214,19 +180,6 @@ template <int D>
 Evaluation Dynamics<D>::evaluate(const FlowControl& flow, bool fullStress) {
   Evaluation ev;
   const int n = packing_.size(), m = D * n;
-  if (reuse_.maxEvaluations > 1) {  // the factor state this evaluation starts from, for saveState
-    movedSinceEvaluation_ = false;
-    preEvalCaptured_ = true;
-    preEvalAge_ = factorAge_;
-    if (!pendingFactor_.empty()) {
-      preEvalValues_ = pendingFactor_;
-      preEvalAge_ = pendingAge_;
-    } else if (!(analysed_ && factorCurrent_)) {
-      preEvalValues_.clear();
-    } else {
-      preEvalCaptured_ = false;  // factorValues_ until a factorisation in this evaluation replaces it
-    }
-  }
   assemble();
   auto rightHandSides = [&] {
     Timers::Scope t(timers_, Region::kContacts);  // contact and lubrication forces, gathered per particle
@@ -237,9 +190,8 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow, bool fullStress) {
   };
   // A new factor at every evaluation (the 2D default): the right-hand sides do not depend on it, so they
   // are computed beside the serial factorisation (the same bits; bench/README.md, "fifth pass"), which
-  // stays on this thread with the solve after it ("seventh pass"); with --active-wait the worker then
-  // spins beside both (serialBeside, serialPhase; "sixth pass").
-  const bool factorEveryEvaluation = !iterative_.enabled && reuse_.maxEvaluations == 1;
+  // stays on this thread with the solve after it.
+  const bool factorEveryEvaluation = !iterative_.enabled;
   bool factored = false;
   if (factorEveryEvaluation) {
     serialBeside([&] { factored = factorize(); }, rightHandSides);
@@ -254,7 +206,7 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow, bool fullStress) {
     }
   bool solved = false;
   if (factorEveryEvaluation) {  // conjugate gradients run parallel loops: nothing may spin beside them
-    serialPhase([&] { solved = factored && solveOnNewFactor(); });
+    solved = factored && solveOnNewFactor();
   } else {
     solved = solveVelocityColumns();
   }
@@ -315,7 +267,6 @@ double Dynamics<D>::maxSlidingSpeed(double rate) const {
 
 template <int D>
 void Dynamics<D>::advance(double dt, double rate) {
-  movedSinceEvaluation_ = true;
   const int n = packing_.size();
   time_ += dt;
   packing_.strain += rate * dt;
@@ -338,7 +289,6 @@ void Dynamics<D>::advance(double dt, double rate) {
 
 template <int D>
 void Dynamics<D>::predict(double dt, double rate) {
-  movedSinceEvaluation_ = true;
   const int n = packing_.size();
   start_.x = packing_.position;
   start_.U = U_;
@@ -361,7 +311,6 @@ void Dynamics<D>::predict(double dt, double rate) {
 
 template <int D>
 void Dynamics<D>::correct(double dt, double rateMinus, double ratePlus) {
-  movedSinceEvaluation_ = true;
   const int n = packing_.size();
   const double rate = 0.5 * (rateMinus + ratePlus);
   // strain and offset at the average rate, from the start of the step
@@ -403,18 +352,6 @@ DynamicsState Dynamics<D>::saveState() const {
   s.pairs = pairs_;
   s.skinUsedBefore = skinUsedBefore_;
   s.lookahead = ahead_.snapshot();  // a resumed run builds the same list again
-  if (reuse_.maxEvaluations > 1) {
-    if (!movedSinceEvaluation_) {  // evaluated here: the resumed run evaluates here again
-      s.factorValues = preEvalCaptured_ ? preEvalValues_ : factorValues_;
-      s.factorAge = preEvalAge_;
-    } else if (!pendingFactor_.empty()) {
-      s.factorValues = pendingFactor_;
-      s.factorAge = pendingAge_;
-    } else if (analysed_ && factorCurrent_) {
-      s.factorValues = factorValues_;
-      s.factorAge = factorAge_;
-    }
-  }
   return s;
 }
 
@@ -438,11 +375,6 @@ void Dynamics<D>::restoreState(DynamicsState s) {
   layout_ = BlockLayout<D>::build(pairs_.list, n);
   analysed_ = false;
   csrCurrent_ = false;
-  factorCurrent_ = false;
-  pendingFactor_ = std::move(s.factorValues);
-  pendingAge_ = s.factorAge;
-  movedSinceEvaluation_ = true;
-  preEvalCaptured_ = false;
   u_.assign(n, Vec3::Zero());
   U_ = W_ = u_;
   columns_.resize(n);

@@ -24,16 +24,6 @@ struct FlowControl {
   double rate = 0;    // imposed shear rate (rate control), units of sigma0/eta0
 };
 
-// Factorising less often (bench/README.md, "Factor reuse"): a factor serves up to maxEvaluations velocity
-// evaluations; the ones after the first solve by conjugate gradients preconditioned with it (engine/linalg/pcg.h).
-// A solve that misses the tolerance within maxIterations refactorises at once. The factor's matrix goes into
-// the checkpoint, so a resumed run continues bit for bit.
-struct FactorReuse {
-  int maxEvaluations = 1;  // 1: factorise at every evaluation (direct solves only)
-  double tolerance = 1e-8;  // ||b - R x|| / ||b|| per right-hand side
-  int maxIterations = 6;
-};
-
 // Conjugate gradients preconditioned by the diagonal blocks (solver.linear = "cg"; bench/README.md,
 // "third pass"): no factorisation at all while each solve meets the tolerance within
 // maxIterations; one that does not is redone by a Cholesky factorisation in the same evaluation. Stateless
@@ -84,7 +74,6 @@ class Dynamics {
   long analyses() const { return analyses_; }
   double factorNonzeros() const { return solver_->factorNonzeros(); }
   long rebuilds() const { return rebuilds_; }
-  void setFactorReuse(const FactorReuse& r) { reuse_ = r; }
   // The pair list built ahead (engine/physics/list_ahead.h; on by default, for direct solves with a factor at every
   // evaluation): when, at the rate of the last step, the list would use up its skin within
   // kLookaheadMargin x (kLookaheadSteps + 1) steps, the next one is built from the positions of now, beside
@@ -125,8 +114,7 @@ class Dynamics {
   void buildListAhead(typename ListAhead<D>::Snapshot s);
   void switchToListAhead();
   double maxSlidingSpeed(double shearRate) const;
-  bool factorizeValues(const std::vector<double>& values);
-  bool solveVelocityColumns();  // R_FU sol = rhs for both columns, by a new factor or by PCG on the last one
+  bool solveVelocityColumns();  // R_FU sol = rhs for both columns: conjugate gradients, else a new factor
   bool solveByBlockJacobiCg();  // the same by solver.linear = "cg"; false: not converged
   bool solveOnNewFactor();      // both columns on the factor just made
   void analyseDirect();         // CHOLMOD's symbolic analysis of the current pattern
@@ -151,16 +139,7 @@ class Dynamics {
     PairSet pairs;
     double offset = 0;
   } start_;
-  FactorReuse reuse_;
   SolverCounts counts_;
-  std::vector<double> factorValues_, pendingFactor_;  // the factor's matrix; one restored from a checkpoint
-  long factorAge_ = 0, pendingAge_ = 0;               // evaluations the current factor has served
-  bool factorCurrent_ = false;                        // a factor of the current pattern exists
-  // The factor as it was before the last evaluation: a checkpoint taken after an evaluation, before the
-  // move (end of run, signal), must let the resumed run redo that evaluation with the same factor.
-  std::vector<double> preEvalValues_;
-  long preEvalAge_ = 0;
-  bool preEvalCaptured_ = false, movedSinceEvaluation_ = true;
   PcgScratch pcg_;
   IterativeSolve iterative_;
   std::unique_ptr<LinearSolver> jacobi_;

@@ -22,8 +22,6 @@ struct DynamicsState {
   long rebuilds = 0, analyses = 0;
   std::vector<Vec3> drift;
   PairSet pairs;  // scalars and touch lists are rebuilt from the list and the radii
-  std::vector<double> factorValues;  // factor reuse: the matrix of the current factor (empty: none)
-  long factorAge = 0;
   ListAheadState lookahead;   // a resumed run builds the same list again
   double skinUsedBefore = 0;  // the current list's skin used after the last move
 };

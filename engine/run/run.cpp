@@ -140,7 +140,7 @@ int runScene(Scene s, const RunOptions& o) {
   // In 3D conjugate gradients beat the factorisation at every size and setting measured (N = 200 fresh to
   // S3, 1 and 2 threads: 2.1-6.2x up to N = 500, 11-13x on S3); in 2D Cholesky stays faster (S2 1.2x;
   // bench/README.md, "fourth pass").
-  if (s.solver_linear == "auto") s.solver_linear = p.dimension == 3 && s.factor_reuse == 1 ? "cg" : "cholesky";
+  if (s.solver_linear == "auto") s.solver_linear = p.dimension == 3 ? "cg" : "cholesky";
   const ChiWeights weights = chiWeightsOf(s);  // reads the jamming table: bad input stops here
   if (!o.resume && !o.overwrite && fs::exists(fs::path(o.outDir) / "rheo.h5"))
     throw InputError(o.outDir + ": holds an earlier run (rheo.h5): continue it with --resume " + o.outDir +

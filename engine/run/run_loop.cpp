@@ -19,6 +19,7 @@
 #include "engine/physics/dynamics.h"
 #include "engine/io/h5_writer.h"
 #include "engine/io/json.h"
+#include "engine/linalg/openmp_inline.h"
 #include "engine/core/errors.h"
 #include "engine/analysis/pebble_game.h"
 #include "engine/run/records.h"
@@ -39,12 +40,13 @@ std::string engineNotes(const Scene& s, const Model& m, int D, const RunOptions&
   std::snprintf(b, sizeof b,
                 "\n# --- chosen by the engine (comments; not keys) ---\n"
                 "# unknowns per particle: %d\n# threads: %d (TBB kernels), %d (--solver-threads); CHOLMOD OpenMP limit %s, BLAS %s\n"
+                "# CHOLMOD's OpenMP regions: %s\n"
                 "# solver: %s\n"
                 "# stiffness used: kn = %.10g F0/a (kn_scaling = \"%s\")\n"
                 "# friction machinery: %s\n"
                 "# out-of-plane unknowns: %s\n",
                 D, o.threads, o.solverThreads, std::getenv("OMP_THREAD_LIMIT") ? std::getenv("OMP_THREAD_LIMIT") : "unset",
-                std::getenv("OPENBLAS_NUM_THREADS") ? std::getenv("OPENBLAS_NUM_THREADS") : "unset",
+                std::getenv("OPENBLAS_NUM_THREADS") ? std::getenv("OPENBLAS_NUM_THREADS") : "unset", openmpRegionsPath().c_str(),
                 s.solver_linear == "cg" ? "block-Jacobi conjugate gradients (solver.linear), Cholesky when a solve misses solver.cg_tolerance"
                                         : "CHOLMOD Cholesky (solver.method, solver.ordering), symbolic analysis reused while the pair list lasts",
                 m.kn,
@@ -67,7 +69,6 @@ class RunLoop {
         dyn_(std::move(packing), model, makeCholmodSolver({s.solver_method, s.solver_ordering, s.supernode_relax}), s.pair_skin, &timers_),
         flow_{s.control == "stress", s.stress / (6 * M_PI), s.rate},
         stiffness_{model.kn, s.target_overlap} {
-    dyn_.setFactorReuse(FactorReuse{static_cast<int>(s.factor_reuse), s.pcg_tolerance, static_cast<int>(s.pcg_max_iterations)});
     dyn_.setIterativeSolve(IterativeSolve{s.solver_linear == "cg", s.cg_tolerance, static_cast<int>(s.cg_max_iterations)});
     const std::string resolved = resolvedToml(s) + engineNotes(s, model, D, o);
     std::ofstream f(o.outDir + "/scene.resolved.toml");
