@@ -232,7 +232,7 @@ int analyzeRun(FinishedRun r, const Scene& s, const std::string& outDir, const s
   putSMaxMedian(j, r.rigidityStrain, r.sMaxFraction, transientEnd, 1e-9);
   j.number("alpha", options.weights.alpha).number("beta", options.weights.beta).string("z_average", s.z_average);
   j.integer("rattler_contacts", s.rattler_contacts).integer("census_records", static_cast<long>(census.size()));
-  if (!j.writeAtomically(outDir + "/summary.json")) throw std::runtime_error(outDir + "/summary.json: cannot write");
+  j.writeAtomically(outDir + "/summary.json");
   std::printf("analyzed %s (%s, %dD, N = %d): %zu census records\n", r.source.c_str(), r.code.c_str(), r.dimension,
               r.particles, census.size());
   if (eta.ok) std::printf("eta_r = %.6g +- %.3g\n", eta.value, eta.error);

@@ -167,7 +167,7 @@ int fitCommand(const FitRequest& request) {
   j.string("landscape", "landscape.h5");
   const std::string jsonPath = (fs::path(dir) / "fit.json").string();
   writeLandscapes((fs::path(dir) / "landscape.h5").string(), axes.alpha, axes.beta, mus, losses);
-  if (!j.writeAtomically(jsonPath)) throw std::runtime_error(jsonPath + ": cannot write");
+  j.writeAtomically(jsonPath);
   std::printf("%-6s %8s %8s %8s %8s %8s %8s %8s %8s\n", "mu", "alpha0", "+-", "beta0", "+-", "alpha", "beta", "1/2d", "1/Z_J");
   for (size_t k = 0; k < mus.size(); ++k)
     std::printf("%-6g %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f\n", mus[k], first[k].alpha0, first[k].alphaErr,

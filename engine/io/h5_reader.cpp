@@ -6,48 +6,36 @@
 #include <cstdio>
 
 #include "engine/core/errors.h"
+#include "engine/io/hdf5_handle.h"
 
 namespace thicket {
 namespace {
 
-struct File {
-  hid_t id;
-  ~File() {
-    if (id >= 0) H5Fclose(id);
-  }
-};
-
 // Opens for reading, as a SWMR reader first (a file left open for writing by a killed run reads too).
-hid_t openForReading(const std::string& path) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+H5Handle openForReading(const std::string& path) {
+  quietHdf5Errors();
   hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
   if (id < 0) id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (id < 0) throw InputError(path + ": not a readable HDF5 file");
-  return id;
+  return h5File(id);
 }
 
 template <typename T>
 T readAttribute(hid_t object, const char* name, hid_t type, T fallback) {
   if (H5Aexists(object, name) <= 0) return fallback;
-  const hid_t a = H5Aopen(object, name, H5P_DEFAULT);
+  const H5Handle a = h5Attribute(H5Aopen(object, name, H5P_DEFAULT));
   T v = fallback;
-  if (a >= 0) {
-    H5Aread(a, type, &v);
-    H5Aclose(a);
-  }
+  if (a.valid()) H5Aread(a, type, &v);
   return v;
 }
 
 template <typename T>
 std::vector<T> readAll(hid_t parent, const std::string& name, hid_t type, const std::string& path) {
-  const hid_t d = H5Dopen2(parent, name.c_str(), H5P_DEFAULT);
-  if (d < 0) throw InputError(path + ": no dataset " + name + " (not a thicket traj.h5?)");
-  const hid_t s = H5Dget_space(d);
-  const hssize_t n = H5Sget_simple_extent_npoints(s);
-  H5Sclose(s);
+  const H5Handle d = h5Dataset(H5Dopen2(parent, name.c_str(), H5P_DEFAULT));
+  if (!d.valid()) throw InputError(path + ": no dataset " + name + " (not a thicket traj.h5?)");
+  const hssize_t n = H5Sget_simple_extent_npoints(h5Space(H5Dget_space(d)));
   std::vector<T> v(n > 0 ? n : 0);
   const herr_t st = n > 0 ? H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) : 0;
-  H5Dclose(d);
   if (st < 0) throw InputError(path + ": cannot read " + name);
   return v;
 }
@@ -55,14 +43,14 @@ std::vector<T> readAll(hid_t parent, const std::string& name, hid_t type, const 
 }  // namespace
 
 TrajContacts readTrajContacts(const std::string& path, long snapshot) {
-  File f{openForReading(path)};
+  const H5Handle f = openForReading(path);
   TrajContacts t;
   t.list.source = path;
-  t.list.particles = static_cast<int>(readAll<double>(f.id, "particles/trajectory/radius", H5T_NATIVE_DOUBLE, path).size());
+  t.list.particles = static_cast<int>(readAll<double>(f, "particles/trajectory/radius", H5T_NATIVE_DOUBLE, path).size());
   for (;; ++t.snapshots) {
     char name[32];
     std::snprintf(name, sizeof name, "contacts/%06ld", t.snapshots);
-    if (H5Lexists(f.id, "contacts", H5P_DEFAULT) <= 0 || H5Lexists(f.id, name, H5P_DEFAULT) <= 0) break;
+    if (H5Lexists(f, "contacts", H5P_DEFAULT) <= 0 || H5Lexists(f, name, H5P_DEFAULT) <= 0) break;
   }
   if (t.snapshots == 0) throw InputError(path + ": no contact snapshots under /contacts");
   t.snapshot = snapshot < 0 ? t.snapshots + snapshot : snapshot;
@@ -71,15 +59,11 @@ TrajContacts readTrajContacts(const std::string& path, long snapshot) {
                      std::to_string(t.snapshots) + ")");
   char name[32];
   std::snprintf(name, sizeof name, "contacts/%06ld", t.snapshot);
-  const hid_t g = H5Gopen2(f.id, name, H5P_DEFAULT);
+  const H5Handle g = h5Group(H5Gopen2(f, name, H5P_DEFAULT));
+  if (!g.valid()) throw InputError(path + ": cannot open " + name);
   const std::vector<int> i = readAll<int>(g, "i", H5T_NATIVE_INT, path), j = readAll<int>(g, "j", H5T_NATIVE_INT, path),
                          state = readAll<int>(g, "state", H5T_NATIVE_INT, path);
-  const hid_t a = H5Aopen(g, "strain", H5P_DEFAULT);
-  if (a >= 0) {
-    H5Aread(a, H5T_NATIVE_DOUBLE, &t.strain);
-    H5Aclose(a);
-  }
-  H5Gclose(g);
+  t.strain = readAttribute<double>(g, "strain", H5T_NATIVE_DOUBLE, t.strain);
   if (i.size() != j.size() || i.size() != state.size()) throw InputError(path + ": " + name + ": i, j, state differ in length");
   for (size_t k = 0; k < i.size(); ++k) {
     if (i[k] < 0 || j[k] < 0 || i[k] >= t.list.particles || j[k] >= t.list.particles || i[k] == j[k])
@@ -87,24 +71,24 @@ TrajContacts readTrajContacts(const std::string& path, long snapshot) {
                        std::to_string(i[k]) + ", " + std::to_string(j[k]));
     t.list.contacts.push_back({i[k], j[k], bondsOfState(state[k])});
   }
-  const std::vector<double> edges = readAll<double>(f.id, "particles/trajectory/box/edges/value", H5T_NATIVE_DOUBLE, path);
+  const std::vector<double> edges = readAll<double>(f, "particles/trajectory/box/edges/value", H5T_NATIVE_DOUBLE, path);
   t.monolayer = edges.size() >= static_cast<size_t>(9 * (t.snapshot + 1)) && edges[9 * t.snapshot + 4] == 0.0;
   return t;
 }
 
 StoredObservables readObservables(const std::string& path, const std::vector<std::string>& names) {
-  File f{openForReading(path)};
+  const H5Handle f = openForReading(path);
   StoredObservables o;
   bool first = true;
   for (const std::string& n : names) {
     const std::string group = "observables/" + n;
-    if (H5Lexists(f.id, "observables", H5P_DEFAULT) <= 0) throw InputError(path + ": no /observables (not a rheo.h5?)");
-    if (H5Lexists(f.id, group.c_str(), H5P_DEFAULT) <= 0) continue;
-    std::vector<double> v = readAll<double>(f.id, group + "/value", H5T_NATIVE_DOUBLE, path);
+    if (H5Lexists(f, "observables", H5P_DEFAULT) <= 0) throw InputError(path + ": no /observables (not a rheo.h5?)");
+    if (H5Lexists(f, group.c_str(), H5P_DEFAULT) <= 0) continue;
+    std::vector<double> v = readAll<double>(f, group + "/value", H5T_NATIVE_DOUBLE, path);
     if (first) {
-      const std::vector<long long> step = readAll<long long>(f.id, group + "/step", H5T_NATIVE_LLONG, path);
+      const std::vector<long long> step = readAll<long long>(f, group + "/step", H5T_NATIVE_LLONG, path);
       o.step.assign(step.begin(), step.end());
-      o.time = readAll<double>(f.id, group + "/time", H5T_NATIVE_DOUBLE, path);
+      o.time = readAll<double>(f, group + "/time", H5T_NATIVE_DOUBLE, path);
       first = false;
     }
     // a killed writer may leave one series a record longer than another: keep the common records
@@ -121,30 +105,28 @@ StoredObservables readObservables(const std::string& path, const std::vector<std
 }
 
 std::vector<ContactNetwork> readContactNetworks(const std::string& path, int* particles) {
-  File f{openForReading(path)};
-  const int n = static_cast<int>(readAll<double>(f.id, "particles/trajectory/radius", H5T_NATIVE_DOUBLE, path).size());
+  const H5Handle f = openForReading(path);
+  const int n = static_cast<int>(readAll<double>(f, "particles/trajectory/radius", H5T_NATIVE_DOUBLE, path).size());
   if (particles) *particles = n;
   std::vector<ContactNetwork> out;
-  if (H5Lexists(f.id, "contacts", H5P_DEFAULT) <= 0) return out;
+  if (H5Lexists(f, "contacts", H5P_DEFAULT) <= 0) return out;
   for (long k = 0;; ++k) {
     char name[32];
     std::snprintf(name, sizeof name, "contacts/%06ld", k);
-    if (H5Lexists(f.id, name, H5P_DEFAULT) <= 0) break;
-    const hid_t g = H5Gopen2(f.id, name, H5P_DEFAULT);
-    if (g < 0) break;
+    if (H5Lexists(f, name, H5P_DEFAULT) <= 0) break;
+    const H5Handle g = h5Group(H5Gopen2(f, name, H5P_DEFAULT));
+    if (!g.valid()) break;
     ContactNetwork c;
     try {
       c.i = readAll<int>(g, "i", H5T_NATIVE_INT, path);
       c.j = readAll<int>(g, "j", H5T_NATIVE_INT, path);
       c.state = readAll<int>(g, "state", H5T_NATIVE_INT, path);
     } catch (const InputError&) {  // a snapshot a killed run left half written ends the list
-      H5Gclose(g);
       break;
     }
     c.step = readAttribute<long long>(g, "step", H5T_NATIVE_LLONG, 0);
     c.time = readAttribute<double>(g, "time", H5T_NATIVE_DOUBLE, 0.0);
     c.strain = readAttribute<double>(g, "strain", H5T_NATIVE_DOUBLE, 0.0);
-    H5Gclose(g);
     if (c.i.size() != c.j.size() || c.i.size() != c.state.size())
       throw InputError(path + ": " + name + ": i, j, state differ in length");
     for (std::size_t p = 0; p < c.i.size(); ++p)

@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "engine/io/atomic_file.h"
+#include "engine/io/hdf5_handle.h"
+
 namespace thicket {
 namespace {
 
@@ -65,7 +68,7 @@ void h5mdHeader(hid_t file, const std::string& version) {
 
 ObservableWriter::ObservableWriter(const std::string& path, const std::vector<std::string>& names,
                                    const std::string& scene, const std::string& version) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  quietHdf5Errors();
   // SWMR (single writer, multiple readers) needs the latest file format; readers open the file with
   // h5py.File(path, "r", libver="latest", swmr=True) while the run goes on.
   const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
@@ -109,7 +112,7 @@ void ObservableWriter::append(long step, double time, const std::vector<double>&
 std::unique_ptr<ObservableWriter> ObservableWriter::resume(const std::string& path, const std::vector<std::string>& names,
                                                            const std::string& scene, const std::string& version,
                                                            long records) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  quietHdf5Errors();
   const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
   const hid_t old = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
@@ -237,7 +240,7 @@ void scalarAttribute(hid_t obj, const char* name, hid_t type, const void* value)
 TrajectoryWriter::TrajectoryWriter(const std::string& path, const std::vector<double>& radius,
                                    const std::string& version)
     : n_(static_cast<int>(radius.size())) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  quietHdf5Errors();
   file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (file_ < 0) throw std::runtime_error(path + ": cannot create the HDF5 file");
   h5mdHeader(file_, version);
@@ -262,7 +265,7 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const std::vector<do
 
 std::unique_ptr<TrajectoryWriter> TrajectoryWriter::resume(const std::string& path, const std::vector<double>& radius,
                                                            const std::string& version, long snapshots) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  quietHdf5Errors();
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   bool ok = f >= 0;
   if (ok) {
@@ -363,33 +366,26 @@ namespace thicket {
 
 void writeLandscapes(const std::string& path, const std::vector<double>& alpha, const std::vector<double>& beta,
                      const std::vector<double>& mus, const std::vector<std::vector<double>>& losses) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  const std::string tmp = path + ".tmp";
-  const hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) throw std::runtime_error(tmp + ": cannot create");
-  auto write = [&](hid_t parent, const char* name, const std::vector<double>& v, hsize_t rows, hsize_t cols) {
-    const hsize_t dims[2] = {rows, cols};
-    const hid_t s = H5Screate_simple(cols > 1 ? 2 : 1, dims, nullptr);
-    const hid_t d = H5Dcreate2(parent, name, H5T_NATIVE_DOUBLE, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    const herr_t st = H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-    H5Dclose(d);
-    H5Sclose(s);
-    return st >= 0;
-  };
-  bool ok = write(f, "alpha", alpha, alpha.size(), 1) && write(f, "beta", beta, beta.size(), 1);
-  for (size_t k = 0; ok && k < mus.size(); ++k) {
-    const std::string name = "mu_" + std::to_string(k);
-    const hid_t g = H5Gcreate2(f, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    const hid_t s = H5Screate(H5S_SCALAR);
-    const hid_t a = H5Acreate2(g, "mu", H5T_NATIVE_DOUBLE, s, H5P_DEFAULT, H5P_DEFAULT);
-    H5Awrite(a, H5T_NATIVE_DOUBLE, &mus[k]);
-    H5Aclose(a);
-    H5Sclose(s);
-    ok = write(g, "loss", losses[k], alpha.size(), beta.size());
-    H5Gclose(g);
-  }
-  if (H5Fclose(f) < 0 || !ok) throw std::runtime_error(tmp + ": cannot write (disk full?)");
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot rename");
+  quietHdf5Errors();
+  replaceAtomically(path, [&](const std::string& tmp) {
+    H5Handle f = h5File(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+    if (!f.valid()) throw std::runtime_error(tmp + ": cannot create");
+    auto write = [&](hid_t parent, const char* name, const std::vector<double>& v, hsize_t rows, hsize_t cols) {
+      const hsize_t dims[2] = {rows, cols};
+      const H5Handle s = h5Space(H5Screate_simple(cols > 1 ? 2 : 1, dims, nullptr));
+      const H5Handle d = h5Dataset(H5Dcreate2(parent, name, H5T_NATIVE_DOUBLE, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+      return d.valid() && H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0;
+    };
+    bool ok = write(f, "alpha", alpha, alpha.size(), 1) && write(f, "beta", beta, beta.size(), 1);
+    for (size_t k = 0; ok && k < mus.size(); ++k) {
+      const std::string name = "mu_" + std::to_string(k);
+      const H5Handle g = h5Group(H5Gcreate2(f, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+      const H5Handle s = h5Space(H5Screate(H5S_SCALAR));
+      const H5Handle a = h5Attribute(H5Acreate2(g, "mu", H5T_NATIVE_DOUBLE, s, H5P_DEFAULT, H5P_DEFAULT));
+      ok = a.valid() && H5Awrite(a, H5T_NATIVE_DOUBLE, &mus[k]) >= 0 && write(g, "loss", losses[k], alpha.size(), beta.size());
+    }
+    if (f.close() < 0 || !ok) throw std::runtime_error(tmp + ": cannot write (disk full?)");
+  });
 }
 
 }  // namespace thicket

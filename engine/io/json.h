@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/io/atomic_file.h"
+
 namespace thicket {
 
 class JsonObject {
@@ -41,17 +43,8 @@ class JsonObject {
   }
   std::string text() const { return "{\n" + body_ + "\n}\n"; }
 
-  // write, flush, rename: a reader never sees half a file
-  bool writeAtomically(const std::string& path) const {
-    const std::string tmp = path + ".tmp";
-    {
-      std::ofstream out(tmp);
-      out << text();
-      out.flush();
-      if (!out) return false;
-    }
-    return std::rename(tmp.c_str(), path.c_str()) == 0;
-  }
+  // engine/io/atomic_file.h: a reader never sees half a file. Throws std::runtime_error naming path.
+  void writeAtomically(const std::string& path) const { writeFileAtomically(path, text()); }
 
  private:
   JsonObject& raw(const std::string& key, const std::string& v) {

@@ -1,5 +1,7 @@
 #include "engine/io/packing_io.h"
 
+#include "engine/io/atomic_file.h"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -106,8 +108,7 @@ Packing readPacking(const std::string& path) {
 }
 
 void writeLfdemPacking(const Packing& p, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path + ": cannot write the configuration file");
+  std::ostringstream out;
   const double amin = *std::min_element(p.radius.begin(), p.radius.end());
   int n1 = 0;
   double v1 = 0, v2 = 0;
@@ -121,18 +122,25 @@ void writeLfdemPacking(const Packing& p, const std::string& path) {
       << p.box.lz << ' ' << v1 / V << ' ' << v2 / V << ' ' << p.box.offset << '\n';
   for (int i = 0; i < p.size(); ++i)
     out << p.position[i].x() << ' ' << p.position[i].y() << ' ' << p.position[i].z() << ' ' << p.radius[i] << '\n';
-  if (!out) throw InputError(path + ": write failed");
+  try {
+    writeFileAtomically(path, out.str());
+  } catch (const std::runtime_error& e) {
+    throw InputError(std::string(e.what()) + " (the configuration file)");
+  }
 }
 
 void writeThicketPacking(const Packing& p, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path + ": cannot write the configuration file");
+  std::ostringstream out;
   out << "# thicket-packing 1\n# dimension n lx ly lz offset strain, then x y z a\n" << std::setprecision(17);
   out << p.dimension << ' ' << p.size() << ' ' << p.box.lx << ' ' << p.box.ly << ' ' << p.box.lz << ' '
       << p.box.offset << ' ' << p.strain << '\n';
   for (int i = 0; i < p.size(); ++i)
     out << p.position[i].x() << ' ' << p.position[i].y() << ' ' << p.position[i].z() << ' ' << p.radius[i] << '\n';
-  if (!out) throw InputError(path + ": write failed");
+  try {
+    writeFileAtomically(path, out.str());
+  } catch (const std::runtime_error& e) {
+    throw InputError(std::string(e.what()) + " (the configuration file)");
+  }
 }
 
 }  // namespace thicket

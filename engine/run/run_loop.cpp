@@ -18,6 +18,7 @@
 #include "engine/config/config.h"
 #include "engine/physics/dynamics.h"
 #include "engine/io/h5_writer.h"
+#include "engine/io/atomic_file.h"
 #include "engine/io/json.h"
 #include "engine/linalg/openmp_inline.h"
 #include "engine/core/errors.h"
@@ -71,9 +72,7 @@ class RunLoop {
         stiffness_{model.kn, s.target_overlap} {
     dyn_.setIterativeSolve(IterativeSolve{s.solver_linear == "cg", s.cg_tolerance, static_cast<int>(s.cg_max_iterations)});
     const std::string resolved = resolvedToml(s) + engineNotes(s, model, D, o);
-    std::ofstream f(o.outDir + "/scene.resolved.toml");
-    f << resolved;
-    if (!f) throw std::runtime_error(o.outDir + "/scene.resolved.toml: cannot write (disk full?)");
+    writeFileAtomically(o.outDir + "/scene.resolved.toml", resolved);
     if (resume) {
       dyn_.restoreState(resume->dyn);
       L_ = resume->loop;
@@ -353,7 +352,7 @@ class RunLoop {
     const double seconds = wall();
     attempt("writing summary.json", [&] { writeSummary(seconds); });
     const std::string table = timers_.table(seconds);
-    std::ofstream(o_.outDir + "/timing.txt") << table;
+    attempt("writing timing.txt", [&] { writeFileAtomically(o_.outDir + "/timing.txt", table); });
     std::printf("%s", table.c_str());
     std::printf("status: %s%s%s\nsteps: %ld, strain %.4g, %.1f steps/s\noutput: %s\n", status_.c_str(),
                 reason_.empty() ? "" : " (", reason_.empty() ? "" : (reason_ + ")").c_str(), L_.step,
@@ -385,8 +384,7 @@ class RunLoop {
     j.integer("pair_lists_built_ahead", dyn_.listsBuiltAhead());
     j.integer("pcg_fallbacks", sc.fallbacks);
     j.number("pcg_iterations_mean", sc.iterativeSolves ? static_cast<double>(sc.iterations) / sc.iterativeSolves : 0.0);
-    if (!j.writeAtomically(o_.outDir + "/summary.json"))
-      throw std::runtime_error(o_.outDir + "/summary.json: cannot write (disk full?)");
+    j.writeAtomically(o_.outDir + "/summary.json");
   }
 
   const Scene& s_;

@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "engine/core/thread_environment.h"
+#include "engine/io/atomic_file.h"
 #include "engine/io/json.h"
 #include "engine/core/errors.h"
 #include "engine/core/timing.h"
@@ -47,13 +48,7 @@ std::string shortKey(const std::string& key) { return key.substr(key.rfind('.') 
 std::string baseScenePath(const SweepSpec& spec, const std::string& outDir) {
   if (!spec.sceneFile.empty()) return spec.sceneFile;
   const fs::path p = fs::absolute(fs::path(outDir) / "base.toml");
-  const fs::path tmp = p.string() + "." + std::to_string(getpid());
-  {
-    std::ofstream f(tmp);
-    f << "# the [scene] of " << spec.source << " (written by thicket sweep)\n" << spec.sceneText;
-    if (!f) throw InputError(p.string() + ": cannot write");
-  }
-  fs::rename(tmp, p);
+  writeFileAtomically(p.string(), "# the [scene] of " + spec.source + " (written by thicket sweep)\n" + spec.sceneText);
   return p.string();
 }
 
@@ -169,7 +164,11 @@ class SweepRunner {
       st = code == 1 ? "bad_input" : "crashed";
       JsonObject j;
       j.string("status", st).integer("exit_code", code).string("message", lastLine(dir(k) + "/run.log"));
-      j.writeAtomically(dir(k) + "/sweep_status.json");
+      try {
+        j.writeAtomically(dir(k) + "/sweep_status.json");
+      } catch (const std::exception& e) {  // the point's own files say the rest
+        std::fprintf(stderr, "warning: %s\n", e.what());
+      }
     }
     if (finalStatus(st)) {
       ++done_;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "engine/config/config.h"
+#include "engine/io/atomic_file.h"
 #include "engine/io/csv.h"
 #include "engine/io/json_read.h"
 #include "engine/core/errors.h"
@@ -51,9 +52,7 @@ void writePointTable(const std::string& dir, const SweepSpec& spec, const std::v
     for (const auto& s : p.sets) o << "," << csvField(s.substr(s.find('=') + 1));
     o << "\n";
   }
-  const fs::path tmp = fs::path(dir) / ("points.csv." + std::to_string(getpid()));
-  std::ofstream(tmp) << o.str();
-  fs::rename(tmp, fs::path(dir) / "points.csv");
+  writeFileAtomically((fs::path(dir) / "points.csv").string(), o.str());
 }
 
 std::vector<SweepPoint> readPointTable(const std::string& dir, std::vector<std::string>* keys) {
@@ -137,13 +136,7 @@ long writeSweepSummary(const std::string& dir) {
     for (const auto& l : p.labels) o << "," << csvField(l);
     o << "\n";
   }
-  const fs::path tmp = fs::path(dir) / ("summary.csv." + std::to_string(getpid()));
-  {
-    std::ofstream f(tmp);
-    f << o.str();
-    if (!f) throw std::runtime_error(tmp.string() + ": cannot write (disk full?)");
-  }
-  fs::rename(tmp, fs::path(dir) / "summary.csv");
+  writeFileAtomically((fs::path(dir) / "summary.csv").string(), o.str());
   return static_cast<long>(points.size());
 }
 
