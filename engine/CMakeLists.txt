@@ -14,7 +14,7 @@ set(analysis_SOURCES analysis/analyzer.cpp analysis/collapse_fit.cpp analysis/pe
   analysis/steady_state.cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/jamming_table.cpp)
 set(io_SOURCES io/atomic_file.cpp io/checkpoint.cpp io/contact_list_io.cpp io/h5_reader.cpp io/h5_writer.cpp io/lfdem_output.cpp
   io/packing_io.cpp)
-set(config_SOURCES config/config.cpp config/config_sweep.cpp config/validate_scene.cpp)
+set(config_SOURCES config/defaults.cpp config/config.cpp config/config_sweep.cpp config/validate_scene.cpp)
 set(run_SOURCES run/records.cpp run/run.cpp run/run_loop.cpp)
 set(sweep_SOURCES sweep/sweep.cpp sweep/sweep_collect.cpp)
 set(app_SOURCES app/analyze_command.cpp app/app.cpp app/fit_command.cpp app/rigidity_command.cpp app/threads.cpp)

@@ -1,5 +1,7 @@
 #include "engine/config/config.h"
 
+#include "engine/config/defaults.h"
+
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -205,19 +207,6 @@ void applyOverride(Scene& s, const std::string& kv) {
   walk(s, t, "", "--set " + key);
 }
 
-constexpr double kStressKnDefault = 1000.0 / (6 * M_PI);  // 53.05 F0/a per unit sigma/sigma0
-
-void applyPreset(Scene& s) {
-  const bool lfdem = s.preset == "lfdem";
-  if (!s.given.count("model.einstein")) s.einstein = !lfdem;
-  if (!s.given.count("model.rotational_stresslet")) s.rotational_stresslet = lfdem ? "YM" : "YH";
-  // Stiffness under stress control: LF_DEM's 1000 in its stress units (kn = 1000/(6 pi) per unit sigma/sigma0),
-  // mean overlaps 2-3 % of a radius at every stress; chosen by the attribution of docs/physics-choices.md.
-  if (!s.given.count("contact.kn_scaling")) s.kn_scaling = s.control == "stress" ? "stress" : "none";
-  if (!s.given.count("contact.kn")) s.kn = s.kn_scaling == "stress" ? kStressKnDefault : 2000.0;
-  if (!s.given.count("contact.friction_cap")) s.friction_cap = lfdem ? "mu_fn_minus_f0" : "mu_fn";
-}
-
 std::string formatValue(const Scene& s, const KeyInfo& k) {
   std::ostringstream o;
   o.precision(17);
@@ -259,7 +248,7 @@ Scene sceneFromOverrides(const std::vector<std::string>& overrides) {
   Scene s;
   s.source = "(defaults)";
   for (const auto& kv : overrides) applyOverride(s, kv);
-  applyPreset(s);
+  resolveDefaults(s);
   validateScene(s);
   return s;
 }
@@ -280,7 +269,7 @@ Scene loadScene(const std::string& path, const std::vector<std::string>& overrid
                             "e.g. [run] strain_end, or --set)");
   walk(s, t, "", path);
   for (const auto& kv : overrides) applyOverride(s, kv);
-  applyPreset(s);
+  resolveDefaults(s);
   validateScene(s);
   return s;
 }

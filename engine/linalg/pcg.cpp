@@ -10,9 +10,10 @@ namespace thicket {
 namespace {
 
 // Sums run over fixed chunks of whole block rows, about kChunk values each (engine/core/parallel.h:
-// orderedReduce); 3D runs from 86 particles have two.
+// orderedReduce), added in chunk order: kChunk fixes the last bits of every conjugate-gradient solve (it is
+// not a tuning knob); 3D runs from 86 particles have two chunks.
 constexpr int kChunk = 512;
-constexpr int kGrain = 256;  // rows per task of the product
+constexpr int kGrain = 256;  // rows per task of the product (any value gives the same bits)
 
 void requireWholeBlocks(bool ok) {
   if (!ok) throw std::logic_error("symmetric CSR: the pattern is not made of whole blocks");

@@ -10,6 +10,10 @@
 
 namespace thicket {
 
+// Pairs per partial stress sum. The partial sums are added in chunk order, so this number fixes the last bits
+// of every stress (the regression scenes' stored numbers were made with it); it is not a tuning knob.
+constexpr int kStressChunk = 1024;
+
 namespace {
 
 // The stresslets of listed pair k: S0 from the contact column (and the springs), S1 per unit rate.
@@ -58,7 +62,7 @@ std::pair<PairStress<typename O::T>, PairStress<typename O::T>> sumByOrigin(
   using S = PairStress<typename O::T>;
   using Sums = std::pair<S, S>;  // hydrodynamic, contact
   const Sums none{{O::zero(), O::zero()}, {O::zero(), O::zero()}};
-  return orderedReduce(p.size(), 1024, none, [&](int lo, int hi) {
+  return orderedReduce(p.size(), kStressChunk, none, [&](int lo, int hi) {
     Sums c = none;
     for (int k = lo; k < hi; ++k) {
       const S s = pairStress<O>(p, k, box, x, a, m, v);

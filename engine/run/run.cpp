@@ -11,6 +11,7 @@
 
 #include "engine/io/checkpoint.h"
 #include "engine/config/config.h"
+#include "engine/config/defaults.h"
 #include "engine/physics/packing_generator.h"
 #include "engine/io/packing_io.h"
 #include "engine/run/run_loop.h"
@@ -128,19 +129,16 @@ int runScene(Scene s, const RunOptions& o) {
   if (lmin <= 2 * cut)
     throw InputError(s.locate("system.n") + ": the box (" + std::to_string(lmin) +
                      " a) is too small for the pair cutoff " + std::to_string(cut) + " a: use more particles");
-  // The skin keeps the matrix pattern (and its symbolic analysis) for many steps, but its idle pairs are
-  // explicit zeros that fill the factor. With CHOLMOD's OpenMP regions inline the S2 factorisation follows
-  // the fill: 0.2 and nested dissection make the S2 step 1.20x faster than 0.5 and AMD (median of eight
-  // pairs; bench/README.md, "sixth pass"); in 3D 0.1 (first pass).
-  if (s.pair_skin < 0) s.pair_skin = p.dimension == 2 ? 0.2 : 0.1;
-  if (s.solver_ordering == "auto") s.solver_ordering = p.dimension == 2 ? "nesdis" : "default";
-  // with nested dissection a little amalgamation pays in 2D (factorisation and solve 5 % less); 3D keeps 1
-  if (s.supernode_relax <= 0) s.supernode_relax = p.dimension == 2 ? 1.5 : 1.0;
-  s.pair_skin = std::min(s.pair_skin, 0.999 * (0.5 * lmin - cut));
-  // In 3D conjugate gradients beat the factorisation at every size and setting measured (N = 200 fresh to
-  // S3, 1 and 2 threads: 2.1-6.2x up to N = 500, 11-13x on S3); in 2D Cholesky stays faster (S2 1.2x;
-  // bench/README.md, "fourth pass").
-  if (s.solver_linear == "auto") s.solver_linear = p.dimension == 3 ? "cg" : "cholesky";
+  resolveDefaults(s);  // again: an imported packing may have set system.dimension
+  // The pair list's reach must stay below half the box: a skin the user gave that does not fit is an error;
+  // the default skin shrinks to fit (the resolved scene says so).
+  const double skinFits = 0.999 * (0.5 * lmin - cut);
+  if (s.pair_skin > skinFits) {
+    if (s.given.count("run.pair_skin"))
+      throw InputError(s.locate("run.pair_skin") + ": " + std::to_string(s.pair_skin) + " a does not fit the box (at most " +
+                       std::to_string(skinFits) + " a with " + std::to_string(p.size()) + " particles): use a smaller skin or more particles");
+    s.pair_skin = skinFits;
+  }
   const ChiWeights weights = chiWeightsOf(s);  // reads the jamming table: bad input stops here
   if (!o.resume && !o.overwrite && fs::exists(fs::path(o.outDir) / "rheo.h5"))
     throw InputError(o.outDir + ": holds an earlier run (rheo.h5): continue it with --resume " + o.outDir +

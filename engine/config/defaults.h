@@ -1,0 +1,26 @@
+// The defaults that follow from other keys (the preset, the flow control, the dimension), resolved in one
+// function, each tuned value a named constant with its reason. Keys the user gave are kept; a sentinel value
+// ("auto", a negative skin, a relax <= 0) counts as not given. Idempotent: called when a scene is loaded and
+// again once an imported packing has set system.dimension.
+#pragma once
+#include <cmath>
+
+#include "engine/config/scene.h"
+
+namespace thicket {
+
+// Stiffness under stress control: LF_DEM's 1000 in its stress units, 1000/(6 pi) = 53.05 F0/a per unit
+// sigma/sigma0; mean overlaps 2-3 % of a radius at every stress (docs/physics-choices.md, the attribution).
+constexpr double kStressKnDefault = 1000.0 / (6 * M_PI);
+// Stiffness under rate control (no stress scale to follow), F0/a.
+constexpr double kRateKnDefault = 2000.0;
+// Pair-list skin, units of a: the pattern lasts many steps, but its idle pairs fill the factor; with nested
+// dissection 0.2 made the S2 step 1.20x faster than 0.5 (median of eight pairs); in 3D 0.1.
+constexpr double kPairSkin2D = 0.2, kPairSkin3D = 0.1;
+// CHOLMOD supernode amalgamation: with nested dissection a little pays in 2D (factorisation and solve 5 %
+// less); 3D keeps CHOLMOD's own (1).
+constexpr double kSupernodeRelax2D = 1.5, kSupernodeRelax3D = 1.0;
+
+void resolveDefaults(Scene& s);
+
+}  // namespace thicket
