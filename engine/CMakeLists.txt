@@ -1,7 +1,7 @@
 # One static library per subsystem folder (engine/LAYERS: which folder links which), thicket_engine as
 # all of them together for the tests and benchmarks, and the thicket program from app/main.cpp.
 configure_file(app/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/engine/app/version.h @ONLY)
-# The default jamming table (a copy of ../shared/data/jamming_contact_numbers.csv), compiled in.
+# The default jamming table (a copy of data/jamming_contact_numbers.csv), compiled in.
 file(READ ${CMAKE_SOURCE_DIR}/data/jamming_contact_numbers.csv THICKET_JAMMING_TABLE)
 configure_file(analysis/jamming_table.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/jamming_table.cpp @ONLY)
 

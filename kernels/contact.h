@@ -1,4 +1,4 @@
-// Normal contact: spring and dashpot (physics.md §3.1, §3.2, §3.6; LF_DEM Contact.cpp, ContactDashpot.cpp).
+// Normal contact: spring and dashpot (docs/physics.md §3.1, §3.2, §3.6; LF_DEM Contact.cpp, ContactDashpot.cpp).
 // Friction (tangential spring, Coulomb cap, critical load) is added by the friction kernels.
 #pragma once
 #include <cmath>
@@ -7,14 +7,14 @@
 
 namespace thicket::contact {
 
-// Pair states (physics.md §3.4): 0 no contact, 1 frictionless contact, 2 locked, 3 sliding.
+// Pair states (docs/physics.md §3.4): 0 no contact, 1 frictionless contact, 2 locked, 3 sliding.
 enum State : int { kNone = 0, kFrictionless = 1, kLocked = 2, kSliding = 3 };
 
-// Repulsive normal spring magnitude F_n = -kn abar^2 xi = kn abar delta (physics.md §3.2).
+// Repulsive normal spring magnitude F_n = -kn abar^2 xi = kn abar delta (docs/physics.md §3.2).
 // The force on i is -F_n n, on j +F_n n.
 inline double normalSpringForce(double kn, double abar, double xi) { return -kn * abar * abar * xi; }
 
-// Dashpot coefficients (physics.md §3.6): c_n = 4 kn t_r (t_r > 0) or 1/delta (t_r <= 0, lubrication at
+// Dashpot coefficients (docs/physics.md §3.6): c_n = 4 kn t_r (t_r > 0) or 1/delta (t_r <= 0, lubrication at
 // contact); c_t = ln(1/delta) with tangential lubrication or friction, else 0. kn is the raw stiffness.
 struct DashpotCoefficients {
   double cn, ct;
@@ -26,7 +26,7 @@ inline DashpotCoefficients dashpotCoefficients(double kn, double relaxationTime,
   return {cn, ct};
 }
 
-// Dashpot force on i for the given velocities of i and of j's image (physics.md §3.6, §5.1):
+// Dashpot force on i for the given velocities of i and of j's image (docs/physics.md §3.6, §5.1):
 //   F_i = -A11 U_i - A12 U_j - YB11 n x W_i - YB21 n x W_j, with A = XA P + YA Q.  F_j = -F_i.
 inline Vec3 dashpotForceOnI(const lub::ResistanceScalars& d, const Vec3& n, const Vec3& Ui, const Vec3& Wi,
                             const Vec3& Uj, const Vec3& Wj) {
@@ -43,7 +43,7 @@ inline Vec3 dashpotForceOnI(const lub::ResistanceScalars& d, const Vec3& n, cons
 // left-hand side this is a dashpot of coefficients
 //   c_n = kn abar dt,   c_t = kt abar dt (locked contacts only; 0 otherwise)
 // on the relative velocity at the contact point, whose exact 12x12 block has the lubrication layout
-// (physics.md §2.4, index(alpha, beta) order 11, 12, 21, 22):
+// (docs/physics.md §2.4, index(alpha, beta) order 11, 12, 21, 22):
 //   XA = c_n (1, -1, -1, 1),  YA = c_t (1, -1, -1, 1),  YB = c_t (-a_i, a_i, -a_j, a_j),
 //   YC = c_t (a_i^2, a_i a_j, a_i a_j, a_j^2).
 // Its force on i is dashpotForceOnI with these scalars, and its torques are exactly a_i n x F_i, a_j n x F_i.

@@ -1,5 +1,5 @@
 // Tangential contact forces: the Cundall-Strack stretch, the Coulomb cap and the critical load model
-// (physics.md §3.3-§3.5; LF_DEM Contact.cpp incrementTangentialDisplacement, calcContactSpringForce,
+// (docs/physics.md §3.3-§3.5; LF_DEM Contact.cpp incrementTangentialDisplacement, calcContactSpringForce,
 // frictionlaw_criticalload, frictionlaw_standard; the paper's Methods). Pure functions.
 #pragma once
 #include "kernels/contact.h"
@@ -18,7 +18,7 @@ struct Parameters {
 };
 
 // Relative tangential velocity at the contact point of j with respect to i, on the tangent plane of n:
-//   dv = (U_j + dV_LE - U_i) - (a_i W_i + a_j W_j) x n,  v_t = dv - (dv.n) n   (physics.md §3.3)
+//   dv = (U_j + dV_LE - U_i) - (a_i W_i + a_j W_j) x n,  v_t = dv - (dv.n) n   (docs/physics.md §3.3)
 inline Vec3 slidingVelocity(const Vec3& n, double ai, double aj, const Vec3& Ui, const Vec3& Wi,
                             const Vec3& UjImage, const Vec3& Wj) {
   const Vec3 dv = (UjImage - Ui) - (ai * Wi + aj * Wj).cross(n);
@@ -28,7 +28,7 @@ inline Vec3 slidingVelocity(const Vec3& n, double ai, double aj, const Vec3& Ui,
 struct TangentialResult {
   Vec3 stretch;  // the stretch kept for the next step
   Vec3 force;    // tangential force on i (on j: minus this)
-  int state;     // contact state label (physics.md §3.4)
+  int state;     // contact state label (docs/physics.md §3.4)
 };
 
 // Projects the stretch on the tangent plane of the new normal and applies the friction law to the spring
@@ -51,7 +51,7 @@ inline TangentialResult frictionLaw(const Parameters& p, Vec3 stretch, const Vec
 }
 
 // Torques on i and j from a tangential force ft on i at the contact point: T_i = a_i n x ft, T_j = a_j n x ft
-// (same sign for both; physics.md §3.5).
+// (same sign for both; docs/physics.md §3.5).
 inline void contactTorques(const Vec3& n, double ai, double aj, const Vec3& ft, Vec3& Ti, Vec3& Tj) {
   const Vec3 nxf = n.cross(ft);
   Ti = ai * nxf;

@@ -1,5 +1,5 @@
 // Near-field lubrication resistance of a sphere pair: Jeffrey & Onishi (1984) / Jeffrey (1992) leading
-// terms, as in physics.md §2.2-§2.8 (LF_DEM LubricationFunctions.h, Lubrication.cpp). Pure functions.
+// terms, as in docs/physics.md §2.2-§2.8 (LF_DEM LubricationFunctions.h, Lubrication.cpp). Pure functions.
 // Internal units: lengths in a, resistances divided by 6 pi eta0 a.
 #pragma once
 #include <cmath>
@@ -11,7 +11,7 @@ namespace thicket::lub {
 // Pair-scalar index: 0 = "11" (i,i), 1 = "12" (i,j), 2 = "21" (j,i), 3 = "22" (j,j).
 constexpr int index(int alpha, int beta) { return 2 * alpha + beta; }
 
-// lambda-functions of physics.md §2.3 (p = 1 + lambda)
+// lambda-functions of docs/physics.md §2.3 (p = 1 + lambda)
 inline double gXA(double l) { double p = 1 + l; return 2 * l * l / (p * p * p); }
 inline double gYA(double l) { double p = 1 + l; return (4.0 / 15) * l * (2 + l + 2 * l * l) / (p * p * p); }
 inline double gYB(double l) { double p = 1 + l; return -(1.0 / 5) * l * (4 + l) / (p * p); }
@@ -26,7 +26,7 @@ inline double hXM(double l) { double p = 1 + l; return (6.0 / 5) * l * l * l / (
 inline double gYM(double l) { double p = 1 + l; return (6.0 / 25) * l * (1 - l + 4 * l * l) / (p * p * p); }
 inline double hYM(double l) { double p = 1 + l; return (3.0 / 50) * l * l * (7 - 10 * l + 7 * l * l) / (p * p * p); }
 
-// Geometric pair coefficients (the factor of f_X or f_Y), physics.md §2.3 table.
+// Geometric pair coefficients (the factor of f_X or f_Y), docs/physics.md §2.3 table.
 struct PairScalars {
   double XA[4], YA[4], YB[4], YC[4], XG[4], YG[4], YH[4], XM[4], YM[4];
 };
@@ -64,7 +64,7 @@ inline PairScalars geometricScalars(double ai, double aj) {
   return s;
 }
 
-// Regularised gap factors of physics.md §2.2: f_X = 1/(xi + delta), f_Y = ln f_X if f_X > 1 else 0.
+// Regularised gap factors of docs/physics.md §2.2: f_X = 1/(xi + delta), f_Y = ln f_X if f_X > 1 else 0.
 struct GapFactors {
   double fX, fY;
 };
@@ -74,7 +74,7 @@ inline GapFactors gapFactors(double xi, double delta) {
 }
 
 // The four resistance scalars that build R_FU blocks, already multiplied by their gap factor
-// (lubrication) or by the dashpot coefficients c_n, c_t (physics.md §3.6).
+// (lubrication) or by the dashpot coefficients c_n, c_t (docs/physics.md §3.6).
 struct ResistanceScalars {
   double XA[4], YA[4], YB[4], YC[4];
 };
@@ -89,7 +89,7 @@ inline ResistanceScalars scaledResistance(const PairScalars& g, double cX, doubl
   return r;
 }
 
-// The 6x6 sub-block (alpha, beta) of the 12x12 pair block of physics.md §2.4, DOF order (U, Omega):
+// The 6x6 sub-block (alpha, beta) of the 12x12 pair block of docs/physics.md §2.4, DOF order (U, Omega):
 //   [ XA P + YA Q     -YB_{beta alpha} N ]
 //   [ YB_{alpha beta} N      YC Q        ]
 inline Eigen::Matrix<double, 6, 6> subBlock6(const ResistanceScalars& s, const Vec3& n, int alpha, int beta) {
@@ -103,7 +103,7 @@ inline Eigen::Matrix<double, 6, 6> subBlock6(const ResistanceScalars& s, const V
   return b;
 }
 
-// The in-plane 3x3 sub-block (u_x, u_z, omega_y) of a monolayer pair, physics.md §2.8 (n_y = 0).
+// The in-plane 3x3 sub-block (u_x, u_z, omega_y) of a monolayer pair, docs/physics.md §2.8 (n_y = 0).
 inline Eigen::Matrix3d subBlock3(const ResistanceScalars& s, const Vec3& n, int alpha, int beta) {
   const int k = index(alpha, beta), kt = index(beta, alpha);
   const double nx = n.x(), nz = n.z(), sx = -nz, sz = nx;
@@ -125,13 +125,13 @@ inline Eigen::Matrix<double, D, D> subBlock(const ResistanceScalars& s, const Ve
   }
 }
 
-// Squeeze-only ("normal") model: only the XA terms survive (physics.md §2.4).
+// Squeeze-only ("normal") model: only the XA terms survive (docs/physics.md §2.4).
 inline ResistanceScalars squeezeOnly(ResistanceScalars r) {
   for (int k = 0; k < 4; ++k) r.YA[k] = r.YB[k] = r.YC[k] = 0.0;
   return r;
 }
 
-// Forces and torques on a lubricated pair from the imposed strain, R_FE : E (physics.md §2.6).
+// Forces and torques on a lubricated pair from the imposed strain, R_FE : E (docs/physics.md §2.6).
 struct PairWrench {
   Vec3 Fi, Ti, Fj, Tj;
 };

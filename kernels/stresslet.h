@@ -1,4 +1,4 @@
-// Per-pair stress contributions (physics.md §2.7, §5.1; LF_DEM Lubrication.cpp addMEStresslet,
+// Per-pair stress contributions (docs/physics.md §2.7, §5.1; LF_DEM Lubrication.cpp addMEStresslet,
 // addGUStresslet; Stress.cpp). Traces are kept, as LF_DEM does.
 #pragma once
 #include "kernels/lubrication.h"
@@ -20,7 +20,7 @@ struct ShearEntry {
   static double sym(const Vec3& a, const Vec3& b) { return 0.5 * (a.x() * b.z() + a.z() * b.x()); }
 };
 
-// R_SE : E of one lubricated pair, S_i^E + S_j^E (physics.md §2.7, strain term).
+// R_SE : E of one lubricated pair, S_i^E + S_j^E (docs/physics.md §2.7, strain term).
 template <class O = Whole>
 inline typename O::T strainStresslet(const lub::PairScalars& g, lub::GapFactors f, const Vec3& n, const Mat3& E,
                                      bool tangential) {
@@ -36,7 +36,7 @@ inline typename O::T strainStresslet(const lub::PairScalars& g, lub::GapFactors 
   return s;
 }
 
-// -R_SU . (U - U_inf) of one lubricated pair, S_i^U + S_j^U, from non-affine velocities (physics.md §2.7).
+// -R_SU . (U - U_inf) of one lubricated pair, S_i^U + S_j^U, from non-affine velocities (docs/physics.md §2.7).
 // useYH picks the Jeffrey-Onishi Y^H rotational coupling (paper); false picks Y^M as LF_DEM HEAD does.
 template <class O = Whole>
 inline typename O::T velocityStresslet(const lub::PairScalars& g, lub::GapFactors f, const Vec3& n, const Vec3& ui,
@@ -55,7 +55,7 @@ inline typename O::T velocityStresslet(const lub::PairScalars& g, lub::GapFactor
   return s;
 }
 
-// Contact stress of a pair, sym(r_ij (x) F_i) with r_ij = x_j - x_i and F_i the force on i (physics.md §5.1).
+// Contact stress of a pair, sym(r_ij (x) F_i) with r_ij = x_j - x_i and F_i the force on i (docs/physics.md §5.1).
 template <class O = Whole>
 inline typename O::T contactStress(const Vec3& rij, const Vec3& Fi) {
   return O::sym(rij, Fi);

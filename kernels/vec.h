@@ -7,7 +7,7 @@ namespace thicket {
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
-// N_ab = eps_abc n_c, so that N v = v x n (physics.md §0).
+// N_ab = eps_abc n_c, so that N v = v x n (docs/physics.md §0).
 inline Mat3 crossMatrix(const Vec3& n) {
   Mat3 N;
   N << 0.0, n.z(), -n.y(),

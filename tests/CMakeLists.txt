@@ -10,6 +10,7 @@ target_include_directories(thicket_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${H
 target_link_libraries(thicket_tests PRIVATE thicket_engine GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES})
 target_compile_definitions(thicket_tests PRIVATE
   THICKET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  THICKET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   THICKET_SHARED_DIR="${THICKET_SHARED_DIR}")
 
 include(GoogleTest)

@@ -1,4 +1,4 @@
-// The analyzer on hand-built contact sets, and the jamming table (analysis.md §1-§2).
+// The analyzer on hand-built contact sets, and the jamming table (docs/analysis.md §1-§2).
 #include <gtest/gtest.h>
 
 #include "engine/analysis/analyzer.h"

@@ -1,4 +1,4 @@
-// Lees-Edwards minimum image and wrapping against brute force over the sheared lattice (physics.md §4.8).
+// Lees-Edwards minimum image and wrapping against brute force over the sheared lattice (docs/physics.md §4.8).
 #include <gtest/gtest.h>
 
 #include <random>

@@ -1,4 +1,4 @@
-// The collapse fit (analysis.md §4): loss terms against hand-computed values, and recovery of known alpha,
+// The collapse fit (docs/analysis.md §4): loss terms against hand-computed values, and recovery of known alpha,
 // beta from synthetic data generated with a known master curve and noise.
 #include <gtest/gtest.h>
 

@@ -1,7 +1,9 @@
 // Scene parsing: defaults, presets, overrides, and messages that name the key and line.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <map>
 #include <fstream>
 
 #include <unistd.h>
@@ -92,4 +94,31 @@ TEST(Config, ResolvedNumbersAreShortAndExact) {
   const Scene t = loadScene(sceneFile(text), {});
   EXPECT_EQ(t.disp_max, s.disp_max);
   EXPECT_EQ(t.pair_skin, 0.2);
+}
+
+// docs/scene-keys.md lists every key of the engine's key table, once, with every string the key accepts,
+// and no key the engine does not know.
+TEST(SceneKeysPage, ListsEveryKeyWithItsChoices) {
+  std::ifstream f(std::string(THICKET_SOURCE_DIR) + "/docs/scene-keys.md");
+  ASSERT_TRUE(f) << "docs/scene-keys.md is missing";
+  std::map<std::string, std::string> rows;  // key -> the rest of its table row
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.rfind("| `", 0) != 0) continue;
+    const std::size_t end = line.find('`', 3);
+    ASSERT_NE(end, std::string::npos) << line;
+    const std::string key = line.substr(3, end - 3);
+    EXPECT_EQ(rows.count(key), 0u) << key << " is listed twice";
+    rows[key] = line.substr(end + 1);
+  }
+  const std::vector<std::string> known = knownKeys();
+  for (const std::string& key : known) {
+    ASSERT_EQ(rows.count(key), 1u) << key << " is not on docs/scene-keys.md";
+    for (const std::string& choice : keyChoices(key))
+      EXPECT_NE(rows[key].find("\"" + choice + "\""), std::string::npos)
+          << key << ": the page does not name \"" << choice << "\"";
+  }
+  for (const auto& [key, row] : rows)
+    EXPECT_NE(std::find(known.begin(), known.end(), key), known.end()) << key << " is on the page but not a key";
+  EXPECT_EQ(rows.size(), known.size());
 }

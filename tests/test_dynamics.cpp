@@ -135,7 +135,7 @@ TEST(Dynamics, DiluteLimitIsTheSolvent) {
   }
 }
 
-// Squeeze: closing speed v = 2F / (a + 2 XA11 f_X) with XA11 = 1/4, f_X = 1/(h + delta) (physics.md §2.2-§2.5),
+// Squeeze: closing speed v = 2F / (a + 2 XA11 f_X) with XA11 = 1/4, f_X = 1/(h + delta) (docs/physics.md §2.2-§2.5),
 // and the gap, integrated in time, closes as t(h) = [(h0 - h) + (1/2) ln((h0 + delta)/(h + delta))] / (2F).
 TEST(Dynamics, TwoSpheresSqueezeAtTheLubricationRate) {
   const double F = 0.7, delta = 1e-3;
@@ -183,7 +183,7 @@ TEST(Dynamics, NonFiniteForceIsReported) {
   EXPECT_NE(e.failure.find("non-finite force"), std::string::npos) << e.failure;
 }
 
-// Lubrication range (physics.md §2.1): xi < xi_max for 0.5 < a_i/a_j < 2, else r < a_i + a_j + xi_max min(a).
+// Lubrication range (docs/physics.md §2.1): xi < xi_max for 0.5 < a_i/a_j < 2, else r < a_i + a_j + xi_max min(a).
 TEST(Dynamics, LubricationRangeOfVeryUnequalPairs) {
   for (auto [aj, xi, lubricated] : {std::tuple{1.4, 0.45, true}, {2.5, 0.45, false}, {2.5, 0.25, true}}) {
     Packing p;

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Every figure command of analysis.md §6 (tools/figures.py 1-9) runs on a small stored sweep
+"""Every figure command of docs/analysis.md §6 (tools/figures.py 1-9) runs on a small stored sweep
 (examples/study-2d/results/summary.csv, with fit.json made here by thicket fit and a tiny 2D run for the
 contact network) and writes a non-empty PNG; a figure without its data says what to run, with exit 1."""
 import os

@@ -118,7 +118,7 @@ TEST(Friction, NewtonsThirdLawAndTorqueBalance) {
   EXPECT_LT((total - (ai + aj - r) * n.cross(t.force)).norm(), 1e-12);
 }
 
-// Two pressed unit spheres with no flow: the overlap relaxes with tau = t_r + 1/(2 kn) (physics.md §7);
+// Two pressed unit spheres with no flow: the overlap relaxes with tau = t_r + 1/(2 kn) (docs/physics.md §7);
 // an Euler step of dt multiplies it by exactly (1 - dt/tau).
 TEST(Friction, OverlapRelaxationTime) {
   for (double tr : {1e-3, 1e-4}) {
@@ -252,7 +252,7 @@ TEST(Friction, OverlapRelaxationUnderShear) {
 }
 
 // The predictor-corrector on the same relaxation is Heun's method: each step multiplies the overlap by
-// 1 - h + h^2/2 with h = dt/tau (physics.md §4.6).
+// 1 - h + h^2/2 with h = dt/tau (docs/physics.md §4.6).
 TEST(Friction, PredictorCorrectorIsSecondOrderOnTheRelaxation) {
   Model m = frictionalModel(2000.0);
   const double tau = m.relaxationTime + 1.0 / (2 * m.kn), delta0 = 0.01, h = 0.05;

@@ -25,7 +25,7 @@ Dynamics<3> squeezed(bool lookahead) {
   return d;
 }
 
-// One Euler step at the stress 10 sigma0 with the adaptive step of physics.md §4.7 (disp_max 1e-3).
+// One Euler step at the stress 10 sigma0 with the adaptive step of docs/physics.md §4.7 (disp_max 1e-3).
 void step(Dynamics<3>& d) {
   const Evaluation e = d.evaluate(FlowControl{true, 10.0 / (6 * M_PI), 0});
   ASSERT_TRUE(e.ok) << e.failure;

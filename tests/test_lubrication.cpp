@@ -1,4 +1,4 @@
-// Resistance scalars against the table of physics.md §2.3 (data file), the identities listed there, and
+// Resistance scalars against the table of docs/physics.md §2.3 (data file), the identities listed there, and
 // the symmetry of every pair block.
 #include <gtest/gtest.h>
 
@@ -102,7 +102,7 @@ TEST(Lubrication, PairBlockSymmetricAndSemiDefinite) {
   }
 }
 
-// The in-plane 3x3 block is the (u_x, u_z, omega_y) part of the 6x6 block when n_y = 0 (physics.md §2.8),
+// The in-plane 3x3 block is the (u_x, u_z, omega_y) part of the 6x6 block when n_y = 0 (docs/physics.md §2.8),
 // and the in-plane and out-of-plane unknowns do not couple.
 TEST(Lubrication, MonolayerBlockIsTheInPlanePart) {
   const int in[3] = {0, 2, 4}, out[3] = {1, 3, 5};
@@ -124,7 +124,7 @@ TEST(Lubrication, MonolayerBlockIsTheInPlanePart) {
   }
 }
 
-// Equal spheres: the strain force equals the squeeze force of the affine approach velocity (physics.md §2.6).
+// Equal spheres: the strain force equals the squeeze force of the affine approach velocity (docs/physics.md §2.6).
 TEST(Lubrication, StrainForceEqualsSqueezeOfAffineMotion) {
   const Vec3 n = Vec3(1.0, 0.0, 1.0).normalized();
   const double xi = 0.05;

@@ -130,7 +130,7 @@ TEST(Oracle, AssemblyAndCholmodSolveWithImplicitSprings) {
   checkAssemblyAndSolve<6>(p3, m);
 }
 
-// The 3-unknown monolayer solve equals the 6-unknown solve of the same packing (physics.md §2.8), also with
+// The 3-unknown monolayer solve equals the 6-unknown solve of the same packing (docs/physics.md §2.8), also with
 // friction and implicit springs.
 TEST(Oracle, MonolayerThreeUnknownsEqualSix) {
   const Packing p = squeezedPacking(2, 100, 0.75, 0.985);

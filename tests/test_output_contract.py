@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The files a run writes, read as outside scripts read them (interface.md): h5py on rheo.h5, tomllib on
+"""The files a run writes, read as outside scripts read them (docs/outputs.md, docs/commands.md): h5py on rheo.h5, tomllib on
 scene.resolved.toml, json on summary.json. Runs a tiny scene with the thicket binary."""
 import json
 import math

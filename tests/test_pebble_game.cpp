@@ -1,4 +1,4 @@
-// The (3,3) pebble game (analysis.md §5): the hand-checkable cases and the RigidLibrary data.
+// The (3,3) pebble game (docs/analysis.md §5): the hand-checkable cases and the RigidLibrary data.
 #include <gtest/gtest.h>
 
 #include <filesystem>

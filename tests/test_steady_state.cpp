@@ -1,4 +1,4 @@
-// Steady-state viscosity and its block-average error bar (analysis.md §3).
+// Steady-state viscosity and its block-average error bar (docs/analysis.md §3).
 #include <gtest/gtest.h>
 
 #include <random>

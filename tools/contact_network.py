@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Draws a contact-network snapshot of a 2D run (analysis.md §6.9): particles as circles, locked contacts
+"""Draws a contact-network snapshot of a 2D run (docs/analysis.md §6.9): particles as circles, locked contacts
 (state 2) as thick red bonds, non-locked (1, 3) as thin blue ones, the box with its Lees-Edwards shift.
     /usr/bin/python3 tools/contact_network.py RUN_DIR/traj.h5 OUT.png [--frame K]   (default: the last)"""
 import argparse

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The figures of analysis.md §6 from a sweep directory (summary.csv; fit.json and landscape.h5 from
+"""The figures of docs/analysis.md §6 from a sweep directory (summary.csv; fit.json and landscape.h5 from
 `thicket fit DIR/summary.csv` for figures 2-5 and 8 with fitted values; traj.h5 of a point for 9).
     /usr/bin/python3 tools/figures.py N SWEEP_DIR [--out FIG.png] [options]
 N: 1 flow curves, 2 master curve, 3 loss landscapes, 4 fitted vs theoretical alpha/beta, 5 eta_r against

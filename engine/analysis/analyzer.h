@@ -1,4 +1,4 @@
-// The embedded analyzer (analysis.md §1-§2): contact classes from the live pair states, Z, Z_L, Z_NL, the
+// The embedded analyzer (docs/analysis.md §1-§2): contact classes from the live pair states, Z, Z_L, Z_NL, the
 // constraint ratio chi = alpha Z_NL + beta Z_L, the activation f = Z_L/(Z_L + Z_NL) and the sliding
 // fraction, computed in the engine at every output record.
 #pragma once
@@ -9,7 +9,7 @@
 
 namespace thicket {
 
-// Z_J(mu) of dry frictional packings (../shared/data/jamming_contact_numbers.csv by default; a copy is
+// Z_J(mu) of dry frictional packings (data/jamming_contact_numbers.csv by default; a copy is
 // compiled in). Linear in log10(mu) between rows with positive finite mu; below the smallest positive mu
 // the mu = 0 row; above the largest finite mu that row's value, and the inf row for mu = inf.
 class JammingTable {
@@ -33,7 +33,7 @@ struct ChiWeights {
   double alpha = 0.25, beta = 1.0 / 3;
 };
 
-// Over which particles Z, Z_L and Z_NL are averaged (analysis.md §2). All three are computed at every record;
+// Over which particles Z, Z_L and Z_NL are averaged (docs/analysis.md §2). All three are computed at every record;
 // the chosen one feeds chi and the summary.
 //   all:         every particle, rattlers included (Z = 2 N_contacts / N, LF_DEM's "contact number");
 //   contacting:  the particles with at least one contact ("Znet" of the paper group's analysis codes);

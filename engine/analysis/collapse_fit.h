@@ -1,4 +1,4 @@
-// The collapse fit of analysis.md §4 (the paper's supplementary Methods). Pure functions of the
+// The collapse fit of docs/analysis.md §4 (the paper's supplementary Methods). Pure functions of the
 // steady-state points; fit_command.cpp reads summary.csv and writes fit.json and the landscape.
 #pragma once
 #include <cstdint>
@@ -38,7 +38,7 @@ struct BestFit {
   double lossMin = 0, alphaAtMin = 0, betaAtMin = 0, temperature = 0;
 };
 // Weighted first and second moments with w = exp(-(L - L_min)/T), T the loss spread of the best
-// bestFraction of the grid points (analysis.md §4; the paper says only "weighted second moments").
+// bestFraction of the grid points (docs/analysis.md §4; the paper says only "weighted second moments").
 BestFit weightedMoments(const Landscape& l, double bestFraction);
 
 struct JointFit {

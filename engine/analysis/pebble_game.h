@@ -1,5 +1,5 @@
 // Rigid clusters of a 2D frictional contact network: the (3,3) pebble game of Jacobs and Hendrickson
-// (analysis.md §5). Each disk is a body with 3 pebbles (two translations, one rotation); a locked contact
+// (docs/analysis.md §5). Each disk is a body with 3 pebbles (two translations, one rotation); a locked contact
 // is 2 bonds, a sliding contact 1, a frictionless contact none. Pure: no I/O, no threads.
 #pragma once
 #include <vector>
@@ -18,7 +18,7 @@ struct RigidityResult {
   int sMax() const { return clusterSizes.empty() ? 0 : clusterSizes.front(); }
 };
 
-// The bonds a contact state carries (physics.md §3.4 states): 2 for 2, 1 for 3, else 0.
+// The bonds a contact state carries (docs/physics.md §3.4 states): 2 for 2, 1 for 3, else 0.
 inline int bondsOfState(int state) { return state == 2 ? 2 : state == 3 ? 1 : 0; }
 
 // Plays the game over all bonds, in the order given, then decomposes into rigid clusters. Indices must lie

@@ -1,4 +1,4 @@
-// Steady-state averages with block-average error bars (analysis.md §3).
+// Steady-state averages with block-average error bars (docs/analysis.md §3).
 #pragma once
 #include <string>
 #include <vector>

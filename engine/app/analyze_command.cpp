@@ -1,4 +1,5 @@
-// thicket analyze PATH: the analyzer on a finished run (interface.md). PATH is a thicket run directory (its
+// thicket analyze PATH: the analyzer on a finished run (docs/outputs.md, docs/commands.md). PATH is a thicket
+// run directory (its
 // rheo.h5 and, for the pebble game, traj.h5 or rigidity.h5) or an LF_DEM output (data_ and int_ files).
 // It writes OUT/rheo.h5 (the census observables at the census records, with strain, shear rate and
 // viscosity), OUT/rigidity.h5 in 2D when contact networks are at hand, and OUT/summary.json with the

@@ -1,5 +1,6 @@
 // The subcommands beyond `run`, `init` and `sweep` (engine/sweep/sweep.h), each in its own file: rigidity
-// (rigidity_command.cpp), fit (fit_command.cpp) and analyze (analyze_command.cpp). Each returns the exit status and throws InputError for bad input.
+// (rigidity_command.cpp), fit (fit_command.cpp) and analyze (analyze_command.cpp). Each returns the exit status
+// and throws InputError for bad input.
 #pragma once
 #include <cmath>
 #include <string>

@@ -1,5 +1,5 @@
-// thicket fit SUMMARY.csv: reads the sweep's steady-state points, runs the collapse fit of analysis.md §4
-// per mu and jointly, writes fit.json and landscape.h5 (interface.md).
+// thicket fit SUMMARY.csv: reads the sweep's steady-state points, runs the collapse fit of docs/analysis.md §4
+// per mu and jointly, writes fit.json and landscape.h5 (docs/outputs.md, docs/commands.md).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>

@@ -1,4 +1,5 @@
-// thicket rigidity FILE: the (3,3) pebble game on a contact list, printed as JSON (interface.md).
+// thicket rigidity FILE: the (3,3) pebble game on a contact list, printed as JSON (docs/outputs.md,
+// docs/commands.md).
 #include <cstdio>
 #include <fstream>
 #include <iostream>

@@ -244,6 +244,12 @@ std::vector<std::string> knownKeys() {
   return v;
 }
 
+std::vector<std::string> keyChoices(const std::string& key) {
+  for (const auto& k : keyTable())
+    if (key == k.name) return k.choices;
+  return {};
+}
+
 Scene sceneFromOverrides(const std::vector<std::string>& overrides) {
   Scene s;
   s.source = "(defaults)";

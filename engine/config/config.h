@@ -18,6 +18,8 @@ void validateScene(Scene& s);
 std::string resolvedToml(const Scene& s);
 // All known dotted keys.
 std::vector<std::string> knownKeys();
+// The strings a key accepts (empty: any value of its type).
+std::vector<std::string> keyChoices(const std::string& key);
 
 }  // namespace thicket
 
@@ -26,7 +28,8 @@ namespace thicket {
 // The known key nearest to a misspelt one (for messages).
 std::string nearestSceneKey(const std::string& key);
 
-// A sweep file (interface.md): a base scene ([scene] inline, or scene = "base.toml") and a [grid] whose keys
+// A sweep file (docs/outputs.md, docs/commands.md): a base scene ([scene] inline, or scene = "base.toml") and a
+// [grid] whose keys
 // are dotted scene keys with lists of values; the points are their product, the first key varying slowest.
 struct SweepSpec {
   std::string source;      // the sweep file

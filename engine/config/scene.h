@@ -1,4 +1,5 @@
-// A scene: every key of a run with its default (interface.md). Plain data; config.cpp fills it from TOML.
+// A scene: every key of a run with its default (docs/outputs.md, docs/commands.md). Plain data; config.cpp fills
+// it from TOML.
 #pragma once
 #include <map>
 #include <set>
@@ -49,20 +50,20 @@ struct Scene {
   double dt_max = -1.0;            // <= 0: off
   double dt_min = 1e-12;           // a smaller step stops the run (timestep_collapse); <= 0: off
   double overlap_limit = 0.2;      // an overlap beyond this (units of abar) stops the run (status 2)
-  double pair_skin = -1.0;         // pair-list skin (units of a); < 0: 0.2 in 2D, 0.1 in 3D (bench/README.md)
+  double pair_skin = -1.0;         // pair-list skin (units of a); < 0: 0.2 in 2D, 0.1 in 3D (docs/performance.md)
   std::string particle_order = "spatial";  // "spatial": renumbered along a Morton curve at the start; "input"
   // [solver]
-  std::string solver_method = "supernodal";  // CHOLMOD: "supernodal", "simplicial", "auto" (bench/README.md)
-  // "auto": "nesdis" in 2D, "default" in 3D (bench/README.md, "sixth pass"); "default" (CHOLMOD: AMD, METIS too
+  std::string solver_method = "supernodal";  // CHOLMOD: "supernodal", "simplicial", "auto" (docs/performance.md)
+  // "auto": "nesdis" in 2D, "default" in 3D (docs/performance.md); "default" (CHOLMOD: AMD, METIS too
   // if AMD fills badly), "amd", "metis", "nesdis"
   std::string solver_ordering = "auto";
-  double supernode_relax = 0.0;  // supernode amalgamation factor (CHOLMOD's = 1); <= 0: 1.5 in 2D, 1 in 3D (bench/README.md)
+  double supernode_relax = 0.0;  // supernode amalgamation factor (CHOLMOD's = 1); <= 0: 1.5 in 2D, 1 in 3D (docs/performance.md)
   std::string solver_linear = "auto";  // "cholesky", "cg" (block-Jacobi conjugate gradients), "auto": cg in 3D, cholesky in 2D
-  double cg_tolerance = 1e-8;          // ||b - R x|| / ||b|| of those solves (bench/README.md, fourth pass)
+  double cg_tolerance = 1e-8;          // ||b - R x|| / ||b|| of those solves (docs/performance.md)
   long cg_max_iterations = 2000;       // past this, that evaluation is solved by Cholesky
   // [analysis]
   std::string jamming_table;       // Z_J(mu) table for beta = 1/Z_J(mu); "" = the built-in copy of
-                                   // ../shared/data/jamming_contact_numbers.csv
+                                   // data/jamming_contact_numbers.csv
   double alpha = -1.0;             // > 0: fixed alpha; else 1/(2d)
   double beta = -1.0;              // > 0: fixed beta; else 1/Z_J(mu) from the table
   bool sliding_is_locked = false;  // count sliding contacts (state 3) as locked (the paper's Fig. S1B)

@@ -1,4 +1,4 @@
-// The sheared periodic box with its Lees-Edwards offset (physics.md §4.8; LF_DEM System.cpp periodize,
+// The sheared periodic box with its Lees-Edwards offset (docs/physics.md §4.8; LF_DEM System.cpp periodize,
 // periodizeDiff). Flow x, gradient z, vorticity y; ly = 0 marks a monolayer in the x-z plane.
 #pragma once
 #include <cmath>
@@ -12,7 +12,7 @@ struct Box {
   double offset = 0;  // Lees-Edwards offset D of the top image, kept in [0, lx)
 
   bool monolayer() const { return ly == 0.0; }
-  // 3D: lx ly lz; monolayer: lx lz (the layer is given a thickness of one a, physics.md §5.1).
+  // 3D: lx ly lz; monolayer: lx lz (the layer is given a thickness of one a, docs/physics.md §5.1).
   double volume() const { return monolayer() ? lx * lz : lx * ly * lz; }
 
   // Minimum image of x_j - x_i. zOffset is -1, 0 or +1: the image of j used lies zOffset boxes up, and its

@@ -1,4 +1,4 @@
-// Unknowns per particle: 6 in 3D (U, Omega), 3 for a monolayer (u_x, u_z, omega_y; physics.md §2.8).
+// Unknowns per particle: 6 in 3D (U, Omega), 3 for a monolayer (u_x, u_z, omega_y; docs/physics.md §2.8).
 // The only place that maps 3-vectors to the solver's unknowns; everything above it is D-generic.
 #pragma once
 #include "kernels/vec.h"
@@ -18,7 +18,7 @@ struct Dofs<6> {
     u = Vec3(v[0], v[1], v[2]);
     w = Vec3(v[3], v[4], v[5]);
   }
-  // one-body drag diagonal (physics.md §2.5)
+  // one-body drag diagonal (docs/physics.md §2.5)
   static double drag(int k, double a) { return k < 3 ? a : (4.0 / 3.0) * a * a * a; }
 };
 

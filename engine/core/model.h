@@ -1,4 +1,4 @@
-// The physical model of a run as plain data: every switch of physics.md that a scene can set.
+// The physical model of a run as plain data: every switch of docs/physics.md that a scene can set.
 #pragma once
 #include "kernels/friction.h"
 
@@ -8,13 +8,13 @@ enum class LubricationModel { kNone, kNormal, kTangential };
 
 struct Model {
   LubricationModel lubrication = LubricationModel::kTangential;
-  double maxGap = 0.5;       // xi_max: lubrication cutoff in reduced gap (physics.md §2.1)
+  double maxGap = 0.5;       // xi_max: lubrication cutoff in reduced gap (docs/physics.md §2.1)
   double delta = 1e-3;       // regularisation of the gap, units of abar (§2.2)
   double drag = 1.0;         // one-body Stokes drag multiplier (sd_coeff, §2.5)
   double kn = 2000.0;        // normal stiffness actually used, F0/a (§3.2)
   double relaxationTime = 1e-3;  // contact dashpot t_r, t*; <= 0: lubrication value at contact (§3.6)
   bool friction = false;     // tangential contact forces (mu > 0); off: no stretch is tracked
-  friction::Parameters frictionLaw;  // law, cap, mu, kt, F0 (physics.md §3.3-§3.4)
+  friction::Parameters frictionLaw;  // law, cap, mu, kt, F0 (docs/physics.md §3.3-§3.4)
   bool einstein = true;      // (1 + 5 phi/2) on the solvent stress (§5.3)
   bool rotationalYH = true;  // Y^H (paper) or Y^M (LF_DEM) in the rotational stresslet (§2.7)
   // contact.springs = "implicit": the step dt over which the springs are taken implicitly in the next

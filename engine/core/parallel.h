@@ -36,7 +36,8 @@ class ThreadLimit {
 
 // A job that runs beside the caller until wait() (serialBeside's side job; the pair list built ahead,
 // engine/physics/list_ahead.h): a TBB task that an idle thread takes (at one thread, the caller runs it when it
-// waits); in a ThreadSanitizer build a std::thread (see above). wait() rethrows what the job threw; the destructor waits too.
+// waits); in a ThreadSanitizer build a std::thread (see above). wait() rethrows what the job threw; the
+// destructor waits too.
 class BackgroundJob {
  public:
   BackgroundJob() = default;

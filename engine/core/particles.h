@@ -16,7 +16,7 @@ struct Packing {
   std::vector<int> label;  // label[k]: particle k's index in the input (engine/physics/spatial_order.h); empty: the same
 
   int size() const { return static_cast<int>(radius.size()); }
-  // area fraction (2D: pi a^2 / (lx lz)) or volume fraction (3D), physics.md §5.1
+  // area fraction (2D: pi a^2 / (lx lz)) or volume fraction (3D), docs/physics.md §5.1
   double fraction() const {
     double s = 0;
     for (double a : radius) s += dimension == 2 ? M_PI * a * a : (4.0 / 3.0) * M_PI * a * a * a;

@@ -1,4 +1,4 @@
-// Contact lists for the pebble game (interface.md `thicket rigidity` formats): RigidLibrary's lattice files
+// Contact lists for the pebble game (docs/sweeps-and-fit.md, rigid clusters): RigidLibrary's lattice files
 // (comma-separated, 1-based "i,j,nx,ny,fullmobi") and simulation files (whitespace, 0-based
 // "i j nx ny fullmobi fn ft x"), where fullmobi 0 is a locked contact and 1 a sliding one. The /contacts
 // snapshots of a traj.h5 are read in h5_reader.cpp.

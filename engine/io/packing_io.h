@@ -1,4 +1,5 @@
-// Configuration files: LF_DEM's text packings (interface.md) and the project's own text format.
+// Configuration files: LF_DEM's text packings (docs/outputs.md, docs/commands.md) and the project's own text
+// format.
 #pragma once
 #include <string>
 #include <vector>

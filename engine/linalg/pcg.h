@@ -1,6 +1,7 @@
-// Conjugate gradients for R_FU x = b (physics.md §4.3 solves it by Cholesky; here to a stated tolerance).
+// Conjugate gradients for R_FU x = b (docs/physics.md §4.3 solves it by Cholesky; here to a stated tolerance).
 // The preconditioner is any LinearSolver; runs use the 6 x 6 diagonal blocks (solver.linear = "cg",
-// engine/linalg/block_jacobi.h), which in 3D needs about a hundred iterations but no factorisation. All columns iterate in lockstep so that each preconditioner application
+// engine/linalg/block_jacobi.h), which in 3D needs about a hundred iterations but no factorisation. All columns
+// iterate in lockstep so that each preconditioner application
 // is one multi-column solve. A column stops when ||b - A x||_2 <= tolerance ||b||_2.
 // The products and sums run on TBB over fixed chunks added in chunk order: the same bits at any thread count.
 #pragma once

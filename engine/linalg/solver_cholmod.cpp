@@ -1,5 +1,5 @@
 // The doorway to CHOLMOD: supernodal Cholesky, symbolic analysis reused while the pattern is unchanged,
-// all right-hand sides solved together on one factor (physics.md §4.3).
+// all right-hand sides solved together on one factor (docs/physics.md §4.3).
 #include <cholmod.h>
 
 #include <algorithm>

@@ -189,7 +189,7 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow, bool fullStress) {
     gatherRightHandSide<D>(pairs_, rateCol_, n, rhs_.data() + m);
   };
   // A new factor at every evaluation (the 2D default): the right-hand sides do not depend on it, so they
-  // are computed beside the serial factorisation (the same bits; bench/README.md, "fifth pass"), which
+  // are computed beside the serial factorisation (the same bits; docs/performance.md), which
   // stays on this thread with the solve after it.
   const bool factorEveryEvaluation = !iterative_.enabled;
   bool factored = false;
@@ -321,7 +321,7 @@ void Dynamics<D>::correct(double dt, double rateMinus, double ratePlus) {
   Vec3* aheadDrift = ahead_.drift();
   for (int i = 0; i < n; ++i) {
     // U+ was evaluated at the wrapped X': in the frame of X_n a particle that crossed the top moves with
-    // its image's velocity, U+ + rate+ lz x (physics.md §4.8)
+    // its image's velocity, U+ + rate+ lz x (docs/physics.md §4.8)
     const Vec3 plus = U_[i] + Vec3(start_.crossed[i] * ratePlus * packing_.box.lz, 0, 0);
     U_[i] = 0.5 * (start_.U[i] + plus);
     W_[i] = 0.5 * (start_.W[i] + W_[i]);

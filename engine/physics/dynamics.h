@@ -1,4 +1,4 @@
-// The state of a run and the one velocity evaluation per Euler step (physics.md §4.5, §4.6, §4.10):
+// The state of a run and the one velocity evaluation per Euler step (docs/physics.md §4.5, §4.6, §4.10):
 // pair kernel -> assembly -> factorise once -> both right-hand sides solved together -> stress split ->
 // shear rate from the flow control -> velocities; then the move. D = unknowns per particle (3 or 6).
 #pragma once
@@ -24,13 +24,13 @@ struct FlowControl {
   double rate = 0;    // imposed shear rate (rate control), units of sigma0/eta0
 };
 
-// Conjugate gradients preconditioned by the diagonal blocks (solver.linear = "cg"; bench/README.md,
-// "third pass"): no factorisation at all while each solve meets the tolerance within
+// Conjugate gradients preconditioned by the diagonal blocks (solver.linear = "cg"; docs/performance.md): no
+// factorisation at all while each solve meets the tolerance within
 // maxIterations; one that does not is redone by a Cholesky factorisation in the same evaluation. Stateless
 // from step to step, so a resumed run continues bit for bit without extra checkpoint data.
 struct IterativeSolve {
   bool enabled = false;
-  double tolerance = 1e-8;  // ||b - R x|| / ||b|| per right-hand side (bench/README.md, "fourth pass")
+  double tolerance = 1e-8;  // ||b - R x|| / ||b|| per right-hand side (docs/performance.md)
   int maxIterations = 2000;
 };
 
@@ -59,7 +59,7 @@ class Dynamics {
   Evaluation evaluate(const FlowControl& flow, bool fullStress = true);
   // Euler: moves the particles with the velocities of the last evaluation and refreshes the pairs.
   void advance(double dt, double shearRate);
-  // Predictor-corrector (physics.md §4.6): predict() moves to X' = X_n + U- dt and updates the listed pairs;
+  // Predictor-corrector (docs/physics.md §4.6): predict() moves to X' = X_n + U- dt and updates the listed pairs;
   // after evaluate() at X', correct() moves to X_n + (U- + U+)/2 dt and updates the pairs from their state
   // at X_n. Strain and offset end at the average rate (LF_DEM keeps the predictor's rate there).
   void predict(double dt, double shearRate);
@@ -74,7 +74,8 @@ class Dynamics {
   long analyses() const { return analyses_; }
   double factorNonzeros() const { return solver_->factorNonzeros(); }
   long rebuilds() const { return rebuilds_; }
-  // The pair list built ahead (engine/physics/list_ahead.h; on by default, for direct solves with a factor at every
+  // The pair list built ahead (engine/physics/list_ahead.h; on by default, for direct solves with a factor at
+  // every
   // evaluation): when, at the rate of the last step, the list would use up its skin within
   // kLookaheadMargin x (kLookaheadSteps + 1) steps, the next one is built from the positions of now, beside
   // the factorisations, and replaces the current list kLookaheadSteps steps later. A list used up before

@@ -25,10 +25,10 @@ void pairWrenches(const PairSet& p, const Box& box, const std::vector<Vec3>& x, 
       } else if (p.kind[k] == PairKind::kContact) {
         const double abar = 0.5 * (a[i] + a[j]);
         const double fn = contact::normalSpringForce(m.kn, abar, p.gap[k]);
-        c.Fi = -fn * n + p.tangential[k];  // tangential: zero unless state >= 2 (physics.md §3.5)
+        c.Fi = -fn * n + p.tangential[k];  // tangential: zero unless state >= 2 (docs/physics.md §3.5)
         c.Fj = -c.Fi;
         if (p.state[k] >= contact::kLocked) friction::contactTorques(n, a[i], a[j], p.tangential[k], c.Ti, c.Tj);
-        // -R^d U_inf with total affine velocities of i and of j's image (physics.md §3.6); an implicit spring
+        // -R^d U_inf with total affine velocities of i and of j's image (docs/physics.md §3.6); an implicit spring
         // (kernels/contact.h) resists the total motion in the same way, with these torques exactly
         const Vec3 uj = unitAffineVelocity(x[j]) + Vec3(p.zOffset[k] * box.lz, 0, 0);
         const Vec3 fd = contact::dashpotForceOnI(pairResistance(p, k, a, m), n, unitAffineVelocity(x[i]), w, uj, w);

@@ -1,4 +1,4 @@
-// Right-hand sides of the force balance (physics.md §4.1, §4.4): the rate-independent contact column and
+// Right-hand sides of the force balance (docs/physics.md §4.1, §4.4): the rate-independent contact column and
 // the unit-rate column (R_FE : E plus the dashpot's -R^d U_inf). Pair wrenches are computed in parallel,
 // then gathered per particle (race-free, independent of the thread count).
 #pragma once
@@ -14,7 +14,7 @@ struct WrenchBuffer {
   void resize(int n) { pair.resize(n); }
 };
 
-// Unit-rate imposed velocity at a wrapped position, u_inf = z x (physics.md §0).
+// Unit-rate imposed velocity at a wrapped position, u_inf = z x (docs/physics.md §0).
 inline Vec3 unitAffineVelocity(const Vec3& x) { return Vec3(x.z(), 0.0, 0.0); }
 
 void pairWrenches(const PairSet& pairs, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a,

@@ -1,4 +1,4 @@
-// Assembly of R_FU into a block-sparse upper-triangular compressed-column matrix (physics.md §2.4, §2.5;
+// Assembly of R_FU into a block-sparse upper-triangular compressed-column matrix (docs/physics.md §2.4, §2.5;
 // LF_DEM stores the lower triangle, §4.2, which CHOLMOD transposes at every factorisation). The pattern is
 // that of the pair list (explicit zeros for idle pairs), so it and the symbolic
 // factorisation live as long as the list; each step writes values into precomputed slots.

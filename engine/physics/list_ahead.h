@@ -1,7 +1,8 @@
-// The next pair list, built ahead (Dynamics::setLookahead; bench/README.md, "eighth pass"): from a
+// The next pair list, built ahead (Dynamics::setLookahead; docs/performance.md): from a
 // snapshot of the positions, a background job (engine/core/parallel.h) makes the list, its matrix layout and the
 // symbolic analysis of its pattern on a solver of its own, which the other thread does beside the
-// factorisations, while the current list serves the steps until the switch. It keeps each particle's non-affine motion since the snapshot
+// factorisations, while the current list serves the steps until the switch. It keeps each particle's non-affine
+// motion since the snapshot
 // (the new list's drift) and what a checkpoint needs to build the same list again.
 #pragma once
 #include <memory>

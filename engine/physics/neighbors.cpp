@@ -19,7 +19,7 @@ int clampCell(int c, int n) { return c < 0 ? 0 : (c >= n ? n - 1 : c); }
 int wrapIndex(int c, int n) { return ((c % n) + n) % n; }
 
 // Neighbour cells of (cx, cy, cz) as a sorted, duplicate-free list; for the z layers across the sheared
-// boundary the x window is shifted by the Lees-Edwards offset (physics.md §4.8).
+// boundary the x window is shifted by the Lees-Edwards offset (docs/physics.md §4.8).
 void neighbourCells(const CellGrid& g, const Box& box, double reach, int cx, int cy, int cz,
                     std::vector<int>& out) {
   out.clear();

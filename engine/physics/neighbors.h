@@ -1,4 +1,4 @@
-// Cell list and pair list (physics.md §4.9). A pair (i < j) is listed while r < cutoff(a_i, a_j) + skin, so
+// Cell list and pair list (docs/physics.md §4.9). A pair (i < j) is listed while r < cutoff(a_i, a_j) + skin, so
 // the list (and the matrix pattern built on it) survives many steps; the physics decides per step which
 // listed pairs are tracked (r < (2 + xi_max) abar).
 #pragma once

@@ -47,7 +47,7 @@ void installPairList(PairSet& p, PairList list, const std::vector<double>& a) {
 
 namespace {
 
-// The reduced-gap cutoff of lubrication (physics.md §2.1): xi_max when 0.5 < a_i/a_j < 2, else the range
+// The reduced-gap cutoff of lubrication (docs/physics.md §2.1): xi_max when 0.5 < a_i/a_j < 2, else the range
 // a_i + a_j + xi_max min(a_i, a_j), i.e. xi_max min(a_i, a_j)/abar.
 double lubricationCutoff(double ai, double aj, double maxGap) {
   const double ratio = ai / aj;
@@ -55,7 +55,7 @@ double lubricationCutoff(double ai, double aj, double maxGap) {
   return maxGap * std::min(ai, aj) / (0.5 * (ai + aj));
 }
 
-// Tangential part of a contact (physics.md §3.3, §3.4): increment with the old geometry, then the law.
+// Tangential part of a contact (docs/physics.md §3.3, §3.4): increment with the old geometry, then the law.
 void tangentialUpdate(PairSet& p, int k, int i, int j, const Vec3& oldNormal, int oldZOffset, bool wasContact,
                       double abar, double fn, const Box& box, const std::vector<double>& a, const Model& m,
                       const PairMotion* motion) {
@@ -68,7 +68,7 @@ void tangentialUpdate(PairSet& p, int k, int i, int j, const Vec3& oldNormal, in
   }
   Vec3 stretch = motion && motion->base ? (*motion->base)[k] : p.stretch[k];
   if (!wasContact) {
-    stretch.setZero();  // a new contact starts unstretched (physics.md §3.1)
+    stretch.setZero();  // a new contact starts unstretched (docs/physics.md §3.1)
   } else if (motion && motion->dt != 0.0) {
     const auto& U = *motion->U;
     const auto& W = *motion->W;
@@ -100,7 +100,7 @@ void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const s
       p.rij[k] = d;
       p.normal[k] = d / dist;
       p.gap[k] = xi;
-      if (xi <= 0.0) {  // contact: the dashpot replaces lubrication (physics.md §3.1, §3.6)
+      if (xi <= 0.0) {  // contact: the dashpot replaces lubrication (docs/physics.md §3.1, §3.6)
         p.kind[k] = PairKind::kContact;
         p.factors[k] = {0.0, 0.0};
         p.resistance[k] = lub::scaledResistance(p.scalars[k], dash.cn, dash.ct);

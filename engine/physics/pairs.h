@@ -1,5 +1,5 @@
 // Per-pair state in struct-of-arrays form, and the pair kernel that refreshes it after every move:
-// geometry, contact state, lubrication on/off and its gap factors (physics.md §2.1, §3.1, §4.10 step 7).
+// geometry, contact state, lubrication on/off and its gap factors (docs/physics.md §2.1, §3.1, §4.10 step 7).
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -19,9 +19,9 @@ struct PairSet {
   std::vector<lub::PairScalars> scalars;  // geometric coefficients, fixed by the radii
   std::vector<Vec3> rij, normal;          // minimum-image separation x_j - x_i and its direction
   std::vector<double> gap;                // reduced gap xi = 2 r/(a_i + a_j) - 2
-  std::vector<int> zOffset;               // image of j used (physics.md §4.8)
+  std::vector<int> zOffset;               // image of j used (docs/physics.md §4.8)
   std::vector<PairKind> kind;
-  std::vector<int> state;                 // contact state label 0..3 (physics.md §3.4)
+  std::vector<int> state;                 // contact state label 0..3 (docs/physics.md §3.4)
   std::vector<lub::GapFactors> factors;   // f_X, f_Y (lubrication pairs)
   std::vector<lub::ResistanceScalars> resistance;  // scalars of the R_FU blocks (zero when idle)
   std::vector<Vec3> stretch;              // tangential stretch xi_t (carried across steps and rebuilds)
@@ -35,7 +35,7 @@ struct PairSet {
 void installPairList(PairSet& pairs, PairList list, const std::vector<double>& radius);
 
 // The step just taken, for the tangential stretch increment of contacts that were already in contact:
-// xi_t = base + v_t dt with v_t from the total velocities and the geometry before the move (physics.md §3.3).
+// xi_t = base + v_t dt with v_t from the total velocities and the geometry before the move (docs/physics.md §3.3).
 struct PairMotion {
   const std::vector<Vec3>* U = nullptr;  // total velocities at the pre-move positions
   const std::vector<Vec3>* W = nullptr;  // total angular velocities

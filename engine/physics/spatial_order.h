@@ -1,5 +1,5 @@
 // Particles renumbered along a Z-order (Morton) curve of the box, so that neighbours in space are
-// neighbours in memory (`run.particle_order = "spatial"`, the default; bench/README.md, "seventh pass").
+// neighbours in memory (`run.particle_order = "spatial"`, the default; docs/performance.md).
 // The pair loops then touch nearby entries, and at 2 threads each thread's particles mostly pair with its
 // own: on the development VM a cache line costs ~500 ns between cores, and S3 ran 1.19-1.42x faster. Once, at
 // the start of a run; `Packing::label` keeps each particle's input index, and every per-particle output is

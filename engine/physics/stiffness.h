@@ -1,6 +1,6 @@
 // Adaptive contact stiffness (contact.kn_scaling = "adaptive"): at every output record the stiffness moves
 // toward the value that gives contact.target_overlap, on an exponentially weighted average of the maximum
-// overlap (after LF_DEM's adjustContactModelParameters, physics.md §7; here multiplicative, because the
+// overlap (after LF_DEM's adjustContactModelParameters, docs/physics.md §7; here multiplicative, because the
 // overlap goes as 1/kn at a given force).
 #pragma once
 #include <algorithm>

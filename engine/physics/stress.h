@@ -1,4 +1,4 @@
-// The bulk stress split of the stress controller (physics.md §5.1, §5.2): Sigma = S0 + rate * S1, with S0
+// The bulk stress split of the stress controller (docs/physics.md §5.1, §5.2): Sigma = S0 + rate * S1, with S0
 // rate-independent (contact springs and the velocities they cause) and S1 the stress per unit rate
 // (imposed strain, the velocities it causes, dashpots of the affine motion, solvent). Internal units F0/a^2.
 #pragma once
@@ -29,7 +29,7 @@ struct ColumnVelocities {
 
 // Per-pair contributions summed over fixed chunks of pairs in parallel, the chunks joined in chunk order
 // (the same bits at any thread count). shearOnly: the x z entries alone (the others zero), which is all the
-// stress controller reads between records (bench/README.md, "seventh pass").
+// stress controller reads between records (docs/performance.md).
 StressSplit stressSplit(const PairSet& pairs, const Box& box, const std::vector<Vec3>& x,
                         const std::vector<double>& a, const Model& m, const ColumnVelocities& v, double fraction,
                         StressParts* parts = nullptr, bool shearOnly = false);

@@ -118,8 +118,8 @@ Model modelOf(const Scene& s) {
 
 int runScene(Scene s, const RunOptions& o) {
   Packing p = o.resume ? o.resume->dyn.packing : preparePacking(s);
-  // neighbours in space become neighbours in memory (S3 1.19-1.42x, S2 0.96-1.22x at 2 threads; bench/README.md,
-  // "seventh pass"); a resumed run keeps its checkpoint's order, and outputs are in input order either way
+  // neighbours in space become neighbours in memory (S3 1.19-1.42x, S2 0.96-1.22x at 2 threads;
+  // docs/performance.md); a resumed run keeps its checkpoint's order, and outputs are in input order either way
   if (!o.resume && s.particle_order == "spatial") p = inSpatialOrder(std::move(p));
   // The minimum image must be unique: every box length above twice the largest pair-list reach.
   const double amax = *std::max_element(p.radius.begin(), p.radius.end());

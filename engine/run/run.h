@@ -25,7 +25,7 @@ struct RunOptions {
 Packing preparePacking(Scene& scene);
 // The physical model of a scene.
 Model modelOf(const Scene& scene);
-// alpha and beta of chi (analysis.md §2): fixed values, or 1/(2d) and 1/Z_J(mu) from the jamming table.
+// alpha and beta of chi (docs/analysis.md §2): fixed values, or 1/(2d) and 1/Z_J(mu) from the jamming table.
 ChiWeights chiWeightsOf(const Scene& scene);
 // Exit status: 0 completed, 2 the physics stopped the run. Throws InputError for bad input.
 int runScene(Scene scene, const RunOptions& options);

@@ -133,7 +133,7 @@ class RunLoop {
       const bool recordNow =
           L_.nextOut < 0 || records_.due(L_.nextOut, strain, L_.step, eps_) || (atEnd && !recordedHere);
       // between records the stress controller reads the x z entries of the stress alone (the S2 stress
-      // region 1.4x cheaper, the same bits; bench/README.md, "seventh pass")
+      // region 1.4x cheaper, the same bits; docs/performance.md)
       const Evaluation ev = dyn_.evaluate(flow_, recordNow);
       if (!ev.ok) {
         stop(ev.failure.rfind("factorisation", 0) == 0 ? "factorisation_failed" : "diverged", ev.failure);
@@ -159,7 +159,7 @@ class RunLoop {
   }
 
   static bool rigidityOn(const Scene& s) { return D == 3 && s.rigidity_interval > 0; }
-  // The (3,3) pebble game on the live frictional contacts (analysis.md §5), on its own strain schedule.
+  // The (3,3) pebble game on the live frictional contacts (docs/analysis.md §5), on its own strain schedule.
   void recordRigidity(double strain) {
     std::vector<RigidContact> contacts;
     const PairSet& p = dyn_.pairs();
@@ -225,7 +225,7 @@ class RunLoop {
 
   // One time step from the evaluation at X_n; false when the physics stops the run.
   bool step(const Evaluation& ev, double strain) {
-    if (flow_.stressControlled && ev.shearRate <= 0) {  // LF_DEM's shear-jamming handler (physics.md §7)
+    if (flow_.stressControlled && ev.shearRate <= 0) {  // LF_DEM's shear-jamming handler (docs/physics.md §7)
       L_.dispMax /= 1.1;
       if (L_.dispMax < 1e-6) {
         stop("jammed", "the shear rate stayed non-positive under stress control (disp_max fell below 1e-6)");

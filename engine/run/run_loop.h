@@ -1,4 +1,4 @@
-// The time loop of one run (physics.md §4.7, §4.10): evaluate, record on the output schedule, choose the
+// The time loop of one run (docs/physics.md §4.7, §4.10): evaluate, record on the output schedule, choose the
 // step, move; stop with a reason on numerical failure; summary.json and the timing table at the end.
 #pragma once
 #include "engine/core/model.h"
@@ -16,7 +16,7 @@ int runLoop(const Scene& scene, Packing packing, const Model& model, const ChiWe
 // intervals): a checkpoint resumes only under the same key.
 std::string checkpointSceneKey(const Scene& scene);
 
-// The adaptive step of physics.md §4.7, before output shortening: disp_max over the largest non-affine
+// The adaptive step of docs/physics.md §4.7, before output shortening: disp_max over the largest non-affine
 // speed or contact sliding speed, and strain per step at most disp_max.
 double adaptiveStep(double dispMax, double maxSpeed, double maxSliding, double shearRate);
 

@@ -1,4 +1,4 @@
-// A sweep (interface.md `thicket sweep`): the grid's points, each run as a child `thicket run` in its own
+// A sweep (docs/sweeps-and-fit.md): the grid's points, each run as a child `thicket run` in its own
 // directory, several at once on a shared thread budget; finished points are skipped and unfinished ones
 // resumed from their checkpoints; summary.csv gathers one row per point.
 #pragma once
