@@ -15,7 +15,7 @@ set(analysis_SOURCES analysis/analyzer.cpp analysis/collapse_fit.cpp analysis/pe
 set(io_SOURCES io/atomic_file.cpp io/checkpoint.cpp io/contact_list_io.cpp io/h5_reader.cpp io/h5_writer.cpp io/lfdem_output.cpp
   io/packing_io.cpp)
 set(config_SOURCES config/defaults.cpp config/config.cpp config/config_sweep.cpp config/validate_scene.cpp)
-set(run_SOURCES run/records.cpp run/run.cpp run/run_loop.cpp)
+set(run_SOURCES run/records.cpp run/run.cpp run/run_loop.cpp run/run_outputs.cpp run/run_summary.cpp run/step_control.cpp)
 set(sweep_SOURCES sweep/sweep.cpp sweep/sweep_collect.cpp)
 set(app_SOURCES app/analyze_command.cpp app/app.cpp app/fit_command.cpp app/rigidity_command.cpp app/threads.cpp)
 

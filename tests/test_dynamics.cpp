@@ -168,6 +168,7 @@ TEST(Dynamics, FailedFactorisationIsReported) {
   const Evaluation e = bad.evaluate(FlowControl{true, 1.0, 0});
   EXPECT_FALSE(e.ok);
   EXPECT_NE(e.failure.find("factorisation"), std::string::npos);
+  EXPECT_EQ(e.failureKind, EvaluationFailure::kFactorisation);
 }
 
 // The guard of issue 7: a non-finite force (here a NaN stiffness on an overlapping pair) fails the
@@ -181,6 +182,7 @@ TEST(Dynamics, NonFiniteForceIsReported) {
   const Evaluation e = d.evaluate(FlowControl{true, 1.0, 0});
   EXPECT_FALSE(e.ok);
   EXPECT_NE(e.failure.find("non-finite force"), std::string::npos) << e.failure;
+  EXPECT_EQ(e.failureKind, EvaluationFailure::kNonFinite);
 }
 
 // Lubrication range (docs/physics.md §2.1): xi < xi_max for 0.5 < a_i/a_j < 2, else r < a_i + a_j + xi_max min(a).

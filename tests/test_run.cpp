@@ -2,6 +2,9 @@
 // stop that keeps its files, and a regression against stored numbers (tests/data/regression.csv).
 #include <gtest/gtest.h>
 
+#include <csignal>
+#include <cmath>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +13,8 @@
 #include <unistd.h>
 #include <sstream>
 
+#include "engine/run/signal_guard.h"
+#include "engine/run/step_control.h"
 #include "engine/config/config.h"
 #include "engine/run/run.h"
 #include "h5_read.h"
@@ -189,4 +194,67 @@ TEST(Run, RegressionAgainstStoredNumbers) {
     ++checked;
   }
   EXPECT_GE(checked, 3);
+}
+
+// The step rule (docs/physics.md §4.7): disp_max over the largest speed, strain per step at most disp_max,
+// run.dt_max, the landing on the next output strain; under stress control a non-positive rate divides
+// disp_max by 1.1 and stops the run as jammed below 1e-6; a step below run.dt_min stops it; with implicit
+// springs the step never exceeds the one the springs were linearised over.
+TEST(StepControl, AdaptiveStepJammingCollapseLandingAndSprings) {
+  EXPECT_DOUBLE_EQ(adaptiveStep(1e-3, 2.0, 0.5, 0.1), 5e-4);     // the speed sets it
+  EXPECT_DOUBLE_EQ(adaptiveStep(1e-3, 0.1, 0.0, 10.0), 1e-4);    // strain per step at most disp_max
+  EXPECT_DOUBLE_EQ(adaptiveStep(1e-3, 0.0, 0.0, 0.0), 1e-3);     // nothing moves
+  Scene s = sceneFromOverrides({});
+  LoopState L;
+  L.dispMax = 1e-3;
+  const StepControl control(s);
+  StepChoice c = control.choose(L, 1.0, 2.0, 0.0, 0.0, 1.0);
+  ASSERT_TRUE(c.ok);
+  EXPECT_DOUBLE_EQ(c.dt, 5e-4);
+  c = control.choose(L, 1.0, 2.0, 0.0, 0.9998, 1.0);  // lands on the output strain 1.0
+  EXPECT_NEAR(c.dt, 2e-4, 1e-15);
+  int reductions = 0;
+  for (; reductions < 200; ++reductions) {
+    c = control.choose(L, -1.0, 2.0, 0.0, 0.0, 1.0);
+    if (!c.ok) break;
+  }
+  EXPECT_EQ(c.stop, RunStatus::kJammed);
+  EXPECT_EQ(reductions + 1, static_cast<int>(std::ceil(std::log(1e-3 / 1e-6) / std::log(1.1))));
+  Scene tiny = sceneFromOverrides({"run.dt_min=1e-3"});
+  LoopState M;
+  M.dispMax = 1e-3;
+  c = StepControl(tiny).choose(M, 1.0, 10.0, 0.0, 0.0, 1.0);
+  EXPECT_FALSE(c.ok);
+  EXPECT_EQ(c.stop, RunStatus::kTimestepCollapse);
+  Scene springs = sceneFromOverrides({"contact.springs=\"implicit\"", "run.dt_max=1e-2"});
+  LoopState P;
+  P.dispMax = 1e-3;
+  const StepControl implicitControl(springs);
+  c = implicitControl.choose(P, 0.01, 0.5, 0.0, 0.0, 10.0);  // first step: linearised over nothing yet
+  EXPECT_DOUBLE_EQ(c.dt, 2e-3);
+  EXPECT_DOUBLE_EQ(P.springDt, 2e-3);
+  c = implicitControl.choose(P, 0.01, 0.1, 0.0, 0.0, 10.0);  // the rule allows 1e-2, the springs 2e-3
+  EXPECT_DOUBLE_EQ(c.dt, 2e-3);
+  EXPECT_DOUBLE_EQ(P.springDt, 1e-2);
+}
+
+// A run puts back the SIGINT and SIGTERM handlers the process had before it.
+TEST(SignalGuard, RestoresTheHandlersItReplaced) {
+  struct sigaction mine {};
+  mine.sa_handler = SIG_IGN;
+  sigemptyset(&mine.sa_mask);
+  struct sigaction before {};
+  sigaction(SIGTERM, &mine, &before);
+  {
+    const SignalGuard guard;
+    struct sigaction during {};
+    sigaction(SIGTERM, nullptr, &during);
+    EXPECT_NE(during.sa_handler, SIG_IGN);
+    raise(SIGTERM);
+    EXPECT_EQ(SignalGuard::signal(), SIGTERM);
+  }
+  struct sigaction after {};
+  sigaction(SIGTERM, nullptr, &after);
+  EXPECT_EQ(after.sa_handler, SIG_IGN);
+  sigaction(SIGTERM, &before, nullptr);
 }

@@ -201,6 +201,7 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow, bool fullStress) {
   for (double f : rhs_)
     if (!std::isfinite(f)) {
       ev.ok = false;
+      ev.failureKind = EvaluationFailure::kNonFinite;
       ev.failure = "non-finite force (contact or lubrication)";
       return ev;
     }
@@ -212,6 +213,7 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow, bool fullStress) {
   }
   if (!solved) {
     ev.ok = false;
+    ev.failureKind = EvaluationFailure::kFactorisation;
     ev.failure = "factorisation failed: the resistance matrix is not positive definite";
     return ev;
   }
@@ -245,6 +247,7 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow, bool fullStress) {
   if (model_.friction) ev.maxSliding = maxSlidingSpeed(ev.shearRate);
   if (!finite || !ev.stress.allFinite()) {
     ev.ok = false;
+    ev.failureKind = EvaluationFailure::kNonFinite;
     ev.failure = "non-finite velocity, shear rate or stress";
   }
   return ev;

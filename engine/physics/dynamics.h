@@ -38,9 +38,13 @@ struct SolverCounts {
   long factorisations = 0, iterativeSolves = 0, iterations = 0, fallbacks = 0;
 };
 
+// Why an evaluation failed.
+enum class EvaluationFailure { kNone, kFactorisation, kNonFinite };
+
 struct Evaluation {
   bool ok = true;
-  std::string failure;  // why the evaluation failed (factorisation, NaN)
+  EvaluationFailure failureKind = EvaluationFailure::kNone;
+  std::string failure;  // the failure in words
   double shearRate = 0;
   StressSplit split;
   StressParts parts;  // the split by origin (hydrodynamic, contact, solvent)

@@ -23,18 +23,19 @@
 #include "engine/linalg/openmp_inline.h"
 #include "engine/core/errors.h"
 #include "engine/analysis/pebble_game.h"
+#include "engine/run/checkpoints.h"
 #include "engine/run/records.h"
+#include "engine/run/run_outputs.h"
+#include "engine/run/run_summary.h"
+#include "engine/run/signal_guard.h"
+#include "engine/run/step_control.h"
 #include "engine/run/schedule.h"
 #include "engine/physics/spatial_order.h"
 #include "engine/analysis/steady_state.h"
-#include "engine/run/summary_fields.h"
 #include "engine/physics/stiffness.h"
 
 namespace thicket {
 namespace {
-
-std::atomic<int> gSignal{0};
-extern "C" void onSignal(int sig) { gSignal = sig; }
 
 std::string engineNotes(const Scene& s, const Model& m, int D, const RunOptions& o) {
   char b[1536];
@@ -67,39 +68,29 @@ class RunLoop {
   RunLoop(const Scene& s, Packing packing, const Model& model, const ChiWeights& w, const RunOptions& o,
           const Checkpoint* resume)
       : s_(s), weights_(w), o_(o), t0_(Clock::now()),
-        dyn_(std::move(packing), model, makeCholmodSolver({s.solver_method, s.solver_ordering, s.supernode_relax}), s.pair_skin, &timers_),
+        dyn_(std::move(packing), model, makeCholmodSolver({s.solver_method, s.solver_ordering, s.supernode_relax}),
+             s.pair_skin, &timers_),
         flow_{s.control == "stress", s.stress / (6 * M_PI), s.rate},
-        stiffness_{model.kn, s.target_overlap} {
+        stiffness_{model.kn, s.target_overlap},
+        steps_(s),
+        checkpoints_(o.outDir + "/checkpoint.h5", checkpointSceneKey(s)) {
     dyn_.setIterativeSolve(IterativeSolve{s.solver_linear == "cg", s.cg_tolerance, static_cast<int>(s.cg_max_iterations)});
     const std::string resolved = resolvedToml(s) + engineNotes(s, model, D, o);
     writeFileAtomically(o.outDir + "/scene.resolved.toml", resolved);
     if (resume) {
       dyn_.restoreState(resume->dyn);
       L_ = resume->loop;
-      if (s.disp_max != L_.sceneDispMax) {  // continued with another step size (e.g. after a failure)
-        L_.dispMax = L_.sceneDispMax = s.disp_max;
-        L_.sceneDispMax = s.disp_max;
-      }
+      if (s.disp_max != L_.sceneDispMax) L_.dispMax = L_.sceneDispMax = s.disp_max;  // continued with another step
       stiffness_.kn = resume->dyn.kn;
       stiffness_.average = L_.stiffnessAverage;
-      out_ = ObservableWriter::resume(o.outDir + "/rheo.h5", observableNames(), resolved, o.version, L_.records);
-      if (rigidityOn(s))
-        rigidity_ = ObservableWriter::resume(o.outDir + "/rigidity.h5", rigidityNames(), resolved, o.version,
-                                             L_.rigidityRecords);
-      if (s.snapshot_interval > 0)
-        traj_ = TrajectoryWriter::resume(o.outDir + "/traj.h5", inInputOrder(dyn_.packing(), dyn_.packing().radius),
-                                         o.version, L_.snapshots);
     } else {
-      L_.strain0 = L_.nextOut = L_.nextSnapshot = L_.lastRecordStrain = dyn_.packing().strain;
+      L_.strain0 = L_.lastRecordStrain = dyn_.packing().strain;
       L_.nextOut = L_.nextSnapshot = -1;  // strain 0 always writes
       L_.dispMax = s.disp_max;
-      out_ = std::make_unique<ObservableWriter>(o.outDir + "/rheo.h5", observableNames(), resolved, o.version);
-      if (rigidityOn(s))
-        rigidity_ = std::make_unique<ObservableWriter>(o.outDir + "/rigidity.h5", rigidityNames(), resolved, o.version);
-      if (s.snapshot_interval > 0)
-        traj_ = std::make_unique<TrajectoryWriter>(o.outDir + "/traj.h5", inInputOrder(dyn_.packing(), dyn_.packing().radius),
-                                                   o.version);
     }
+    outputs_ = std::make_unique<RunOutputs>(s, o.outDir, resolved, o.version,
+                                            inInputOrder(dyn_.packing(), dyn_.packing().radius), D == 3,
+                                            resume ? &L_ : nullptr);
     startStrain_ = dyn_.packing().strain;
     records_ = Schedule{Schedule::kindOf(s.schedule), s.interval, s.step_interval, s.per_decade};
     snapshots_ = Schedule{Schedule::kindOf(s.snapshot_schedule), s.snapshot_interval, s.snapshot_step_interval,
@@ -109,40 +100,41 @@ class RunLoop {
   }
 
   int run() {
-    std::signal(SIGINT, onSignal);
-    std::signal(SIGTERM, onSignal);
+    const SignalGuard signals;  // the process's own handlers come back when the run ends
     const long firstStep = L_.step;
     lastCheckpointWall_ = wall();
     try {
       loop(firstStep);
     } catch (const std::runtime_error& e) {  // a file could not be written (disk full, file system gone)
-      stop("write_failed", std::string(e.what()));
+      stop(RunStatus::kWriteFailed, std::string(e.what()));
     }
     return finish();
   }
 
  private:
+  using Clock = std::chrono::steady_clock;
+  double wall() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+
   void loop(long firstStep) {
     while (true) {
       periodicCheckpoint(firstStep);
-      if (!rollback_.valid || L_.step - rollback_.loop.step >= kRollbackSteps) keepRollback();
+      if (checkpoints_.rollbackDue(L_.step)) checkpoints_.keepRollback(L_, dyn_.saveState());
       if (implicitSprings_) dyn_.setSpringStep(L_.springDt);
       const double strain = dyn_.packing().strain;  // the evaluation does not move the particles
       const bool atEnd = strain >= strainEnd_ - eps_;
       const bool recordedHere = L_.records > 0 && std::abs(strain - L_.lastRecordStrain) <= eps_;
       const bool recordNow =
           L_.nextOut < 0 || records_.due(L_.nextOut, strain, L_.step, eps_) || (atEnd && !recordedHere);
-      // between records the stress controller reads the x z entries of the stress alone (the S2 stress
-      // region 1.4x cheaper, the same bits; docs/performance.md)
+      // between records the stress controller reads the x z entries of the stress alone (the same bits)
       const Evaluation ev = dyn_.evaluate(flow_, recordNow);
       if (!ev.ok) {
-        stop(ev.failure.rfind("factorisation", 0) == 0 ? "factorisation_failed" : "diverged", ev.failure);
+        stopOnFailure(ev, "");
         break;
       }
       if (recordNow) record(ev, strain);
       if (atEnd) break;
-      if (gSignal) {
-        stop("interrupted", "signal " + std::to_string(gSignal.load()));
+      if (SignalGuard::signal()) {
+        stop(RunStatus::kInterrupted, "signal " + std::to_string(SignalGuard::signal()));
         break;
       }
       if (!step(ev, strain)) break;
@@ -150,15 +142,15 @@ class RunLoop {
     }
   }
 
-  using Clock = std::chrono::steady_clock;
-  double wall() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
-
-  void stop(const std::string& status, const std::string& why) {
+  void stop(RunStatus status, const std::string& why) {
     status_ = status;
     reason_ = why + " at step " + std::to_string(L_.step);
   }
+  void stopOnFailure(const Evaluation& ev, const std::string& where) {
+    stop(ev.failureKind == EvaluationFailure::kFactorisation ? RunStatus::kFactorisationFailed : RunStatus::kDiverged,
+         ev.failure + where);
+  }
 
-  static bool rigidityOn(const Scene& s) { return D == 3 && s.rigidity_interval > 0; }
   // The (3,3) pebble game on the live frictional contacts (docs/analysis.md §5), on its own strain schedule.
   void recordRigidity(double strain) {
     std::vector<RigidContact> contacts;
@@ -170,7 +162,7 @@ class RunLoop {
     const RigidityResult r = playPebbleGame(n, contacts);
     const std::vector<double> values = rigidityValues(strain, r, n);
     const double fraction = values[2];
-    rigidity_->append(L_.step, dyn_.time(), values);
+    outputs_->rigidityRecord(L_.step, dyn_.time(), values);
     ++L_.rigidityRecords;
     L_.hist.rigidityStrain.push_back(strain);
     L_.hist.sMaxFraction.push_back(fraction);
@@ -184,12 +176,12 @@ class RunLoop {
       Timers::Scope t(&timers_, Region::kAnalyzer);
       const PairSet& p = dyn_.pairs();
       c = contactCensus(p.list.first, p.list.second, p.state, dyn_.packing().size(), census_);
-      if (rigidity_ && (L_.nextRigidity < 0 || strain >= L_.nextRigidity - eps_)) recordRigidity(strain);
+      if (outputs_->rigidity() && (L_.nextRigidity < 0 || strain >= L_.nextRigidity - eps_)) recordRigidity(strain);
     }
     Timers::Scope t(&timers_, Region::kOutput);
     const std::vector<double> values =
         recordValues({&ev, &dyn_.pairs(), dyn_.packing().size(), strain, L_.lastDt, dyn_.model().kn, c});
-    out_->append(L_.step, dyn_.time(), values);
+    outputs_->record(L_.step, dyn_.time(), values);
     ++L_.records;
     History& h = L_.hist;
     for (auto [series, v] : {std::pair{&h.strain, strain}, {&h.time, dyn_.time()}, {&h.shearRate, ev.shearRate},
@@ -202,68 +194,52 @@ class RunLoop {
       L_.stiffnessAverage = stiffness_.average;
     }
     L_.lastRecordStrain = strain;
-    if (traj_ && (L_.nextSnapshot < 0 || snapshots_.due(L_.nextSnapshot, strain, L_.step, eps_) ||
-                  strain >= strainEnd_ - eps_)) {
-      const Box& b = dyn_.packing().box;
-      const double edges[3] = {b.lx, b.ly, b.lz};
-      const Packing& q = dyn_.packing();  // every per-particle record in input order (engine/physics/spatial_order.h)
-      traj_->append(L_.step, dyn_.time(), strain, edges, b.offset, flatten(inInputOrder(q, q.position)),
-                    flatten(inInputOrder(q, dyn_.velocity())), flatten(inInputOrder(q, dyn_.angularVelocity())),
-                    contactSnapshot(dyn_.pairs(), q.radius, dyn_.model().kn, q.label));
-      L_.snapshots = traj_->snapshots();
-      L_.nextSnapshot = L_.nextSnapshot < 0 ? snapshots_.first(L_.strain0, L_.step)
-                                            : snapshots_.after(L_.nextSnapshot, L_.strain0, strain, L_.step);
-    }
-    if (wall() - lastFlush_ > 1.0 || strain >= strainEnd_ - eps_) {
-      out_->flush();
-      if (rigidity_) rigidity_->flush();
-      lastFlush_ = wall();
-    }
+    if (outputs_->trajectory() && (L_.nextSnapshot < 0 || snapshots_.due(L_.nextSnapshot, strain, L_.step, eps_) ||
+                                   strain >= strainEnd_ - eps_))
+      snapshot(strain);
+    outputs_->flushEverySecond(wall(), strain >= strainEnd_ - eps_);
     L_.nextOut = L_.nextOut < 0 ? records_.first(L_.strain0, L_.step)
                                 : records_.after(L_.nextOut, L_.strain0, strain, L_.step);
   }
 
+  // Every per-particle record in input order (engine/physics/spatial_order.h).
+  void snapshot(double strain) {
+    const Packing& q = dyn_.packing();
+    const Box& b = q.box;
+    const double edges[3] = {b.lx, b.ly, b.lz};
+    TrajectoryWriter& traj = outputs_->traj();
+    traj.append(L_.step, dyn_.time(), strain, edges, b.offset, flatten(inInputOrder(q, q.position)),
+                flatten(inInputOrder(q, dyn_.velocity())), flatten(inInputOrder(q, dyn_.angularVelocity())),
+                contactSnapshot(dyn_.pairs(), q.radius, dyn_.model().kn, q.label));
+    L_.snapshots = traj.snapshots();
+    L_.nextSnapshot = L_.nextSnapshot < 0 ? snapshots_.first(L_.strain0, L_.step)
+                                          : snapshots_.after(L_.nextSnapshot, L_.strain0, strain, L_.step);
+  }
+
   // One time step from the evaluation at X_n; false when the physics stops the run.
   bool step(const Evaluation& ev, double strain) {
-    if (flow_.stressControlled && ev.shearRate <= 0) {  // LF_DEM's shear-jamming handler (docs/physics.md §7)
-      L_.dispMax /= 1.1;
-      if (L_.dispMax < 1e-6) {
-        stop("jammed", "the shear rate stayed non-positive under stress control (disp_max fell below 1e-6)");
-        return false;
-      }
-    }
-    double dt = adaptiveStep(L_.dispMax, ev.maxSpeed, ev.maxSliding, ev.shearRate);
-    if (s_.dt_max > 0) dt = std::min(dt, s_.dt_max);
-    if (implicitSprings_) {
-      // The springs of this evaluation were linearised over L_.springDt (0 at the start: explicit). Never
-      // step further than that; the next evaluation linearises over this one's adaptive step.
-      const double rule = dt;
-      if (L_.springDt > 0) dt = std::min(dt, L_.springDt);
-      L_.springDt = rule;
-    }
-    if (s_.dt_min > 0 && dt < s_.dt_min) {
-      stop("timestep_collapse", "the time step " + std::to_string(dt) + " fell below run.dt_min");
+    const double target = std::min(records_.landing(L_.nextOut), strainEnd_);
+    const StepChoice c = steps_.choose(L_, ev.shearRate, ev.maxSpeed, ev.maxSliding, strain, target);
+    if (!c.ok) {
+      stop(c.stop, c.reason);
       return false;
     }
-    const double target = std::min(records_.landing(L_.nextOut), strainEnd_);
-    if (ev.shearRate > 0 && strain + ev.shearRate * dt > target) dt = (target - strain) / ev.shearRate;
     if (s_.integrator == "predictor-corrector") {
-      dyn_.predict(dt, ev.shearRate);
+      dyn_.predict(c.dt, ev.shearRate);
       const Evaluation plus = dyn_.evaluate(flow_, false);  // the corrector reads its shear rate alone
       if (!plus.ok) {
-        stop(plus.failure.rfind("factorisation", 0) == 0 ? "factorisation_failed" : "diverged",
-             plus.failure + " (corrector)");
+        stopOnFailure(plus, " (corrector)");
         return false;
       }
-      dyn_.correct(dt, ev.shearRate, plus.shearRate);
+      dyn_.correct(c.dt, ev.shearRate, plus.shearRate);
     } else {
-      dyn_.advance(dt, ev.shearRate);
+      dyn_.advance(c.dt, ev.shearRate);
     }
-    L_.lastDt = dt;
+    L_.lastDt = c.dt;
     ++L_.step;
     const double overlap = maxOverlap(dyn_.pairs());
     if (overlap > s_.overlap_limit) {
-      stop("overlap", "overlap " + std::to_string(overlap) + " beyond run.overlap_limit");
+      stop(RunStatus::kOverlap, "overlap " + std::to_string(overlap) + " beyond run.overlap_limit");
       return false;
     }
     return true;
@@ -275,25 +251,10 @@ class RunLoop {
     if (bySteps || byWall) checkpoint();
   }
 
-  // The state a failed run's checkpoint is written from: the loop top at most kRollbackSteps steps before
-  // the failure (the failing state itself would fail again on resume).
-  static constexpr long kRollbackSteps = 200;
-  struct Rollback {
-    bool valid = false;
-    LoopState loop;
-    DynamicsState dyn;
-  };
-  void keepRollback() {
-    rollback_.loop = L_;
-    rollback_.dyn = dyn_.saveState();
-    rollback_.valid = true;
-  }
-
   void checkpoint() {
     Timers::Scope t(&timers_, Region::kOutput);
-    out_->flush();
-    if (rigidity_) rigidity_->flush();
-    writeCheckpoint(o_.outDir + "/checkpoint.h5", Checkpoint{checkpointSceneKey(s_), L_, dyn_.saveState()});
+    outputs_->flush();
+    checkpoints_.write(L_, dyn_.saveState());
     lastCheckpointWall_ = wall();
   }
 
@@ -324,67 +285,50 @@ class RunLoop {
 
   int finish() {
     if (lastProgress_ > 0 && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
-    attempt("flushing rheo.h5", [&] {
-      out_->flush();
-      if (rigidity_) rigidity_->flush();
-    });
+    attempt("flushing rheo.h5", [&] { outputs_->flush(); });
     // a completed or interrupted run continues from here; a failed one from the state kept before the failure
     // (written atomically: if the disk is full the previous checkpoint stays as it was)
-    if (status_ == "completed" || status_ == "interrupted") {
+    if (resumesFromItsEnd(status_)) {
       attempt("writing checkpoint.h5", [&] { checkpoint(); });
-    } else if (rollback_.valid) {
+    } else if (checkpoints_.haveRollback()) {
       Timers::Scope t(&timers_, Region::kOutput);
-      if (attempt("writing checkpoint.h5", [&] {
-            writeCheckpoint(o_.outDir + "/checkpoint.h5",
-                            Checkpoint{checkpointSceneKey(s_), rollback_.loop, rollback_.dyn});
-          })) {
-        checkpointStep_ = rollback_.loop.step;
-        checkpointStrain_ = rollback_.dyn.packing.strain - L_.strain0;
+      if (attempt("writing checkpoint.h5", [&] { checkpoints_.writeRollback(); })) {
+        summary_.checkpointStep = checkpoints_.rollbackLoop().step;
+        summary_.checkpointStrain = checkpoints_.rollbackDynamics().packing.strain - L_.strain0;
       }
     }
-    if (status_ == "write_failed")
+    if (status_ == RunStatus::kWriteFailed)
       std::fprintf(stderr,
                    "error: the run could not write its files (%s); %s: free space, then continue with thicket run "
                    "--resume %s\n", reason_.c_str(),
-                   checkpointStep_ >= 0 ? ("checkpoint.h5 holds step " + std::to_string(checkpointStep_)).c_str()
-                                        : "the checkpoint.h5 already there (if any) is left as it was",
+                   summary_.checkpointStep >= 0 ? ("checkpoint.h5 holds step " + std::to_string(summary_.checkpointStep)).c_str()
+                                                : "the checkpoint.h5 already there (if any) is left as it was",
                    o_.outDir.c_str());
     const double seconds = wall();
     attempt("writing summary.json", [&] { writeSummary(seconds); });
     const std::string table = timers_.table(seconds);
     attempt("writing timing.txt", [&] { writeFileAtomically(o_.outDir + "/timing.txt", table); });
     std::printf("%s", table.c_str());
-    std::printf("status: %s%s%s\nsteps: %ld, strain %.4g, %.1f steps/s\noutput: %s\n", status_.c_str(),
+    std::printf("status: %s%s%s\nsteps: %ld, strain %.4g, %.1f steps/s\noutput: %s\n", statusName(status_),
                 reason_.empty() ? "" : " (", reason_.empty() ? "" : (reason_ + ")").c_str(), L_.step,
                 dyn_.packing().strain - L_.strain0, L_.step / std::max(seconds, 1e-9), o_.outDir.c_str());
-    if (status_ == "completed") return 0;
-    return status_ == "interrupted" ? 130 : 2;
+    return exitCodeOf(status_);
   }
 
   void writeSummary(double seconds) {
-    const History& h = L_.hist;
-    const double transientEnd = L_.strain0 + s_.transient;
-    const SteadyValue eta = steadyViscosity(h, transientEnd, flow_.stressControlled, s_.stress);
-    JsonObject j;
-    j.string("status", status_).string("reason", reason_);
-    if (checkpointStep_ >= 0)
-      j.integer("checkpoint_step", checkpointStep_).number("checkpoint_strain", checkpointStrain_);
-    j.number("strain", dyn_.packing().strain - L_.strain0).integer("steps", L_.step).number("wall_seconds", seconds);
-    putViscosity(j, eta);
-    putCensusAverages(j, h, transientEnd);
-    putSMaxMedian(j, h.rigidityStrain, h.sMaxFraction, transientEnd, eps_);
-    j.number("alpha", weights_.alpha).number("beta", weights_.beta).string("z_average", s_.z_average);
-    j.integer("rattler_contacts", s_.rattler_contacts).number("kn_final", dyn_.model().kn);
-    j.integer("pair_list_builds", dyn_.rebuilds()).integer("symbolic_analyses", dyn_.analyses());
-    rusage use{};
-    getrusage(RUSAGE_SELF, &use);
-    j.number("factor_nonzeros", dyn_.factorNonzeros()).number("peak_rss_mb", use.ru_maxrss / 1024.0);
+    RunSummary& r = summary_;
+    r.status = status_;
+    r.reason = reason_;
+    r.strain = dyn_.packing().strain - L_.strain0;
+    r.steps = L_.step;
+    r.wallSeconds = seconds;
+    r.strain0 = L_.strain0;
+    r.eps = eps_;
+    r.weights = weights_;
     const SolverCounts& sc = dyn_.solverCounts();  // this process's share (a resumed run counts from the resume)
-    j.integer("factorisations", sc.factorisations).integer("pcg_solves", sc.iterativeSolves);
-    j.integer("pair_lists_built_ahead", dyn_.listsBuiltAhead());
-    j.integer("pcg_fallbacks", sc.fallbacks);
-    j.number("pcg_iterations_mean", sc.iterativeSolves ? static_cast<double>(sc.iterations) / sc.iterativeSolves : 0.0);
-    j.writeAtomically(o_.outDir + "/summary.json");
+    r.work = SolverWork{dyn_.rebuilds(), dyn_.analyses(), dyn_.listsBuiltAhead(), sc.factorisations,
+                        sc.iterativeSolves, sc.iterations, sc.fallbacks, dyn_.factorNonzeros(), dyn_.model().kn};
+    writeRunSummary(o_.outDir + "/summary.json", s_, L_.hist, r);
   }
 
   const Scene& s_;
@@ -397,16 +341,16 @@ class RunLoop {
   Dynamics<D> dyn_;
   FlowControl flow_;
   StiffnessController stiffness_;
-  std::unique_ptr<ObservableWriter> out_, rigidity_;
-  std::unique_ptr<TrajectoryWriter> traj_;
+  StepControl steps_;
+  Checkpoints checkpoints_;
+  std::unique_ptr<RunOutputs> outputs_;
   LoopState L_;
   Schedule records_, snapshots_;
-  double strainEnd_ = 0, eps_ = 0, lastFlush_ = 0, lastProgress_ = 0, lastCheckpointWall_ = 0;
+  double strainEnd_ = 0, eps_ = 0, lastProgress_ = 0, lastCheckpointWall_ = 0;
   double startStrain_ = 0;
-  std::string status_ = "completed", reason_;
-  Rollback rollback_;
-  long checkpointStep_ = -1;  // a failed run: the step its checkpoint was taken at
-  double checkpointStrain_ = 0;
+  RunStatus status_ = RunStatus::kCompleted;
+  std::string reason_;
+  RunSummary summary_;
 };
 
 }  // namespace
@@ -420,13 +364,6 @@ std::string checkpointSceneKey(const Scene& s) {
         line.rfind("dt_min =", 0) != 0 && line.rfind("overlap_limit =", 0) != 0)
       out += line + "\n";
   return out;
-}
-
-double adaptiveStep(double dispMax, double maxSpeed, double maxSliding, double rate) {
-  const double r = std::abs(rate), v = std::max(maxSpeed, maxSliding);
-  double dt = v > 0 ? dispMax / v : (r > 0 ? dispMax / r : dispMax);
-  if (dt * r > dispMax) dt = dispMax / r;
-  return dt;
 }
 
 template <int D>

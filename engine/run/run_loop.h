@@ -16,8 +16,4 @@ int runLoop(const Scene& scene, Packing packing, const Model& model, const ChiWe
 // intervals): a checkpoint resumes only under the same key.
 std::string checkpointSceneKey(const Scene& scene);
 
-// The adaptive step of docs/physics.md §4.7, before output shortening: disp_max over the largest non-affine
-// speed or contact sliding speed, and strain per step at most disp_max.
-double adaptiveStep(double dispMax, double maxSpeed, double maxSliding, double shearRate);
-
 }  // namespace thicket

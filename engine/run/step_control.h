@@ -1,0 +1,40 @@
+// The size of the next step (docs/physics.md §4.7, §7): the adaptive rule, the shear-jamming reduction of
+// disp_max under stress control, run.dt_max and run.dt_min, the implicit springs' linearisation step, and the
+// landing on the next output strain. It decides; the loop moves.
+#pragma once
+#include <string>
+
+#include "engine/config/scene.h"
+#include "engine/io/checkpoint.h"
+#include "engine/run/run_status.h"
+
+namespace thicket {
+
+// The adaptive step before output shortening: disp_max over the largest non-affine speed or contact
+// sliding speed, and strain per step at most disp_max.
+double adaptiveStep(double dispMax, double maxSpeed, double maxSliding, double shearRate);
+
+struct StepChoice {
+  bool ok = true;
+  RunStatus stop = RunStatus::kCompleted;  // when !ok: why the run stops
+  std::string reason;
+  double dt = 0;
+};
+
+class StepControl {
+ public:
+  explicit StepControl(const Scene& s);
+  // The step from the evaluation at the current strain; lands on `target` strain at most. Updates the loop
+  // state it owns: disp_max (reduced on a non-positive rate under stress control) and the springs' step.
+  StepChoice choose(LoopState& L, double shearRate, double maxSpeed, double maxSliding, double strain,
+                    double target) const;
+
+  // Shear jamming: each non-positive rate divides disp_max by this; below kJammedDispMax the run stops.
+  static constexpr double kJammingReduction = 1.1, kJammedDispMax = 1e-6;
+
+ private:
+  bool stressControlled_, implicitSprings_;
+  double dtMax_, dtMin_;
+};
+
+}  // namespace thicket
