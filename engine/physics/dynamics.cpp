@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/linalg/block_jacobi.h"
 #include "engine/core/dofs.h"
 #include "engine/core/parallel.h"
 
@@ -12,7 +11,7 @@ namespace thicket {
 template <int D>
 Dynamics<D>::Dynamics(Packing packing, const Model& model, std::unique_ptr<LinearSolver> solver, double skin,
                       Timers* timers)
-    : packing_(std::move(packing)), model_(model), solver_(std::move(solver)), timers_(timers) {
+    : packing_(std::move(packing)), model_(model), solver_(std::move(solver), timers), timers_(timers) {
   criterion_.rangeFactor = model_.rangeFactor();
   criterion_.skin = skin;
   const double amax = *std::max_element(packing_.radius.begin(), packing_.radius.end());
@@ -43,14 +42,13 @@ void Dynamics<D>::relist() {
   Timers::Scope t(timers_, Region::kPairs);
   BlockLayout<D> layout = BlockLayout<D>::build(list, packing_.size());
   adoptList(std::move(list), std::move(layout), std::vector<Vec3>(packing_.size(), Vec3::Zero()), 0.0);
-  analysed_ = false;
 }
 
 template <int D>
 void Dynamics<D>::adoptList(PairList list, BlockLayout<D> layout, std::vector<Vec3> drift, double strain) {
   installPairList(pairs_, std::move(list), packing_.radius);
   layout_ = std::move(layout);
-  csrCurrent_ = false;
+  solver_.newPattern();
   drift_ = std::move(drift);
   strainSinceRebuild_ = strain;
   ++rebuilds_;
@@ -75,7 +73,7 @@ void Dynamics<D>::listAfterMove(double strainStep) {
   skinUsedBefore_ = used;
   if (used >= criterion_.skin) {  // used up before a list built ahead came
     relist();
-  } else if (ahead_.steps() == 0 && lookahead_ && !iterative_.enabled &&
+  } else if (ahead_.steps() == 0 && lookahead_ && !solver_.iterative() &&
              used + kLookaheadMargin * (kLookaheadSteps + 1) * rise >= criterion_.skin) {
     buildListAhead({kLookaheadSteps, packing_.position, std::vector<Vec3>(packing_.size(), Vec3::Zero()),
                     packing_.box.offset, 0.0});
@@ -84,7 +82,7 @@ void Dynamics<D>::listAfterMove(double strainStep) {
 
 template <int D>
 void Dynamics<D>::buildListAhead(typename ListAhead<D>::Snapshot s) {
-  std::unique_ptr<LinearSolver> solver = solver_->fresh();
+  std::unique_ptr<LinearSolver> solver = solver_.fresh();
   if (solver) ahead_.start(std::move(s), packing_.box, packing_.radius, criterion_, std::move(solver));
 }
 
@@ -99,9 +97,7 @@ void Dynamics<D>::switchToListAhead() {
   double strain = 0;
   typename ListAhead<D>::Made made = ahead_.take(drift, strain);
   adoptList(std::move(made.list), std::move(made.layout), std::move(drift), strain);
-  solver_ = std::move(made.solver);  // its symbolic analysis is the new pattern's
-  analysed_ = true;
-  ++analyses_;
+  solver_.adoptAnalysed(std::move(made.solver));  // its symbolic analysis is the new pattern's
   ++builtAhead_;
 }
 
@@ -111,69 +107,17 @@ void Dynamics<D>::assemble() {
     Timers::Scope t(timers_, Region::kAssembly);
     assembleResistance<D>(layout_, pairs_, packing_.radius, model_, values_, scratch_);
   }
-  if (!analysed_ && !iterative_.enabled) analyseDirect();  // conjugate gradients analyse only to fall back
-}
-
-template <int D>
-void Dynamics<D>::analyseDirect() {
-  Timers::Scope t(timers_, Region::kAnalysis);
-  solver_->analyze(layout_.pattern);
-  analysed_ = true;
-  ++analyses_;
-}
-
-template <int D>
-void Dynamics<D>::refreshCsr() {
-  if (csrCurrent_) return;
-  csr_ = SymmetricCsr::fromUpper(layout_.pattern, D);
-  if (iterative_.enabled) {
-    if (!jacobi_) jacobi_ = makeBlockJacobi(D);
-    jacobi_->analyze(layout_.pattern);
-  }
-  csrCurrent_ = true;
+  solver_.prepare(layout_.pattern);
 }
 
 template <int D>
 bool Dynamics<D>::factorize() {
-  Timers::Scope t(timers_, Region::kFactorisation);
-  ++counts_.factorisations;
-  return solver_->factorize(values_);
-}
-
-template <int D>
-bool Dynamics<D>::solveByBlockJacobiCg() {
-  Timers::Scope t(timers_, Region::kIterative);
-  refreshCsr();
-  if (!jacobi_->factorize(values_)) return false;  // a diagonal block not positive definite
-  sol_.resize(rhs_.size());
-  const PcgResult r = preconditionedCg(csr_, values_, *jacobi_, rhs_.data(), sol_.data(), 2, iterative_.tolerance,
-                                       iterative_.maxIterations, pcg_);
-  ++counts_.iterativeSolves;
-  counts_.iterations += r.iterations;
-  return r.converged;
-}
-
-template <int D>
-bool Dynamics<D>::solveVelocityColumns() {
-  if (iterative_.enabled) {
-    if (solveByBlockJacobiCg()) return true;
-    ++counts_.fallbacks;  // redo this evaluation's solve by Cholesky
-    if (!analysed_) analyseDirect();
-  }
-  return factorize() && solveOnNewFactor();
-}
-
-template <int D>
-bool Dynamics<D>::solveOnNewFactor() {
-  solve(rhs_, sol_, 2);
-  return true;
+  return solver_.factorize(values_);
 }
 
 template <int D>
 void Dynamics<D>::solve(const std::vector<double>& rhs, std::vector<double>& x, int ncols) {
-  Timers::Scope t(timers_, Region::kSolve);
-  x.resize(rhs.size());
-  solver_->solve(rhs.data(), x.data(), ncols);
+  solver_.solve(rhs, x, ncols);
 }
 
 template <int D>
@@ -191,7 +135,7 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow, bool fullStress) {
   // A new factor at every evaluation (the 2D default): the right-hand sides do not depend on it, so they
   // are computed beside the serial factorisation (the same bits; docs/performance.md), which
   // stays on this thread with the solve after it.
-  const bool factorEveryEvaluation = !iterative_.enabled;
+  const bool factorEveryEvaluation = !solver_.iterative();
   bool factored = false;
   if (factorEveryEvaluation) {
     serialBeside([&] { factored = factorize(); }, rightHandSides);
@@ -206,10 +150,13 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow, bool fullStress) {
       return ev;
     }
   bool solved = false;
-  if (factorEveryEvaluation) {  // conjugate gradients run parallel loops: nothing may spin beside them
-    solved = factored && solveOnNewFactor();
+  if (factorEveryEvaluation) {
+    if (factored) {
+      solve(rhs_, sol_, 2);
+      solved = true;
+    }
   } else {
-    solved = solveVelocityColumns();
+    solved = solver_.solveColumns(layout_.pattern, values_, rhs_, sol_);
   }
   if (!solved) {
     ev.ok = false;
@@ -271,9 +218,7 @@ double Dynamics<D>::maxSlidingSpeed(double rate) const {
 template <int D>
 void Dynamics<D>::advance(double dt, double rate) {
   const int n = packing_.size();
-  time_ += dt;
-  packing_.strain += rate * dt;
-  packing_.box.shear(rate * dt);
+  advanceClock(dt, rate);
   strainSinceRebuild_ += std::abs(rate * dt);
   Vec3* aheadDrift = ahead_.drift();
   parallelFor(0, n, 1024, [&](const IndexRange& r) {
@@ -285,8 +230,20 @@ void Dynamics<D>::advance(double dt, double rate) {
     }
   });
   listAfterMove(std::abs(rate * dt));
+  updatePairsAfterMove(U_, W_, rate, dt);
+}
+
+template <int D>
+void Dynamics<D>::advanceClock(double dt, double rate) {
+  time_ += dt;
+  packing_.strain += rate * dt;
+  packing_.box.shear(rate * dt);
+}
+
+template <int D>
+void Dynamics<D>::updatePairsAfterMove(const std::vector<Vec3>& U, const std::vector<Vec3>& W, double rate, double dt) {
   Timers::Scope t(timers_, Region::kPairs);
-  const PairMotion motion{&U_, &W_, rate, dt, nullptr};
+  const PairMotion motion{&U, &W, rate, dt, nullptr};
   updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_, &motion);
 }
 
@@ -300,16 +257,12 @@ void Dynamics<D>::predict(double dt, double rate) {
   start_.pairs = pairs_;
   start_.offset = packing_.box.offset;
   start_.crossed.assign(n, 0);
-  time_ += dt;
-  packing_.strain += rate * dt;
-  packing_.box.shear(rate * dt);
+  advanceClock(dt, rate);
   for (int i = 0; i < n; ++i) {
     packing_.position[i] += U_[i] * dt;
     start_.crossed[i] = packing_.box.wrap(packing_.position[i]);
   }
-  Timers::Scope t(timers_, Region::kPairs);
-  const PairMotion motion{&start_.U, &start_.W, rate, dt, nullptr};
-  updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_, &motion);
+  updatePairsAfterMove(start_.U, start_.W, rate, dt);
 }
 
 template <int D>
@@ -336,9 +289,7 @@ void Dynamics<D>::correct(double dt, double rateMinus, double ratePlus) {
   }
   pairs_ = std::move(start_.pairs);
   listAfterMove(std::abs(rate * dt));
-  Timers::Scope t(timers_, Region::kPairs);
-  const PairMotion motion{&U_, &W_, rate, dt, nullptr};
-  updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_, &motion);
+  updatePairsAfterMove(U_, W_, rate, dt);
 }
 
 template <int D>
@@ -350,7 +301,7 @@ DynamicsState Dynamics<D>::saveState() const {
   s.kn = model_.kn;
   s.kt = model_.frictionLaw.kt;
   s.rebuilds = rebuilds_;
-  s.analyses = analyses_;
+  s.analyses = solver_.analyses();
   s.drift = drift_;
   s.pairs = pairs_;
   s.skinUsedBefore = skinUsedBefore_;
@@ -368,7 +319,7 @@ void Dynamics<D>::restoreState(DynamicsState s) {
   model_.kn = s.kn;
   model_.frictionLaw.kt = s.kt;
   rebuilds_ = s.rebuilds;
-  analyses_ = s.analyses;
+  solver_.setAnalyses(s.analyses);
   drift_ = std::move(s.drift);
   pairs_ = std::move(s.pairs);
   buildTouchLists(pairs_.list, n);
@@ -376,8 +327,7 @@ void Dynamics<D>::restoreState(DynamicsState s) {
   for (int k = 0; k < pairs_.size(); ++k)
     pairs_.scalars[k] = lub::geometricScalars(packing_.radius[pairs_.list.first[k]], packing_.radius[pairs_.list.second[k]]);
   layout_ = BlockLayout<D>::build(pairs_.list, n);
-  analysed_ = false;
-  csrCurrent_ = false;
+  solver_.newPattern();
   u_.assign(n, Vec3::Zero());
   U_ = W_ = u_;
   columns_.resize(n);

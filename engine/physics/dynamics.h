@@ -11,9 +11,9 @@
 #include "engine/physics/hydro.h"
 #include "engine/physics/list_ahead.h"
 #include "engine/core/particles.h"
-#include "engine/linalg/pcg.h"
 #include "engine/linalg/solver.h"
 #include "engine/physics/stress.h"
+#include "engine/physics/velocity_solver.h"
 #include "engine/core/timing.h"
 
 namespace thicket {
@@ -22,20 +22,6 @@ struct FlowControl {
   bool stressControlled = true;
   double stress = 0;  // target shear stress, internal units F0/a^2 (sigma/sigma0 / (6 pi))
   double rate = 0;    // imposed shear rate (rate control), units of sigma0/eta0
-};
-
-// Conjugate gradients preconditioned by the diagonal blocks (solver.linear = "cg"; docs/performance.md): no
-// factorisation at all while each solve meets the tolerance within
-// maxIterations; one that does not is redone by a Cholesky factorisation in the same evaluation. Stateless
-// from step to step, so a resumed run continues bit for bit without extra checkpoint data.
-struct IterativeSolve {
-  bool enabled = false;
-  double tolerance = 1e-8;  // ||b - R x|| / ||b|| per right-hand side (docs/performance.md)
-  int maxIterations = 2000;
-};
-
-struct SolverCounts {
-  long factorisations = 0, iterativeSolves = 0, iterations = 0, fallbacks = 0;
 };
 
 // Why an evaluation failed.
@@ -75,8 +61,8 @@ class Dynamics {
   const std::vector<Vec3>& nonAffineVelocity() const { return u_; }
   const std::vector<Vec3>& velocity() const { return U_; }
   const std::vector<Vec3>& angularVelocity() const { return W_; }
-  long analyses() const { return analyses_; }
-  double factorNonzeros() const { return solver_->factorNonzeros(); }
+  long analyses() const { return solver_.analyses(); }
+  double factorNonzeros() const { return solver_.factorNonzeros(); }
   long rebuilds() const { return rebuilds_; }
   // The pair list built ahead (engine/physics/list_ahead.h; on by default, for direct solves with a factor at
   // every
@@ -88,8 +74,8 @@ class Dynamics {
   static constexpr long kLookaheadSteps = 3;
   static constexpr double kLookaheadMargin = 1.25;
   long listsBuiltAhead() const { return builtAhead_; }  // the rebuilds that switched to a list built ahead
-  void setIterativeSolve(const IterativeSolve& s) { iterative_ = s; }
-  const SolverCounts& solverCounts() const { return counts_; }
+  void setIterativeSolve(const IterativeSolve& s) { solver_.setIterative(s); }
+  const SolverCounts& solverCounts() const { return solver_.counts(); }
   double time() const { return time_; }
 
   // Lower-level pieces, exposed for tests and benchmarks.
@@ -119,20 +105,17 @@ class Dynamics {
   void buildListAhead(typename ListAhead<D>::Snapshot s);
   void switchToListAhead();
   double maxSlidingSpeed(double shearRate) const;
-  bool solveVelocityColumns();  // R_FU sol = rhs for both columns: conjugate gradients, else a new factor
-  bool solveByBlockJacobiCg();  // the same by solver.linear = "cg"; false: not converged
-  bool solveOnNewFactor();      // both columns on the factor just made
-  void analyseDirect();         // CHOLMOD's symbolic analysis of the current pattern
-  void refreshCsr();            // the full-storage copy of the pattern for the conjugate-gradient products
+  void advanceClock(double dt, double rate);  // time, strain and the Lees-Edwards offset over one step
+  // every pair after a move, with the velocities the step was taken with (the stretch increments)
+  void updatePairsAfterMove(const std::vector<Vec3>& U, const std::vector<Vec3>& W, double rate, double dt);
 
   Packing packing_;
   Model model_;
-  std::unique_ptr<LinearSolver> solver_;
+  VelocitySolver<D> solver_;
   PairCriterion criterion_;
   Timers* timers_;
   PairSet pairs_;
   BlockLayout<D> layout_;
-  bool analysed_ = false;
   AssemblyScratch<D> scratch_;
   std::vector<double> values_, rhs_, sol_;
   WrenchBuffer contactCol_, rateCol_;
@@ -144,14 +127,8 @@ class Dynamics {
     PairSet pairs;
     double offset = 0;
   } start_;
-  SolverCounts counts_;
-  PcgScratch pcg_;
-  IterativeSolve iterative_;
-  std::unique_ptr<LinearSolver> jacobi_;
-  SymmetricCsr csr_;
-  bool csrCurrent_ = false;
   double strainSinceRebuild_ = 0, time_ = 0, listReach_ = 0;
-  long analyses_ = 0, rebuilds_ = 0;
+  long rebuilds_ = 0;
   ListAhead<D> ahead_;
   bool lookahead_ = true;
   long builtAhead_ = 0;

@@ -1,0 +1,72 @@
+#include "engine/physics/velocity_solver.h"
+
+#include "engine/linalg/block_jacobi.h"
+
+namespace thicket {
+
+template <int D>
+void VelocitySolver<D>::adoptAnalysed(std::unique_ptr<LinearSolver> analysed) {
+  direct_ = std::move(analysed);
+  analysed_ = true;
+  csrCurrent_ = false;
+  ++analyses_;
+}
+
+template <int D>
+void VelocitySolver<D>::analyse(const SparsePattern& p) {
+  Timers::Scope t(timers_, Region::kAnalysis);
+  direct_->analyze(p);
+  analysed_ = true;
+  ++analyses_;
+}
+
+template <int D>
+bool VelocitySolver<D>::factorize(const std::vector<double>& values) {
+  Timers::Scope t(timers_, Region::kFactorisation);
+  ++counts_.factorisations;
+  return direct_->factorize(values);
+}
+
+template <int D>
+void VelocitySolver<D>::solve(const std::vector<double>& rhs, std::vector<double>& x, int ncols) {
+  Timers::Scope t(timers_, Region::kSolve);
+  x.resize(rhs.size());
+  direct_->solve(rhs.data(), x.data(), ncols);
+}
+
+template <int D>
+bool VelocitySolver<D>::solveByBlockJacobiCg(const SparsePattern& p, const std::vector<double>& values,
+                                             const std::vector<double>& rhs, std::vector<double>& x) {
+  Timers::Scope t(timers_, Region::kIterative);
+  if (!csrCurrent_) {
+    csr_ = SymmetricCsr::fromUpper(p, D);
+    if (!jacobi_) jacobi_ = makeBlockJacobi(D);
+    jacobi_->analyze(p);
+    csrCurrent_ = true;
+  }
+  if (!jacobi_->factorize(values)) return false;  // a diagonal block not positive definite
+  x.resize(rhs.size());
+  const PcgResult r = preconditionedCg(csr_, values, *jacobi_, rhs.data(), x.data(), 2, iterative_.tolerance,
+                                       iterative_.maxIterations, pcg_);
+  ++counts_.iterativeSolves;
+  counts_.iterations += r.iterations;
+  return r.converged;
+}
+
+template <int D>
+bool VelocitySolver<D>::solveColumns(const SparsePattern& p, const std::vector<double>& values,
+                                     const std::vector<double>& rhs, std::vector<double>& x) {
+  if (iterative_.enabled) {
+    if (solveByBlockJacobiCg(p, values, rhs, x)) return true;
+    ++counts_.fallbacks;  // redo this evaluation's solve by Cholesky
+    if (!analysed_) analyse(p);
+  }
+  if (!factorize(values)) return false;
+  solve(rhs, x, 2);
+  return true;
+}
+
+template class VelocitySolver<3>;
+template class VelocitySolver<6>;
+
+}  // namespace thicket
