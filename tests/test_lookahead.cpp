@@ -77,7 +77,6 @@ TEST(Lookahead, StateSavedWhileAListIsOnItsWayContinuesBitForBit) {
   EXPECT_EQ(back.dyn.lookahead.drift, saved.lookahead.drift);
   EXPECT_EQ(back.dyn.lookahead.offset, saved.lookahead.offset);
   EXPECT_EQ(back.dyn.lookahead.strain, saved.lookahead.strain);
-  EXPECT_EQ(back.dyn.skinUsedBefore, saved.skinUsedBefore);
   Dynamics<3> b = squeezed(true);
   b.restoreState(back.dyn);
   const long aheadBefore = a.listsBuiltAhead();

@@ -89,7 +89,6 @@ void fields(Io& io, C& c) {
   io.vectors("dynamics", "lookahead_drift", D.lookahead.drift);
   io.real("dynamics", "lookahead_offset", D.lookahead.offset);
   io.real("dynamics", "lookahead_strain", D.lookahead.strain);
-  io.real("dynamics", "skin_used_before", D.skinUsedBefore);
 }
 
 class Writer {

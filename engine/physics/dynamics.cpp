@@ -304,7 +304,6 @@ DynamicsState Dynamics<D>::saveState() const {
   s.analyses = solver_.analyses();
   s.drift = drift_;
   s.pairs = pairs_;
-  s.skinUsedBefore = skinUsedBefore_;
   s.lookahead = ahead_.snapshot();  // a resumed run builds the same list again
   return s;
 }
@@ -331,7 +330,7 @@ void Dynamics<D>::restoreState(DynamicsState s) {
   u_.assign(n, Vec3::Zero());
   U_ = W_ = u_;
   columns_.resize(n);
-  skinUsedBefore_ = s.skinUsedBefore;
+  skinUsedBefore_ = skinUsed();  // what the last move left: it follows from the drift and strain restored
   if (s.lookahead.steps > 0) buildListAhead(std::move(s.lookahead));
 }
 

@@ -23,7 +23,6 @@ struct DynamicsState {
   std::vector<Vec3> drift;
   PairSet pairs;  // scalars and touch lists are rebuilt from the list and the radii
   ListAheadState lookahead;   // a resumed run builds the same list again
-  double skinUsedBefore = 0;  // the current list's skin used after the last move
 };
 
 }  // namespace thicket
