@@ -12,7 +12,7 @@ set(physics_SOURCES physics/velocity_solver.cpp physics/dynamics.cpp physics/for
   physics/packing_generator.cpp physics/pairs.cpp physics/spatial_order.cpp physics/stress.cpp)
 set(analysis_SOURCES analysis/analyzer.cpp analysis/collapse_fit.cpp analysis/pebble_game.cpp
   analysis/steady_state.cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/jamming_table.cpp)
-set(io_SOURCES io/atomic_file.cpp io/checkpoint.cpp io/contact_list_io.cpp io/h5_reader.cpp io/h5_writer.cpp io/lfdem_output.cpp
+set(io_SOURCES io/atomic_file.cpp io/h5_repair.cpp io/run_lock.cpp io/checkpoint.cpp io/contact_list_io.cpp io/h5_reader.cpp io/h5_writer.cpp io/lfdem_output.cpp
   io/packing_io.cpp)
 set(config_SOURCES config/defaults.cpp config/config.cpp config/config_sweep.cpp config/validate_scene.cpp)
 set(run_SOURCES run/records.cpp run/run.cpp run/run_loop.cpp run/run_outputs.cpp run/run_summary.cpp run/step_control.cpp)

@@ -53,3 +53,4 @@ get_target_property(THICKET_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECT
 add_test(NAME kernels_alone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_kernels_alone.sh ${CMAKE_CXX_COMPILER}
   ${THICKET_EIGEN_INCLUDE} ${CMAKE_SOURCE_DIR})
 add_test(NAME links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_links.py ${CMAKE_SOURCE_DIR})
+add_test(NAME repair COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_repair.py $<TARGET_FILE:thicket>)

@@ -16,6 +16,7 @@
 #include "engine/app/commands.h"
 #include "engine/config/config.h"
 #include "engine/io/h5_reader.h"
+#include "engine/io/h5_repair.h"
 #include "engine/io/h5_writer.h"
 #include "engine/io/json.h"
 #include "engine/io/json_read.h"
@@ -255,6 +256,8 @@ int analyzeCommand(const AnalyzeRequest& q) {
     if (fs::exists(out, ec) && fs::equivalent(out, path, ec))
       throw InputError(out + ": is the run directory itself; analyze writes beside it (--out another directory)");
     const Scene s = loadScene((path / "scene.resolved.toml").string(), q.sets);
+    if (!repairOnTheWay(path.string(), "analyze"))
+      std::fprintf(stderr, "analyze: a run is writing %s now: reading what it has flushed so far\n", q.path.c_str());
     return analyzeRun(fromThicket(path.string(), s), s, out, q.version);
   }
   if (!isLfdemOutput(q.path))

@@ -16,6 +16,7 @@
 #include "engine/sweep/sweep.h"
 #include "engine/config/config.h"
 #include "engine/run/run_loop.h"
+#include "engine/io/h5_repair.h"
 #include "engine/io/h5_writer.h"
 #include "engine/physics/packing_generator.h"
 #include "engine/io/packing_io.h"
@@ -49,6 +50,8 @@ int resumeRun(const std::string& dir, const std::vector<std::string>& sets, cons
   if (!outDir.empty() || !scenePath.empty())
     throw InputError("thicket run --resume DIR takes neither a scene file nor --out: it continues DIR");
   Scene scene = loadScene(dir + "/scene.resolved.toml", sets);
+  if (!repairOnTheWay(dir, "run --resume"))
+    throw InputError(dir + ": another thicket process is writing this run directory");
   const Checkpoint c = readCheckpoint(dir + "/checkpoint.h5");
   const std::string key = checkpointSceneKey(scene);
   if (key != c.scene) {
@@ -62,6 +65,17 @@ int resumeRun(const std::string& dir, const std::vector<std::string>& sets, cons
   o.outDir = dir;
   o.resume = &c;
   return runScene(scene, o);
+}
+
+// thicket repair DIR: says, file by file, what it found and what it did.
+int repairCommand(const std::string& dir) {
+  for (const RepairedFile& f : repairRunDirectory(dir)) {
+    const char* what = f.state == Hdf5FileState::kClean      ? "closed cleanly, nothing to do"
+                       : f.state == Hdf5FileState::kRepaired ? "left open by a killed writer: repaired, its flushed records kept"
+                                                             : "not there";
+    std::printf("%s/%s: %s\n", dir.c_str(), f.name.c_str(), what);
+  }
+  return 0;
 }
 
 int appMain(int argc, char** argv) {
@@ -148,6 +162,10 @@ int appMain(int argc, char** argv) {
   analyze->add_option("--out", aq.outDir, "output directory (default: PATH/analysis; LF_DEM: analysis_<run> beside it)");
   analyze->add_option("--set", aq.sets, "an analysis setting, e.g. --set analysis.z_average=\"all\"")->take_all();
 
+  auto* repair = app.add_subcommand("repair", "make the HDF5 files of a killed run open in every reader (h5py, h5dump, HDFView)");
+  std::string repairDir;
+  repair->add_option("dir", repairDir, "a run directory")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -173,6 +191,7 @@ int appMain(int argc, char** argv) {
       return runScene(scene, o);
     }
     if (*rigidity) return rigidityCommand(rq);
+    if (*repair) return repairCommand(repairDir);
     if (*fit) return fitCommand(fq);
     if (*analyze) {
       aq.version = std::string(kVersion) + " (git " + kGitRevision + ")";

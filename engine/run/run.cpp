@@ -14,6 +14,7 @@
 #include "engine/config/defaults.h"
 #include "engine/physics/packing_generator.h"
 #include "engine/io/packing_io.h"
+#include "engine/io/run_lock.h"
 #include "engine/run/run_loop.h"
 #include "engine/physics/spatial_order.h"
 
@@ -144,6 +145,7 @@ int runScene(Scene s, const RunOptions& o) {
     throw InputError(o.outDir + ": holds an earlier run (rheo.h5): continue it with --resume " + o.outDir +
                      ", choose another --out, or pass --overwrite");
   prepareOutputDir(o.outDir);
+  const RunLock lock(o.outDir);  // held while the run writes: repair leaves a live run's files alone
   if (!o.resume)  // --overwrite: nothing of the earlier run may pass for part of this one
     for (const char* f : {"rheo.h5", "traj.h5", "rigidity.h5", "checkpoint.h5", "summary.json", "timing.txt"})
       fs::remove(fs::path(o.outDir) / f);

@@ -21,6 +21,7 @@
 
 #include "engine/core/thread_environment.h"
 #include "engine/io/atomic_file.h"
+#include "engine/io/h5_repair.h"
 #include "engine/io/json.h"
 #include "engine/core/errors.h"
 #include "engine/core/timing.h"
@@ -272,9 +273,26 @@ std::vector<SweepPoint> sweepPoints(const SweepSpec& spec, const std::string& ba
   return points;
 }
 
+// The points' files left open by a killed run, repaired before the sweep reads or resumes them; a point a
+// live run holds is left alone.
+static void repairPoints(const std::string& dir) {
+  if (!fs::exists(fs::path(dir) / "points.csv")) return;
+  std::vector<std::string> keys;
+  for (const SweepPoint& p : readPointTable(dir, &keys)) {
+    const fs::path d = fs::path(dir) / p.dir;
+    if (!fs::exists(d / "rheo.h5")) continue;
+    try {
+      repairOnTheWay(d.string(), "sweep");
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "warning: %s\n", e.what());
+    }
+  }
+}
+
 int sweepCommand(const SweepRequest& q) {
   if (!q.collectDir.empty()) {
     if (!q.sweepFile.empty()) throw InputError("thicket sweep --collect DIR takes no sweep file");
+    repairPoints(q.collectDir);
     const long rows = writeSweepSummary(q.collectDir);
     std::printf("wrote %s/summary.csv: %ld points\n", q.collectDir.c_str(), rows);
     return 0;
@@ -321,6 +339,7 @@ int sweepCommand(const SweepRequest& q) {
   } else {
     for (size_t k = 0; k < points.size(); ++k) which.push_back(k);
   }
+  if (r.point < 0) repairPoints(r.outDir);  // an array task touches only its own point (its run repairs it)
   SweepRunner runner(r, points, base);
   const int code = runner.run(which);
   std::printf("wrote %s/summary.csv\n", r.outDir.c_str());
