@@ -71,8 +71,14 @@ TrajContacts readTrajContacts(const std::string& path, long snapshot) {
                        std::to_string(i[k]) + ", " + std::to_string(j[k]));
     t.list.contacts.push_back({i[k], j[k], bondsOfState(state[k])});
   }
-  const std::vector<double> edges = readAll<double>(f, "particles/trajectory/box/edges/value", H5T_NATIVE_DOUBLE, path);
-  t.monolayer = edges.size() >= static_cast<size_t>(9 * (t.snapshot + 1)) && edges[9 * t.snapshot + 4] == 0.0;
+  const H5Handle box = h5Group(H5Gopen2(f, "particles/trajectory/box", H5P_DEFAULT));
+  const int dimension = box.valid() ? readAttribute<int>(box, "thicket_dimension", H5T_NATIVE_INT, 0) : 0;
+  if (dimension > 0) {
+    t.monolayer = dimension == 2;
+  } else {  // files from before the attribute: a monolayer has a zero y edge
+    const std::vector<double> edges = readAll<double>(f, "particles/trajectory/box/edges/value", H5T_NATIVE_DOUBLE, path);
+    t.monolayer = edges.size() >= static_cast<size_t>(9 * (t.snapshot + 1)) && edges[9 * t.snapshot + 4] == 0.0;
+  }
   return t;
 }
 

@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
@@ -237,9 +238,52 @@ void scalarAttribute(hid_t obj, const char* name, hid_t type, const void* value)
 
 }  // namespace
 
+namespace {
+
+double monolayerThickness(const std::vector<double>& radius, int dimension) {
+  return dimension == 2 && !radius.empty() ? 2 * *std::max_element(radius.begin(), radius.end()) : 0.0;
+}
+
+// A one-dimensional array of fixed-length strings (H5MD's box/boundary).
+void stringArrayAttribute(hid_t obj, const char* name, const std::vector<std::string>& values) {
+  std::size_t width = 1;
+  for (const auto& v : values) width = std::max(width, v.size() + 1);
+  std::vector<char> buffer(values.size() * width, '\0');
+  for (std::size_t k = 0; k < values.size(); ++k) values[k].copy(buffer.data() + k * width, values[k].size());
+  const H5Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type, width);
+  const hsize_t n = values.size();
+  const H5Handle space = h5Space(H5Screate_simple(1, &n, nullptr));
+  const H5Handle a = h5Attribute(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT));
+  H5Awrite(a, type, buffer.data());
+}
+
+// A variable-length UTF-8 string attribute (what h5py and MDAnalysis read as a Python str).
+void textAttribute(hid_t obj, const char* name, const std::string& value) {
+  const H5Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type, H5T_VARIABLE);
+  H5Tset_cset(type, H5T_CSET_UTF8);
+  const H5Handle space = h5Space(H5Screate(H5S_SCALAR));
+  const H5Handle a = h5Attribute(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT));
+  const char* text = value.c_str();
+  H5Awrite(a, type, &text);
+}
+
+// H5MD unit attributes on a series: `unit` on value (if given) and time, `thicket_unit` saying what they are.
+void seriesUnits(hid_t parent, const char* series, const char* unit, const char* thicketUnit) {
+  const H5Handle g = h5Group(H5Gopen2(parent, series, H5P_DEFAULT));
+  const H5Handle value = h5Dataset(H5Dopen2(g, "value", H5P_DEFAULT)), time = h5Dataset(H5Dopen2(g, "time", H5P_DEFAULT));
+  if (unit) textAttribute(value, "unit", unit);
+  textAttribute(value, "thicket_unit", thicketUnit);
+  textAttribute(time, "unit", "ps");
+  textAttribute(time, "thicket_unit", "t* = eta0/sigma0");
+}
+
+}  // namespace
+
 TrajectoryWriter::TrajectoryWriter(const std::string& path, const std::vector<double>& radius,
-                                   const std::string& version)
-    : n_(static_cast<int>(radius.size())) {
+                                   const std::string& version, int dimension)
+    : n_(static_cast<int>(radius.size())), monolayer_(monolayerThickness(radius, dimension)) {
   quietHdf5Errors();
   file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (file_ < 0) throw std::runtime_error(path + ": cannot create the HDF5 file");
@@ -250,12 +294,27 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const std::vector<do
   const hid_t box = H5Gcreate2(traj, "box", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   const int three = 3;
   scalarAttribute(box, "dimension", H5T_NATIVE_INT, &three);
-  stringAttribute(box, "boundary", "periodic periodic periodic (Lees-Edwards in z: see lees_edwards_offset)");
+  scalarAttribute(box, "thicket_dimension", H5T_NATIVE_INT, &dimension);
+  stringArrayAttribute(box, "boundary", {"periodic", dimension == 2 ? "none" : "periodic", "periodic"});
+  stringAttribute(box, "lees_edwards",
+                  "sheared along x with the gradient along z: the image across z is shifted along x by "
+                  "lees_edwards_offset (the edges are those of the unsheared box)");
   for (auto s : {createSeries(box, "edges", 3, 3), createSeries(box, "lees_edwards_offset", 1, 1),
                  createSeries(box, "strain", 1, 1)})
     closeSeries(s);
+  seriesUnits(box, "edges", "Angstrom", dimension == 2 ? "a (y: the monolayer's thickness, twice the largest radius)" : "a");
+  seriesUnits(box, "lees_edwards_offset", "Angstrom", "a");
+  seriesUnits(box, "strain", nullptr, "dimensionless");
   H5Gclose(box);
   for (const char* name : {"position", "velocity", "angular_velocity"}) closeSeries(createSeries(traj, name, n_, 3));
+  seriesUnits(traj, "position", "Angstrom", "a (the small radius)");
+  seriesUnits(traj, "velocity", "Angstrom ps-1", "a/t*");
+  seriesUnits(traj, "angular_velocity", "ps-1", "1/t*");
+  {
+    const H5Handle r = h5Dataset(H5Dopen2(traj, "radius", H5P_DEFAULT));
+    textAttribute(r, "unit", "Angstrom");
+    textAttribute(r, "thicket_unit", "a");
+  }
   H5Gclose(traj);
   H5Gclose(particles);
   const hid_t contacts = H5Gcreate2(file_, "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -264,7 +323,7 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const std::vector<do
 }
 
 std::unique_ptr<TrajectoryWriter> TrajectoryWriter::resume(const std::string& path, const std::vector<double>& radius,
-                                                           const std::string& version, long snapshots) {
+                                                           const std::string& version, int dimension, long snapshots) {
   quietHdf5Errors();
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   bool ok = f >= 0;
@@ -299,11 +358,12 @@ std::unique_ptr<TrajectoryWriter> TrajectoryWriter::resume(const std::string& pa
     std::rename(path.c_str(), (path + ".broken").c_str());
     std::fprintf(stderr, "warning: %s could not be continued; moved to %s.broken, starting a new one\n", path.c_str(),
                  path.c_str());
-    return std::make_unique<TrajectoryWriter>(path, radius, version);
+    return std::make_unique<TrajectoryWriter>(path, radius, version, dimension);
   }
   std::unique_ptr<TrajectoryWriter> w(new TrajectoryWriter());
   w->file_ = f;
   w->n_ = static_cast<int>(radius.size());
+  w->monolayer_ = monolayerThickness(radius, dimension);
   w->snapshots_ = snapshots;
   return w;
 }
@@ -321,7 +381,7 @@ void TrajectoryWriter::append(long step, double time, double strain, const doubl
     H5Gclose(g);
     return s;
   };
-  const double edges[9] = {box[0], 0, 0, 0, box[1], 0, 0, 0, box[2]};
+  const double edges[9] = {box[0], 0, 0, 0, monolayer_ > 0 ? monolayer_ : box[1], 0, 0, 0, box[2]};
   const std::pair<const char*, const double*> frames[] = {
       {"particles/trajectory/box/edges", edges},
       {"particles/trajectory/box/lees_edwards_offset", &offset},

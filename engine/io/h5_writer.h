@@ -35,6 +35,10 @@ class ObservableWriter {
 // traj.h5: particle snapshots under /particles/trajectory (H5MD: position, velocity, angular_velocity as
 // step/time/value; radius; box edges with the Lees-Edwards offset and strain as custom series) and contact
 // snapshots under /contacts/<index> (i, j, state, normal_force, tangential_force, gap; step, time, strain).
+// H5MD readers (MDAnalysis) need unit attributes they know: lengths (units of a) are labelled "Angstrom" and
+// times (units of t*) "ps", MDAnalysis's base units, so that they pass the numbers through unchanged; each
+// dataset's `thicket_unit` attribute says what the numbers are. A 2D monolayer's box has a y edge of the
+// monolayer's thickness (twice the largest radius) and boundary "none" along y.
 struct ContactSnapshot {
   std::vector<int> i, j, state;
   std::vector<double> normalForce, gap;
@@ -43,11 +47,12 @@ struct ContactSnapshot {
 
 class TrajectoryWriter {
  public:
-  TrajectoryWriter(const std::string& path, const std::vector<double>& radius, const std::string& creatorVersion);
+  TrajectoryWriter(const std::string& path, const std::vector<double>& radius, const std::string& creatorVersion,
+                   int dimension);
   // Resuming: reopens the file and drops snapshots after the first `snapshots` (a file that cannot be opened
   // is moved aside to traj.h5.broken and a new one started).
   static std::unique_ptr<TrajectoryWriter> resume(const std::string& path, const std::vector<double>& radius,
-                                                  const std::string& creatorVersion, long snapshots);
+                                                  const std::string& creatorVersion, int dimension, long snapshots);
   ~TrajectoryWriter();
   TrajectoryWriter(const TrajectoryWriter&) = delete;
   TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
@@ -62,6 +67,7 @@ class TrajectoryWriter {
   long long file_ = -1;
   long snapshots_ = 0;
   int n_ = 0;
+  double monolayer_ = 0;  // 2D: the y edge written (twice the largest radius); 0 in 3D
 };
 
 // Called first thing: HDF5 must not close files itself at exit (after a failed close on a full disk its

@@ -13,11 +13,11 @@ RunOutputs::RunOutputs(const Scene& s, const std::string& outDir, const std::str
     if (rigidity)
       rigidity_ = ObservableWriter::resume(outDir + "/rigidity.h5", rigidityNames(), resolved, version,
                                            resume->rigidityRecords);
-    if (traj) traj_ = TrajectoryWriter::resume(outDir + "/traj.h5", radius, version, resume->snapshots);
+    if (traj) traj_ = TrajectoryWriter::resume(outDir + "/traj.h5", radius, version, twoD ? 2 : 3, resume->snapshots);
   } else {
     rheo_ = std::make_unique<ObservableWriter>(outDir + "/rheo.h5", observableNames(), resolved, version);
     if (rigidity) rigidity_ = std::make_unique<ObservableWriter>(outDir + "/rigidity.h5", rigidityNames(), resolved, version);
-    if (traj) traj_ = std::make_unique<TrajectoryWriter>(outDir + "/traj.h5", radius, version);
+    if (traj) traj_ = std::make_unique<TrajectoryWriter>(outDir + "/traj.h5", radius, version, twoD ? 2 : 3);
   }
 }
 
