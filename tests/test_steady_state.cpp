@@ -53,9 +53,22 @@ TEST(SteadyState, ShortWindowSaysSo) {
     h.viscosity.push_back(1);
     h.shearRate.push_back(1);
   }
+  // 1.5 strain: three blocks of 0.5, so the mean and no error bar
   const SteadyValue v = steadyViscosity(h, 0.0, true, 1.0);
-  EXPECT_FALSE(v.ok);
-  EXPECT_NE(v.note.find("window too short"), std::string::npos);
+  ASSERT_TRUE(v.ok);
+  EXPECT_FALSE(v.hasError);
+  EXPECT_DOUBLE_EQ(v.value, 1.0);
+  EXPECT_EQ(v.blocks, 3);
+  EXPECT_NE(v.note.find("no error bar"), std::string::npos) << v.note;
+  const SteadyValue z = steadyAverage(h, h.viscosity, 0.0);
+  EXPECT_TRUE(z.ok && !z.hasError);
+  // two records after the transient: a value; one: none
+  const SteadyValue two = steadyViscosity(h, 1.49, true, 1.0);
+  EXPECT_TRUE(two.ok && !two.hasError);
+  EXPECT_DOUBLE_EQ(two.value, 1.0);
+  const SteadyValue one = steadyViscosity(h, 1.5, true, 1.0);
+  EXPECT_FALSE(one.ok);
+  EXPECT_NE(one.note.find("window too short"), std::string::npos) << one.note;
 }
 
 // A correlated (AR(1)) series: the block error bar must include the correlation, i.e. match

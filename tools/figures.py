@@ -50,6 +50,12 @@ def load_summary(d):
     return good
 
 
+def error_bar(row, key):
+    """A point's error bar, 0 (none drawn) where the run was too short for one (nan or missing)."""
+    v = row.get(key, 0)
+    return v if isinstance(v, float) and math.isfinite(v) else 0.0
+
+
 def load_fit(d, required=True):
     path = os.path.join(d, "fit.json")
     if not os.path.exists(path):
@@ -88,7 +94,7 @@ def fig1(d, rows, a):
     for ax, (mu, g) in zip(axes[0], groups.items()):
         for phi, h in by(g, "phi").items():
             h.sort(key=lambda r: r["stress"])
-            ax.errorbar([r["stress"] for r in h], [r["eta_r"] for r in h], yerr=[r.get("eta_r_err", 0) for r in h],
+            ax.errorbar([r["stress"] for r in h], [r["eta_r"] for r in h], yerr=[error_bar(r, "eta_r_err") for r in h],
                         marker="o", ms=4, color=colors[phi], label=f"φ = {phi:g}", capsize=2)
         ax.set_xscale("log")
         ax.set_yscale("log")

@@ -16,9 +16,18 @@ SteadyValue blockAverage(const History& h, double transient, double minBlock, Av
   while (first < n && h.strain[first] < transient - 1e-12) ++first;
   const double window = n > 0 && first < n ? h.strain[n - 1] - h.strain[first] : 0.0;
   const int blocks = static_cast<int>(std::floor(window / minBlock + 1e-9));
-  if (blocks < 4) {
-    out.note = "window too short: " + std::to_string(window) + " strain after the transient gives " +
-               std::to_string(std::max(blocks, 0)) + " blocks of " + std::to_string(minBlock) + " (4 needed)";
+  if (n - first < 2 || window <= 0) {
+    out.note = "window too short: " + std::to_string(std::max(n - first, 0)) +
+               " record(s) after the transient (2 needed for a value)";
+    return out;
+  }
+  if (blocks < kMinBlocks) {  // the mean is well defined, its error bar is not
+    out.ok = true;
+    out.value = average(first, n - 1);
+    out.blocks = std::max(blocks, 0);
+    out.note = "no error bar: " + std::to_string(window) + " strain after the transient gives " +
+               std::to_string(out.blocks) + " blocks of " + std::to_string(minBlock) + " (" +
+               std::to_string(kMinBlocks) + " needed)";
     return out;
   }
   // Block b spans records [edge[b], edge[b+1]]; edges are the records nearest to equal strain divisions.
@@ -40,7 +49,7 @@ SteadyValue blockAverage(const History& h, double transient, double minBlock, Av
   double var = 0;
   for (double v : per) var += (v - mean) * (v - mean);
   var /= (blocks - 1);
-  out.ok = true;
+  out.ok = out.hasError = true;
   out.value = average(first, n - 1);
   out.error = std::sqrt(var / blocks);
   out.blocks = blocks;

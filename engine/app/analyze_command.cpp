@@ -237,7 +237,8 @@ int analyzeRun(FinishedRun r, const Scene& s, const std::string& outDir, const s
   j.writeAtomically(outDir + "/summary.json");
   std::printf("analyzed %s (%s, %dD, N = %d): %zu census records\n", r.source.c_str(), r.code.c_str(), r.dimension,
               r.particles, census.size());
-  if (eta.ok) std::printf("eta_r = %.6g +- %.3g\n", eta.value, eta.error);
+  if (eta.hasError) std::printf("eta_r = %.6g +- %.3g\n", eta.value, eta.error);
+  else if (eta.ok) std::printf("eta_r = %.6g (%s)\n", eta.value, eta.note.c_str());
   else std::printf("eta_r: none (%s)\n", eta.note.c_str());
   std::printf("output: %s\n", outDir.c_str());
   return 0;

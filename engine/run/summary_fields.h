@@ -9,14 +9,17 @@
 
 namespace thicket {
 
+// A value whenever the window has two records; its error bar only with enough blocks; the note says which.
 inline void putViscosity(JsonObject& j, const SteadyValue& eta) {
-  if (eta.ok) j.number("eta_r", eta.value).number("eta_r_err", eta.error).integer("eta_r_blocks", eta.blocks);
-  else j.null("eta_r").null("eta_r_err").string("eta_r_note", eta.note);
+  if (eta.ok) j.number("eta_r", eta.value); else j.null("eta_r");
+  if (eta.hasError) j.number("eta_r_err", eta.error); else j.null("eta_r_err");
+  j.integer("eta_r_blocks", eta.blocks);
+  if (!eta.hasError) j.string("eta_r_note", eta.note);
 }
 
 inline void putSteady(JsonObject& j, const std::string& name, const SteadyValue& v) {
-  if (v.ok) j.number(name, v.value).number(name + "_err", v.error);
-  else j.null(name).null(name + "_err");
+  if (v.ok) j.number(name, v.value); else j.null(name);
+  if (v.hasError) j.number(name + "_err", v.error); else j.null(name + "_err");
 }
 
 // Z_L, Z_NL, chi, activation, sliding_fraction: time averages over strain >= transientEnd.
