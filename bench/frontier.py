@@ -2,7 +2,7 @@
 """Speed-accuracy frontier (issue 6): a converged reference for a 2D N = 500 frictional scene (phi = 0.76,
 mu = 1, sigma/sigma0 = 10; Euler with disp_max 2.5e-4) and runs that trade accuracy for speed: the step
 (disp_max), the integrator, the lubrication cutoff xi_max, the contact stiffness, the h_min regularisation,
-factor reuse (PCG on the last factor), implicit contact springs (contact.springs), the tolerance of block-Jacobi conjugate gradients (solver.linear = "cg",
+implicit contact springs (contact.springs), the tolerance of block-Jacobi conjugate gradients (solver.linear = "cg",
 the 3D default) and an exact change (supernode setting) whose difference is chaos only. For each: steady-state eta_r and chi with block error
 bars against the reference, and CPU seconds per unit strain (the process's user + system time, less
 sensitive than wall time to a shared machine). Writes OUT/frontier.csv and OUT/frontier.png.

@@ -107,6 +107,21 @@ Packing readPacking(const std::string& path) {
   return p;
 }
 
+namespace {
+
+// The "x y z a" lines of every particle after a header, the whole file written atomically.
+void writeParticleLines(const Packing& p, std::ostringstream& out, const std::string& path) {
+  for (int i = 0; i < p.size(); ++i)
+    out << p.position[i].x() << ' ' << p.position[i].y() << ' ' << p.position[i].z() << ' ' << p.radius[i] << '\n';
+  try {
+    writeFileAtomically(path, out.str());
+  } catch (const std::runtime_error& e) {
+    throw InputError(std::string(e.what()) + " (the configuration file)");
+  }
+}
+
+}  // namespace
+
 void writeLfdemPacking(const Packing& p, const std::string& path) {
   std::ostringstream out;
   const double amin = *std::min_element(p.radius.begin(), p.radius.end());
@@ -120,13 +135,7 @@ void writeLfdemPacking(const Packing& p, const std::string& path) {
   out << "# np1 np2 vf lx ly lz vf1 vf2 disp\n" << std::setprecision(17);
   out << "# " << n1 << ' ' << p.size() - n1 << ' ' << (v1 + v2) / V << ' ' << p.box.lx << ' ' << p.box.ly << ' '
       << p.box.lz << ' ' << v1 / V << ' ' << v2 / V << ' ' << p.box.offset << '\n';
-  for (int i = 0; i < p.size(); ++i)
-    out << p.position[i].x() << ' ' << p.position[i].y() << ' ' << p.position[i].z() << ' ' << p.radius[i] << '\n';
-  try {
-    writeFileAtomically(path, out.str());
-  } catch (const std::runtime_error& e) {
-    throw InputError(std::string(e.what()) + " (the configuration file)");
-  }
+  writeParticleLines(p, out, path);
 }
 
 void writeThicketPacking(const Packing& p, const std::string& path) {
@@ -134,13 +143,7 @@ void writeThicketPacking(const Packing& p, const std::string& path) {
   out << "# thicket-packing 1\n# dimension n lx ly lz offset strain, then x y z a\n" << std::setprecision(17);
   out << p.dimension << ' ' << p.size() << ' ' << p.box.lx << ' ' << p.box.ly << ' ' << p.box.lz << ' '
       << p.box.offset << ' ' << p.strain << '\n';
-  for (int i = 0; i < p.size(); ++i)
-    out << p.position[i].x() << ' ' << p.position[i].y() << ' ' << p.position[i].z() << ' ' << p.radius[i] << '\n';
-  try {
-    writeFileAtomically(path, out.str());
-  } catch (const std::runtime_error& e) {
-    throw InputError(std::string(e.what()) + " (the configuration file)");
-  }
+  writeParticleLines(p, out, path);
 }
 
 }  // namespace thicket
