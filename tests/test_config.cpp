@@ -39,17 +39,18 @@ TEST(Config, DefaultsAndPresets) {
   const Scene paper = loadScene(sceneFile("[system]\nn = 100\n"), {});
   EXPECT_EQ(paper.n, 100);
   EXPECT_TRUE(paper.einstein);
-  EXPECT_EQ(paper.rotational_stresslet, "YH");
+  EXPECT_EQ(paper.rotational_stresslet, RotationalStresslet::kYH);
+  EXPECT_EQ(choiceText(paper, "model.rotational_stresslet"), "YH");
   const Scene lfdem = loadScene(sceneFile("[model]\npreset = \"lfdem\"\n"), {});
   EXPECT_FALSE(lfdem.einstein);
-  EXPECT_EQ(lfdem.rotational_stresslet, "YM");
+  EXPECT_EQ(lfdem.rotational_stresslet, RotationalStresslet::kYM);
   const Scene mixed = loadScene(sceneFile("[model]\npreset = \"lfdem\"\neinstein = true\n"), {});
   EXPECT_TRUE(mixed.einstein);  // an explicit key wins over the preset
 }
 
 TEST(Config, OverridesAndIntegersAsNumbers) {
   const Scene s = loadScene(sceneFile("[flow]\nstress = 3\n"), {"flow.control=rate", "flow.rate=0.5", "system.n=64"});
-  EXPECT_EQ(s.control, "rate");
+  EXPECT_EQ(s.control, Control::kRate);
   EXPECT_DOUBLE_EQ(s.rate, 0.5);
   EXPECT_DOUBLE_EQ(s.stress, 3.0);
   EXPECT_EQ(s.n, 64);
@@ -121,4 +122,21 @@ TEST(SceneKeysPage, ListsEveryKeyWithItsChoices) {
   for (const auto& [key, row] : rows)
     EXPECT_NE(std::find(known.begin(), known.end(), key), known.end()) << key << " is on the page but not a key";
   EXPECT_EQ(rows.size(), known.size());
+}
+
+// Every word-valued key: each of its words read into the scene's enum and written back as the same word
+// ("auto" resolves to a word of the dimension, so it comes back as that one).
+TEST(Config, EveryChoiceRoundTripsThroughItsEnum) {
+  int checked = 0;
+  for (const std::string& key : knownKeys())
+    for (const std::string& word : keyChoices(key)) {
+      if (word == "auto" && (key == "solver.ordering" || key == "solver.linear")) continue;
+      const Scene s = sceneFromOverrides({key + "=\"" + word + "\""});
+      EXPECT_EQ(choiceText(s, key), word) << key;
+      ++checked;
+    }
+  EXPECT_GT(checked, 30);
+  const Scene s = sceneFromOverrides({"solver.linear=\"auto\"", "system.dimension=3", "system.phi=0.5"});
+  EXPECT_EQ(s.solver_linear, LinearSolve::kCg);
+  EXPECT_EQ(choiceText(s, "solver.linear"), "cg");
 }

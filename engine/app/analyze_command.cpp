@@ -161,7 +161,7 @@ std::vector<std::size_t> nearestRecords(const std::vector<double>& rheologyStrai
 }
 
 int analyzeRun(FinishedRun r, const Scene& s, const std::string& outDir, const std::string& version) {
-  const CensusOptions options{chiWeightsOf(s), s.sliding_is_locked, zAverageOf(s.z_average),
+  const CensusOptions options{chiWeightsOf(s), s.sliding_is_locked, zAverageOf(choiceText(s, "analysis.z_average")),
                               static_cast<int>(s.rattler_contacts)};
   std::vector<ContactCensus> census;
   if (!r.counts.empty()) {
@@ -217,7 +217,7 @@ int analyzeRun(FinishedRun r, const Scene& s, const std::string& outDir, const s
   }
   // steady-state averages over strain >= first record + transient
   const double transientEnd = r.rheology.strain.front() + s.transient;
-  const bool stressControlled = s.control == "stress";
+  const bool stressControlled = s.control == Control::kStress;
   const SteadyValue eta = steadyViscosity(r.rheology, transientEnd, stressControlled, s.stress);
   JsonObject j;
   j.string("status", r.status).string("analyzed_from", r.source).string("code", r.code);
@@ -232,7 +232,7 @@ int analyzeRun(FinishedRun r, const Scene& s, const std::string& outDir, const s
     putSteady(j, std::string("chi_") + zAverageName(static_cast<ZAverage>(a)), steadyAverage(h, chi, transientEnd));
   }
   putSMaxMedian(j, r.rigidityStrain, r.sMaxFraction, transientEnd, 1e-9);
-  j.number("alpha", options.weights.alpha).number("beta", options.weights.beta).string("z_average", s.z_average);
+  j.number("alpha", options.weights.alpha).number("beta", options.weights.beta).string("z_average", choiceText(s, "analysis.z_average"));
   j.integer("rattler_contacts", s.rattler_contacts).integer("census_records", static_cast<long>(census.size()));
   j.writeAtomically(outDir + "/summary.json");
   std::printf("analyzed %s (%s, %dD, N = %d): %zu census records\n", r.source.c_str(), r.code.c_str(), r.dimension,

@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 #include <variant>
 
 #include "engine/core/errors.h"
@@ -15,7 +16,11 @@
 namespace thicket {
 namespace {
 
-using Member = std::variant<long Scene::*, double Scene::*, bool Scene::*, std::string Scene::*>;
+using Member = std::variant<long Scene::*, double Scene::*, bool Scene::*, std::string Scene::*, Mixing Scene::*,
+                            Control Scene::*, FrictionLawChoice Scene::*, FrictionCap Scene::*, KnScaling Scene::*,
+                            Springs Scene::*, LubricationChoice Scene::*, Preset Scene::*, RotationalStresslet Scene::*,
+                            Integrator Scene::*, ParticleOrder Scene::*, SolverMethod Scene::*, SolverOrdering Scene::*,
+                            LinearSolve Scene::*, ZAverageChoice Scene::*, ScheduleKind Scene::*>;
 
 struct KeyInfo {
   const char* name;
@@ -157,13 +162,17 @@ void setLeaf(Scene& s, const std::string& key, const toml::node& v, const std::s
         } else {
           if (!v.is_string()) throw wrong("a string");
           const std::string str = *v.value<std::string>();
-          if (!it->choices.empty() &&
-              std::find(it->choices.begin(), it->choices.end(), str) == it->choices.end()) {
+          const auto choice = std::find(it->choices.begin(), it->choices.end(), str);
+          if (!it->choices.empty() && choice == it->choices.end()) {
             std::string list;
             for (const auto& c : it->choices) list += (list.empty() ? "\"" : ", \"") + c + "\"";
             throw InputError(where + ": key '" + key + "' must be one of " + list + " (got \"" + str + "\")");
           }
-          s.*member = str;
+          if constexpr (std::is_enum_v<T>) {
+            s.*member = static_cast<T>(choice - it->choices.begin());  // the enumerators follow the words
+          } else {
+            s.*member = str;
+          }
         }
       },
       it->member);
@@ -217,6 +226,8 @@ std::string formatValue(const Scene& s, const KeyInfo& k) {
           o << (s.*member ? "true" : "false");
         } else if constexpr (std::is_same_v<T, std::string>) {
           o << toml::value<std::string>(s.*member);
+        } else if constexpr (std::is_enum_v<T>) {
+          o << toml::value<std::string>(k.choices.at(static_cast<std::size_t>(s.*member)));
         } else if constexpr (std::is_same_v<T, double>) {
           // the shortest text that reads back as the same double (0.2, not 0.20000000000000001)
           char text[64];
@@ -242,6 +253,16 @@ std::vector<std::string> knownKeys() {
   std::vector<std::string> v;
   for (const auto& k : keyTable()) v.push_back(k.name);
   return v;
+}
+
+std::string choiceText(const Scene& s, const std::string& key) {
+  for (const auto& k : keyTable())
+    if (key == k.name) {
+      std::string t = formatValue(s, k);
+      if (t.size() >= 2 && (t.front() == '"' || t.front() == '\'')) t = t.substr(1, t.size() - 2);
+      return t;
+    }
+  throw std::logic_error("choiceText: no key " + key);
 }
 
 std::vector<std::string> keyChoices(const std::string& key) {

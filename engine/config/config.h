@@ -18,6 +18,8 @@ void validateScene(Scene& s);
 std::string resolvedToml(const Scene& s);
 // All known dotted keys.
 std::vector<std::string> knownKeys();
+// The word a key that takes one of a few words holds (e.g. "non_rattler" for analysis.z_average).
+std::string choiceText(const Scene& s, const std::string& key);
 // The strings a key accepts (empty: any value of its type).
 std::vector<std::string> keyChoices(const std::string& key);
 

@@ -28,17 +28,17 @@ void validateScene(Scene& s) {
   require(s, s.number_fraction_large >= 0 && s.number_fraction_large <= 1, "system.number_fraction_large",
           "must be in [0, 1]");
   require(s, s.overlap_tolerance >= 0 && s.overlap_tolerance < 1, "system.overlap_tolerance", "must be in [0, 1)");
-  if (s.control == "stress") require(s, s.stress > 0, "flow.stress", "must be > 0");
-  if (s.control == "rate") require(s, s.rate > 0, "flow.rate", "must be > 0");
+  if (s.control == Control::kStress) require(s, s.stress > 0, "flow.stress", "must be > 0");
+  if (s.control == Control::kRate) require(s, s.rate > 0, "flow.rate", "must be > 0");
   require(s, s.mu >= 0, "contact.mu", "must be >= 0");
   require(s, s.kn > 0, "contact.kn", "must be > 0");
-  require(s, s.kn_scaling != "stress" || s.control == "stress", "contact.kn_scaling",
+  require(s, s.kn_scaling != KnScaling::kStress || s.control == Control::kStress, "contact.kn_scaling",
           "= \"stress\" needs flow.control = \"stress\"");
   require(s, s.target_overlap > 0 && s.target_overlap < 0.5, "contact.target_overlap", "must be in (0, 0.5)");
   require(s, s.kt_ratio > 0, "contact.kt_ratio", "must be > 0");
-  require(s, s.springs == "explicit" || s.integrator == "euler", "contact.springs",
+  require(s, s.springs == Springs::kExplicit || s.integrator == Integrator::kEuler, "contact.springs",
           "= \"implicit\" needs run.integrator = \"euler\" (the springs are linearised over one Euler step)");
-  if (s.model == "tangential")
+  if (s.model == LubricationChoice::kTangential)
     require(s, s.max_gap > 0 && s.max_gap < 1, "lubrication.max_gap",
             "must be in (0, 1) with the tangential model (the log terms turn negative at 1)");
   else

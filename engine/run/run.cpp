@@ -75,7 +75,7 @@ Packing preparePacking(Scene& s) {
   q.n = static_cast<int>(s.n);
   q.phi = s.phi;
   q.sizeRatio = s.size_ratio;
-  q.numberMixing = s.mixing == "number";
+  q.numberMixing = s.mixing == Mixing::kNumber;
   q.numberFractionLarge = s.number_fraction_large;
   q.seed = static_cast<std::uint64_t>(s.seed);
   return generatePacking(q);
@@ -98,22 +98,22 @@ ChiWeights chiWeightsOf(const Scene& s) {
 
 Model modelOf(const Scene& s) {
   Model m;
-  m.lubrication = s.model == "tangential" ? LubricationModel::kTangential
-                  : s.model == "normal"   ? LubricationModel::kNormal
+  m.lubrication = s.model == LubricationChoice::kTangential ? LubricationModel::kTangential
+                  : s.model == LubricationChoice::kNormal   ? LubricationModel::kNormal
                                           : LubricationModel::kNone;
   m.maxGap = s.max_gap;
   m.delta = s.regularization;
   m.drag = s.drag;
-  m.kn = s.kn * (s.kn_scaling == "stress" ? s.stress : 1.0);
+  m.kn = s.kn * (s.kn_scaling == KnScaling::kStress ? s.stress : 1.0);
   m.relaxationTime = s.relaxation_time;
   m.friction = s.mu > 0;
-  m.frictionLaw.law = s.friction_law == "coulomb" ? friction::Law::kCoulomb : friction::Law::kCriticalLoad;
-  m.frictionLaw.cap = s.friction_cap == "mu_fn" ? friction::Cap::kMuFn : friction::Cap::kMuFnMinusF0;
+  m.frictionLaw.law = s.friction_law == FrictionLawChoice::kCoulomb ? friction::Law::kCoulomb : friction::Law::kCriticalLoad;
+  m.frictionLaw.cap = s.friction_cap == FrictionCap::kMuFn ? friction::Cap::kMuFn : friction::Cap::kMuFnMinusF0;
   m.frictionLaw.mu = s.mu;
   m.frictionLaw.kt = s.kt_ratio * m.kn;
   m.frictionLaw.f0 = 1.0;  // the critical load is the internal force unit
   m.einstein = s.einstein;
-  m.rotationalYH = s.rotational_stresslet == "YH";
+  m.rotationalYH = s.rotational_stresslet == RotationalStresslet::kYH;
   return m;
 }
 
@@ -121,7 +121,7 @@ int runScene(Scene s, const RunOptions& o) {
   Packing p = o.resume ? o.resume->dyn.packing : preparePacking(s);
   // neighbours in space become neighbours in memory (S3 1.19-1.42x, S2 0.96-1.22x at 2 threads;
   // docs/performance.md); a resumed run keeps its checkpoint's order, and outputs are in input order either way
-  if (!o.resume && s.particle_order == "spatial") p = inSpatialOrder(std::move(p));
+  if (!o.resume && s.particle_order == ParticleOrder::kSpatial) p = inSpatialOrder(std::move(p));
   // The minimum image must be unique: every box length above twice the largest pair-list reach.
   const double amax = *std::max_element(p.radius.begin(), p.radius.end());
   const double cut = (2.0 + s.max_gap) * amax;

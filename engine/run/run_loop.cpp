@@ -49,10 +49,10 @@ std::string engineNotes(const Scene& s, const Model& m, int D, const RunOptions&
                 "# out-of-plane unknowns: %s\n",
                 D, o.threads, o.solverThreads, std::getenv("OMP_THREAD_LIMIT") ? std::getenv("OMP_THREAD_LIMIT") : "unset",
                 std::getenv("OPENBLAS_NUM_THREADS") ? std::getenv("OPENBLAS_NUM_THREADS") : "unset", openmpRegionsPath().c_str(),
-                s.solver_linear == "cg" ? "block-Jacobi conjugate gradients (solver.linear), Cholesky when a solve misses solver.cg_tolerance"
+                s.solver_linear == LinearSolve::kCg ? "block-Jacobi conjugate gradients (solver.linear), Cholesky when a solve misses solver.cg_tolerance"
                                         : "CHOLMOD Cholesky (solver.method, solver.ordering), symbolic analysis reused while the pair list lasts",
                 m.kn,
-                s.kn_scaling.c_str(),
+                choiceText(s, "contact.kn_scaling").c_str(),
                 !m.friction ? "off (mu = 0: no tangential springs, all contacts state 1)"
                 : m.frictionLaw.law == friction::Law::kCriticalLoad
                     ? "on; a contact pays for its stretch only while its spring force is at least F0"
@@ -68,13 +68,13 @@ class RunLoop {
   RunLoop(const Scene& s, Packing packing, const Model& model, const ChiWeights& w, const RunOptions& o,
           const Checkpoint* resume)
       : s_(s), weights_(w), o_(o), t0_(Clock::now()),
-        dyn_(std::move(packing), model, makeCholmodSolver({s.solver_method, s.solver_ordering, s.supernode_relax}),
+        dyn_(std::move(packing), model, makeCholmodSolver({choiceText(s, "solver.method"), choiceText(s, "solver.ordering"), s.supernode_relax}),
              s.pair_skin, &timers_),
-        flow_{s.control == "stress", s.stress / (6 * M_PI), s.rate},
+        flow_{s.control == Control::kStress, s.stress / (6 * M_PI), s.rate},
         stiffness_{model.kn, s.target_overlap},
         steps_(s),
         checkpoints_(o.outDir + "/checkpoint.h5", checkpointSceneKey(s)) {
-    dyn_.setIterativeSolve(IterativeSolve{s.solver_linear == "cg", s.cg_tolerance, static_cast<int>(s.cg_max_iterations)});
+    dyn_.setIterativeSolve(IterativeSolve{s.solver_linear == LinearSolve::kCg, s.cg_tolerance, static_cast<int>(s.cg_max_iterations)});
     const std::string resolved = resolvedToml(s) + engineNotes(s, model, D, o);
     writeFileAtomically(o.outDir + "/scene.resolved.toml", resolved);
     if (resume) {
@@ -92,8 +92,8 @@ class RunLoop {
                                             inInputOrder(dyn_.packing(), dyn_.packing().radius), D == 3,
                                             resume ? &L_ : nullptr);
     startStrain_ = dyn_.packing().strain;
-    records_ = Schedule{Schedule::kindOf(s.schedule), s.interval, s.step_interval, s.per_decade};
-    snapshots_ = Schedule{Schedule::kindOf(s.snapshot_schedule), s.snapshot_interval, s.snapshot_step_interval,
+    records_ = Schedule{Schedule::kindOf(choiceText(s, "output.schedule")), s.interval, s.step_interval, s.per_decade};
+    snapshots_ = Schedule{Schedule::kindOf(choiceText(s, "output.snapshot_schedule")), s.snapshot_interval, s.snapshot_step_interval,
                           s.snapshot_per_decade};
     strainEnd_ = L_.strain0 + s.strain_end;
     eps_ = 1e-9 * std::max(1.0, strainEnd_);
@@ -188,7 +188,7 @@ class RunLoop {
                              {&h.viscosity, values[2]}, {&h.ZL, c.ZL}, {&h.ZNL, c.ZNL}, {&h.chi, c.chi},
                              {&h.activation, c.activation}, {&h.sliding, c.slidingFraction}})
       series->push_back(v);
-    if (s_.kn_scaling == "adaptive") {
+    if (s_.kn_scaling == KnScaling::kAdaptive) {
       const double kn = stiffness_.update(maxOverlap(dyn_.pairs()), strain - L_.lastRecordStrain);
       dyn_.setStiffness(kn, s_.kt_ratio * kn);
       L_.stiffnessAverage = stiffness_.average;
@@ -224,7 +224,7 @@ class RunLoop {
       stop(c.stop, c.reason);
       return false;
     }
-    if (s_.integrator == "predictor-corrector") {
+    if (s_.integrator == Integrator::kPredictorCorrector) {
       dyn_.predict(c.dt, ev.shearRate);
       const Evaluation plus = dyn_.evaluate(flow_, false);  // the corrector reads its shear rate alone
       if (!plus.ok) {
@@ -332,9 +332,9 @@ class RunLoop {
   }
 
   const Scene& s_;
-  const bool implicitSprings_ = s_.springs == "implicit";  // contact.springs, read once
+  const bool implicitSprings_ = s_.springs == Springs::kImplicit;  // contact.springs, read once
   ChiWeights weights_;
-  CensusOptions census_{weights_, s_.sliding_is_locked, zAverageOf(s_.z_average), static_cast<int>(s_.rattler_contacts)};
+  CensusOptions census_{weights_, s_.sliding_is_locked, zAverageOf(choiceText(s_, "analysis.z_average")), static_cast<int>(s_.rattler_contacts)};
   RunOptions o_;
   Clock::time_point t0_;
   Timers timers_;

@@ -2,6 +2,7 @@
 
 #include <sys/resource.h>
 
+#include "engine/config/config.h"
 #include "engine/io/json.h"
 #include "engine/run/summary_fields.h"
 
@@ -9,7 +10,7 @@ namespace thicket {
 
 void writeRunSummary(const std::string& path, const Scene& s, const History& h, const RunSummary& r) {
   const double transientEnd = r.strain0 + s.transient;
-  const SteadyValue eta = steadyViscosity(h, transientEnd, s.control == "stress", s.stress);
+  const SteadyValue eta = steadyViscosity(h, transientEnd, s.control == Control::kStress, s.stress);
   JsonObject j;
   j.string("status", statusName(r.status)).string("reason", r.reason);
   if (r.checkpointStep >= 0) j.integer("checkpoint_step", r.checkpointStep).number("checkpoint_strain", r.checkpointStrain);
@@ -17,7 +18,7 @@ void writeRunSummary(const std::string& path, const Scene& s, const History& h, 
   putViscosity(j, eta);
   putCensusAverages(j, h, transientEnd);
   putSMaxMedian(j, h.rigidityStrain, h.sMaxFraction, transientEnd, r.eps);
-  j.number("alpha", r.weights.alpha).number("beta", r.weights.beta).string("z_average", s.z_average);
+  j.number("alpha", r.weights.alpha).number("beta", r.weights.beta).string("z_average", choiceText(s, "analysis.z_average"));
   const SolverWork& w = r.work;
   j.integer("rattler_contacts", s.rattler_contacts).number("kn_final", w.knFinal);
   j.integer("pair_list_builds", w.pairListBuilds).integer("symbolic_analyses", w.symbolicAnalyses);

@@ -13,7 +13,7 @@ double adaptiveStep(double dispMax, double maxSpeed, double maxSliding, double r
 }
 
 StepControl::StepControl(const Scene& s)
-    : stressControlled_(s.control == "stress"), implicitSprings_(s.springs == "implicit"), dtMax_(s.dt_max),
+    : stressControlled_(s.control == Control::kStress), implicitSprings_(s.springs == Springs::kImplicit), dtMax_(s.dt_max),
       dtMin_(s.dt_min) {}
 
 StepChoice StepControl::choose(LoopState& L, double shearRate, double maxSpeed, double maxSliding, double strain,

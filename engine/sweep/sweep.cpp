@@ -264,7 +264,7 @@ std::vector<SweepPoint> sweepPoints(const SweepSpec& spec, const std::string& ba
       p.d = s.dimension;
       p.mu = s.mu;
       p.phi = s.phi;
-      p.stress = s.control == "stress" ? s.stress : s.rate;
+      p.stress = s.control == Control::kStress ? s.stress : s.rate;
     } catch (const InputError& e) {
       throw InputError(spec.source + ": grid point " + std::to_string(n) + " (" + p.dir + "): " + e.what());
     }
