@@ -1,0 +1,146 @@
+#!/usr/bin/python3
+"""LF_DEM and thicket on the same packings, one after the other in one batch: wall seconds per unit strain
+and eta_r of each, and the ratio. Builds nothing: give the peer's binary (../shared/peer/README.md says how to
+build it). The physics is the peer's parameter file's in both codes (thicket: its defaults with
+model.preset = "lfdem" and contact.relaxation_time = -1, i.e. LF_DEM's stiffness, stresslet, friction cap and
+dashpot); the numerics are each code's defaults. LF_DEM runs on one thread (its best setting here), thicket
+on --threads (default 2). The scenes start from steady-state packings (bench/packings/), sigma/sigma0 = 10,
+mu = 1; eta_r is sigma / (delta strain / delta time) over the whole short run, so it is a check that both
+codes ran the same flow, not a steady-state value.
+    /usr/bin/python3 bench/side_by_side.py LF_DEM_BINARY [--thicket build/engine/thicket] [--out DIR]
+        [--scenes n500_2d,s2,n500_3d,s3] [--strain 2d=0.02,3d=0.005] [--threads 2] [--params clm_stress.txt]
+Writes OUT/side_by_side.csv and prints a table (markdown) to paste into docs/performance.md."""
+import argparse
+import csv
+import glob
+import os
+import re
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+SCENES = {  # name: (packing in the project's format, dimension, what it is)
+    "n500_2d": ("packings/n500_steady.dat", 2, "2D, N = 500, phi = 0.76"),
+    "s2": ("packings/s2_startup.dat", 2, "S2: 2D, N = 2000, phi = 0.78"),
+    "n500_3d": ("packings/n500_3d_steady.dat", 3, "3D, N = 500, phi = 0.56"),
+    "s3": ("packings/s3_startup.dat", 3, "S3: 3D, N = 3000, phi = 0.56"),
+}
+STRESS = 10.0
+
+
+def read_thicket_packing(path):
+    with open(path) as f:
+        lines = [l for l in f if l.strip()]
+    if not lines[0].startswith("# thicket-packing"):
+        sys.exit(f"{path}: not a thicket packing")
+    dim, n, lx, ly, lz, offset, _ = lines[2].split()
+    xyz = np.array([[float(v) for v in l.split()] for l in lines[3:3 + int(n)]])
+    return int(dim), float(lx), float(ly), float(lz), float(offset), xyz
+
+
+def write_lfdem_packing(src, dst):
+    """The same particles in LF_DEM's text format (# np1 np2 vf lx ly lz vf1 vf2 disp)."""
+    dim, lx, ly, lz, offset, p = read_thicket_packing(src)
+    a = p[:, 3]
+    vol = (lambda r: np.pi * r * r) if dim == 2 else (lambda r: 4 / 3 * np.pi * r ** 3)
+    box = lx * lz if dim == 2 else lx * ly * lz
+    small = a == a.min()
+    v1, v2 = vol(a[small]).sum() / box, vol(a[~small]).sum() / box
+    with open(dst, "w") as f:
+        f.write("# np1 np2 vf lx ly lz vf1 vf2 disp\n")
+        f.write(f"# {small.sum()} {(~small).sum()} {v1 + v2!r} {lx!r} {0.0 if dim == 2 else ly!r} {lz!r} {v1!r} {v2!r} {offset!r}\n")
+        for x, y, z, r in p:
+            f.write(f"{x!r} {0.0 if dim == 2 else y!r} {z!r} {r!r}\n")
+
+
+def eta_r(strain, t):
+    return STRESS * (t[-1] - t[0]) / (strain[-1] - strain[0])
+
+
+def run_lfdem(binary, params, packing, strain, work):
+    os.makedirs(work, exist_ok=True)
+    with open(params) as f:
+        text = re.sub(r"time_end\s*=\s*[^;]*;", f"time_end = {strain}h;", f.read())
+    text = re.sub(r"time_interval_output_data\s*=\s*[^;]*;", f"time_interval_output_data = {strain / 10}h;", text)
+    with open(os.path.join(work, "params.txt"), "w") as f:
+        f.write(text)
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", OMP_THREAD_LIMIT="1")
+    t0 = time.monotonic()
+    r = subprocess.run([binary, "-f", "-s", f"{STRESS:g}cl", os.path.abspath(packing), "params.txt"], cwd=work,
+                       env=env, capture_output=True, text=True)
+    wall = time.monotonic() - t0
+    data = glob.glob(os.path.join(work, "data_*.dat"))
+    if r.returncode != 0 or not data:
+        sys.exit(f"LF_DEM failed in {work} (exit {r.returncode}): {r.stderr[-400:]}")
+    d = np.loadtxt(data[0], ndmin=2)
+    return wall, d[-1, 1] - d[0, 1], eta_r(d[:, 1], d[:, 0])
+
+
+def run_thicket(binary, packing, strain, threads, work):
+    scene = os.path.join(work + ".toml")
+    with open(scene, "w") as f:
+        f.write(f'[system]\nconfiguration = "{os.path.abspath(packing)}"\noverlap_tolerance = 0.2\n[flow]\nstress = {STRESS}\n[contact]\nmu = 1.0\n'
+                f'relaxation_time = -1.0\n[model]\npreset = "lfdem"\n[run]\nstrain_end = {strain}\ntransient = 0.0\n'
+                f'[output]\nprogress_seconds = 0\nsnapshot_interval = 0\ninterval = {strain / 10}\n[analysis]\nrigidity_interval = 0\n')
+    t0 = time.monotonic()
+    r = subprocess.run([binary, "run", scene, "--out", work, "--overwrite", "--threads", str(threads)],
+                       capture_output=True, text=True)
+    wall = time.monotonic() - t0
+    if r.returncode != 0:
+        sys.exit(f"thicket failed in {work} (exit {r.returncode}): {r.stderr[-400:]}")
+    with h5py.File(os.path.join(work, "rheo.h5"), "r") as h:
+        s, t = h["observables/strain/value"][:], h["observables/strain/time"][:]
+    return wall, s[-1] - s[0], eta_r(s, t)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("lfdem")
+    ap.add_argument("--thicket", default=os.path.join(ROOT, "build", "engine", "thicket"))
+    ap.add_argument("--params", default=os.path.join(ROOT, "..", "shared", "peer", "clm_stress.txt"))
+    ap.add_argument("--out", default="side_by_side")
+    ap.add_argument("--scenes", default="n500_2d,s2,n500_3d,s3")
+    ap.add_argument("--strain", default="2d=0.02,3d=0.005", help="strain per run, per dimension")
+    ap.add_argument("--threads", type=int, default=2)
+    a = ap.parse_args()
+    for path, what in ((a.lfdem, "the LF_DEM binary"), (a.thicket, "the thicket binary"), (a.params, "the peer's parameter file")):
+        if not os.path.exists(path):
+            sys.exit(f"{path}: {what} is not there")
+    strains = {int(k[0]): float(v) for k, v in (kv.split("=") for kv in a.strain.split(","))}
+    os.makedirs(a.out, exist_ok=True)
+    version = subprocess.run([a.thicket, "--version"], capture_output=True, text=True).stdout.split("\n")[0]
+    rows = []
+    for name in a.scenes.split(","):
+        if name not in SCENES:
+            sys.exit(f"--scenes: unknown scene {name} (known: {', '.join(SCENES)})")
+        rel, dim, what = SCENES[name]
+        packing = os.path.join(HERE, rel)
+        lf_packing = os.path.join(a.out, f"{name}_lfdem.dat")
+        write_lfdem_packing(packing, lf_packing)
+        strain = strains[dim]
+        lw, ls, le = run_lfdem(a.lfdem, a.params, lf_packing, strain, os.path.join(a.out, f"{name}_lfdem"))
+        tw, ts, te = run_thicket(a.thicket, packing, strain, a.threads, os.path.join(a.out, f"{name}_thicket"))
+        rows.append({"scene": name, "what": what, "strain": strain, "lfdem_s_per_strain": lw / ls,
+                     "thicket_s_per_strain": tw / ts, "ratio": (lw / ls) / (tw / ts), "lfdem_eta_r": le,
+                     "thicket_eta_r": te})
+        print(f"{name}: LF_DEM {lw / ls:.1f} s/strain, thicket {tw / ts:.1f} s/strain, ratio {rows[-1]['ratio']:.1f}; "
+              f"eta_r {le:.0f} / {te:.0f}", flush=True)
+    with open(os.path.join(a.out, "side_by_side.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    print(f"\n{time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores, {version}, LF_DEM {a.lfdem} on 1 thread, thicket on {a.threads}:\n")
+    print("| scene | strain | LF_DEM s/strain | thicket s/strain | ratio | η_r LF_DEM | η_r thicket |")
+    print("|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['what']} | {r['strain']:g} | {r['lfdem_s_per_strain']:.0f} | {r['thicket_s_per_strain']:.0f} | "
+              f"{r['ratio']:.1f}× | {r['lfdem_eta_r']:.0f} | {r['thicket_eta_r']:.0f} |")
+
+
+if __name__ == "__main__":
+    main()
