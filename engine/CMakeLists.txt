@@ -8,7 +8,7 @@ configure_file(analysis/jamming_table.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generat
 set(core_SOURCES core/timing.cpp)
 set(linalg_SOURCES linalg/allocator.cpp linalg/block_jacobi.cpp linalg/openmp_inline.cpp linalg/pcg.cpp
   linalg/solver_cholmod.cpp linalg/solver_dense.cpp)
-set(physics_SOURCES physics/velocity_solver.cpp physics/dynamics.cpp physics/forces.cpp physics/hydro.cpp physics/neighbors.cpp
+set(physics_SOURCES physics/pair_list_keeper.cpp physics/velocity_solver.cpp physics/dynamics.cpp physics/forces.cpp physics/hydro.cpp physics/neighbors.cpp
   physics/packing_generator.cpp physics/pairs.cpp physics/spatial_order.cpp physics/stress.cpp)
 set(analysis_SOURCES analysis/analyzer.cpp analysis/collapse_fit.cpp analysis/pebble_game.cpp
   analysis/steady_state.cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/jamming_table.cpp)

@@ -11,11 +11,8 @@ namespace thicket {
 template <int D>
 Dynamics<D>::Dynamics(Packing packing, const Model& model, std::unique_ptr<LinearSolver> solver, double skin,
                       Timers* timers)
-    : packing_(std::move(packing)), model_(model), solver_(std::move(solver), timers), timers_(timers) {
-  criterion_.rangeFactor = model_.rangeFactor();
-  criterion_.skin = skin;
-  const double amax = *std::max_element(packing_.radius.begin(), packing_.radius.end());
-  listReach_ = criterion_.cutoff(amax, amax);
+    : packing_(std::move(packing)), model_(model), solver_(std::move(solver), timers),
+      lists_(packing_, model_, skin, timers), timers_(timers) {
   const int n = packing_.size();
   u_.assign(n, Vec3::Zero());
   U_ = W_ = u_;
@@ -25,89 +22,18 @@ Dynamics<D>::Dynamics(Packing packing, const Model& model, std::unique_ptr<Linea
 
 template <int D>
 void Dynamics<D>::rebuildPairList() {
-  relist();
+  lists_.relist(packing_, pairs_, solver_);
   Timers::Scope t(timers_, Region::kPairs);
   updatePairs(pairs_, packing_.box, packing_.position, packing_.radius, model_);
-}
-
-template <int D>
-void Dynamics<D>::relist() {
-  ahead_.drop();  // a list on its way is overtaken
-  skinUsedBefore_ = 0;
-  PairList list;
-  {
-    Timers::Scope t(timers_, Region::kCellList);
-    list = buildPairList(packing_.box, packing_.position, packing_.radius, criterion_);
-  }
-  Timers::Scope t(timers_, Region::kPairs);
-  BlockLayout<D> layout = BlockLayout<D>::build(list, packing_.size());
-  adoptList(std::move(list), std::move(layout), std::vector<Vec3>(packing_.size(), Vec3::Zero()), 0.0);
-}
-
-template <int D>
-void Dynamics<D>::adoptList(PairList list, BlockLayout<D> layout, std::vector<Vec3> drift, double strain) {
-  installPairList(pairs_, std::move(list), packing_.radius);
-  layout_ = std::move(layout);
-  solver_.newPattern();
-  drift_ = std::move(drift);
-  strainSinceRebuild_ = strain;
-  ++rebuilds_;
-}
-
-template <int D>
-double Dynamics<D>::skinUsed() const {
-  // A pair outside the list range can reach the cutoff only after relative non-affine motion of twice the
-  // largest drift plus affine motion strain * reach (the list's skin is the budget).
-  const double drift2 = parallelMax(static_cast<int>(drift_.size()), 2048, [&](int lo, int hi) {
-    double m = 0;
-    for (int i = lo; i < hi; ++i) m = std::max(m, drift_[i].squaredNorm());
-    return m;
-  });
-  return 2 * std::sqrt(drift2) + strainSinceRebuild_ * listReach_;
-}
-
-template <int D>
-void Dynamics<D>::listAfterMove(double strainStep) {
-  if (ahead_.steps() > 0 && ahead_.countStep(strainStep)) switchToListAhead();
-  const double used = skinUsed(), rise = used - skinUsedBefore_;
-  skinUsedBefore_ = used;
-  if (used >= criterion_.skin) {  // used up before a list built ahead came
-    relist();
-  } else if (ahead_.steps() == 0 && lookahead_ && !solver_.iterative() &&
-             used + kLookaheadMargin * (kLookaheadSteps + 1) * rise >= criterion_.skin) {
-    buildListAhead({kLookaheadSteps, packing_.position, std::vector<Vec3>(packing_.size(), Vec3::Zero()),
-                    packing_.box.offset, 0.0});
-  }
-}
-
-template <int D>
-void Dynamics<D>::buildListAhead(typename ListAhead<D>::Snapshot s) {
-  std::unique_ptr<LinearSolver> solver = solver_.fresh();
-  if (solver) ahead_.start(std::move(s), packing_.box, packing_.radius, criterion_, std::move(solver));
-}
-
-template <int D>
-void Dynamics<D>::switchToListAhead() {
-  {
-    Timers::Scope t(timers_, Region::kAnalysis);  // what is left of the task when the switch comes
-    ahead_.wait();
-  }
-  Timers::Scope t(timers_, Region::kPairs);
-  std::vector<Vec3> drift;
-  double strain = 0;
-  typename ListAhead<D>::Made made = ahead_.take(drift, strain);
-  adoptList(std::move(made.list), std::move(made.layout), std::move(drift), strain);
-  solver_.adoptAnalysed(std::move(made.solver));  // its symbolic analysis is the new pattern's
-  ++builtAhead_;
 }
 
 template <int D>
 void Dynamics<D>::assemble() {
   {
     Timers::Scope t(timers_, Region::kAssembly);
-    assembleResistance<D>(layout_, pairs_, packing_.radius, model_, values_, scratch_);
+    assembleResistance<D>(lists_.layout(), pairs_, packing_.radius, model_, values_, scratch_);
   }
-  solver_.prepare(layout_.pattern);
+  solver_.prepare(lists_.layout().pattern);
 }
 
 template <int D>
@@ -156,7 +82,7 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow, bool fullStress) {
       solved = true;
     }
   } else {
-    solved = solver_.solveColumns(layout_.pattern, values_, rhs_, sol_);
+    solved = solver_.solveColumns(lists_.layout().pattern, values_, rhs_, sol_);
   }
   if (!solved) {
     ev.ok = false;
@@ -219,17 +145,18 @@ template <int D>
 void Dynamics<D>::advance(double dt, double rate) {
   const int n = packing_.size();
   advanceClock(dt, rate);
-  strainSinceRebuild_ += std::abs(rate * dt);
-  Vec3* aheadDrift = ahead_.drift();
+  lists_.addStrain(std::abs(rate * dt));
+  Vec3* aheadDrift = lists_.aheadDrift();
+  std::vector<Vec3>& drift = lists_.drift();
   parallelFor(0, n, 1024, [&](const IndexRange& r) {
     for (int i = r.begin(); i != r.end(); ++i) {
       packing_.position[i] += U_[i] * dt;
       packing_.box.wrap(packing_.position[i]);
-      drift_[i] += u_[i] * dt;
+      drift[i] += u_[i] * dt;
       if (aheadDrift) aheadDrift[i] += u_[i] * dt;
     }
   });
-  listAfterMove(std::abs(rate * dt));
+  lists_.afterMove(std::abs(rate * dt), packing_, pairs_, solver_);
   updatePairsAfterMove(U_, W_, rate, dt);
 }
 
@@ -273,8 +200,9 @@ void Dynamics<D>::correct(double dt, double rateMinus, double ratePlus) {
   packing_.strain += (rate - rateMinus) * dt;
   packing_.box.offset = start_.offset;
   packing_.box.shear(rate * dt);
-  strainSinceRebuild_ += std::abs(rate * dt);
-  Vec3* aheadDrift = ahead_.drift();
+  lists_.addStrain(std::abs(rate * dt));
+  Vec3* aheadDrift = lists_.aheadDrift();
+  std::vector<Vec3>& drift = lists_.drift();
   for (int i = 0; i < n; ++i) {
     // U+ was evaluated at the wrapped X': in the frame of X_n a particle that crossed the top moves with
     // its image's velocity, U+ + rate+ lz x (docs/physics.md §4.8)
@@ -284,11 +212,11 @@ void Dynamics<D>::correct(double dt, double rateMinus, double ratePlus) {
     u_[i] = 0.5 * (start_.u[i] + u_[i]);
     packing_.position[i] = start_.x[i] + U_[i] * dt;
     packing_.box.wrap(packing_.position[i]);
-    drift_[i] += u_[i] * dt;
+    drift[i] += u_[i] * dt;
     if (aheadDrift) aheadDrift[i] += u_[i] * dt;
   }
   pairs_ = std::move(start_.pairs);
-  listAfterMove(std::abs(rate * dt));
+  lists_.afterMove(std::abs(rate * dt), packing_, pairs_, solver_);
   updatePairsAfterMove(U_, W_, rate, dt);
 }
 
@@ -297,41 +225,31 @@ DynamicsState Dynamics<D>::saveState() const {
   DynamicsState s;
   s.packing = packing_;
   s.time = time_;
-  s.strainSinceRebuild = strainSinceRebuild_;
   s.kn = model_.kn;
   s.kt = model_.frictionLaw.kt;
-  s.rebuilds = rebuilds_;
   s.analyses = solver_.analyses();
-  s.drift = drift_;
   s.pairs = pairs_;
-  s.lookahead = ahead_.snapshot();  // a resumed run builds the same list again
+  lists_.save(s);
   return s;
 }
 
 template <int D>
 void Dynamics<D>::restoreState(DynamicsState s) {
-  ahead_.drop();
   const int n = s.packing.size();
   packing_ = std::move(s.packing);
   time_ = s.time;
-  strainSinceRebuild_ = s.strainSinceRebuild;
   model_.kn = s.kn;
   model_.frictionLaw.kt = s.kt;
-  rebuilds_ = s.rebuilds;
   solver_.setAnalyses(s.analyses);
-  drift_ = std::move(s.drift);
+  lists_.restore(s, packing_, solver_);  // the layout of the restored list, its motion, a list on its way
   pairs_ = std::move(s.pairs);
   buildTouchLists(pairs_.list, n);
   pairs_.scalars.resize(pairs_.size());
   for (int k = 0; k < pairs_.size(); ++k)
     pairs_.scalars[k] = lub::geometricScalars(packing_.radius[pairs_.list.first[k]], packing_.radius[pairs_.list.second[k]]);
-  layout_ = BlockLayout<D>::build(pairs_.list, n);
-  solver_.newPattern();
   u_.assign(n, Vec3::Zero());
   U_ = W_ = u_;
   columns_.resize(n);
-  skinUsedBefore_ = skinUsed();  // what the last move left: it follows from the drift and strain restored
-  if (s.lookahead.steps > 0) buildListAhead(std::move(s.lookahead));
 }
 
 template class Dynamics<3>;

@@ -9,7 +9,7 @@
 #include "engine/physics/dynamics_state.h"
 #include "engine/physics/forces.h"
 #include "engine/physics/hydro.h"
-#include "engine/physics/list_ahead.h"
+#include "engine/physics/pair_list_keeper.h"
 #include "engine/core/particles.h"
 #include "engine/linalg/solver.h"
 #include "engine/physics/stress.h"
@@ -63,23 +63,18 @@ class Dynamics {
   const std::vector<Vec3>& angularVelocity() const { return W_; }
   long analyses() const { return solver_.analyses(); }
   double factorNonzeros() const { return solver_.factorNonzeros(); }
-  long rebuilds() const { return rebuilds_; }
-  // The pair list built ahead (engine/physics/list_ahead.h; on by default, for direct solves with a factor at
-  // every
-  // evaluation): when, at the rate of the last step, the list would use up its skin within
-  // kLookaheadMargin x (kLookaheadSteps + 1) steps, the next one is built from the positions of now, beside
-  // the factorisations, and replaces the current list kLookaheadSteps steps later. A list used up before
-  // then is rebuilt in line, as with the option off. Either way every pair within reach is in the list.
-  void setLookahead(bool on) { lookahead_ = on; }
-  static constexpr long kLookaheadSteps = 3;
-  static constexpr double kLookaheadMargin = 1.25;
-  long listsBuiltAhead() const { return builtAhead_; }  // the rebuilds that switched to a list built ahead
+  long rebuilds() const { return lists_.rebuilds(); }
+  // The pair list built ahead (engine/physics/pair_list_keeper.h; on by default, for direct solves with a
+  // factor at every evaluation). Either way every pair within reach is in the list.
+  void setLookahead(bool on) { lists_.setLookahead(on); }
+  static constexpr long kLookaheadSteps = PairListKeeper<D>::kLookaheadSteps;
+  long listsBuiltAhead() const { return lists_.builtAhead(); }  // the rebuilds that switched to a list built ahead
   void setIterativeSolve(const IterativeSolve& s) { solver_.setIterative(s); }
   const SolverCounts& solverCounts() const { return solver_.counts(); }
   double time() const { return time_; }
 
   // Lower-level pieces, exposed for tests and benchmarks.
-  const BlockLayout<D>& layout() const { return layout_; }
+  const BlockLayout<D>& layout() const { return lists_.layout(); }
   const std::vector<double>& matrixValues() const { return values_; }
   void assemble();                       // R_FU values (and the symbolic analysis when the pattern is new)
   bool factorize();                      // false if not positive definite
@@ -97,13 +92,6 @@ class Dynamics {
   }                // a new pair list (history carried), then a pair update with dt = 0
 
  private:
-  double skinUsed() const;  // the motion that counts against the list's skin (a rebuild at >= skin)
-  void relist();  // a new pair list and matrix layout; the pairs need an update before use
-  void adoptList(PairList list, BlockLayout<D> layout, std::vector<Vec3> drift, double strain);
-  // After a move: switch to the list built ahead when it is due, rebuild in line, or start building one.
-  void listAfterMove(double strainStep);
-  void buildListAhead(typename ListAhead<D>::Snapshot s);
-  void switchToListAhead();
   double maxSlidingSpeed(double shearRate) const;
   void advanceClock(double dt, double rate);  // time, strain and the Lees-Edwards offset over one step
   // every pair after a move, with the velocities the step was taken with (the stretch increments)
@@ -112,27 +100,21 @@ class Dynamics {
   Packing packing_;
   Model model_;
   VelocitySolver<D> solver_;
-  PairCriterion criterion_;
+  PairListKeeper<D> lists_;
   Timers* timers_;
   PairSet pairs_;
-  BlockLayout<D> layout_;
   AssemblyScratch<D> scratch_;
   std::vector<double> values_, rhs_, sol_;
   WrenchBuffer contactCol_, rateCol_;
   ColumnVelocities columns_;
-  std::vector<Vec3> u_, U_, W_, drift_;
+  std::vector<Vec3> u_, U_, W_;
   struct StepStart {  // the state at X_n kept by the predictor
     std::vector<Vec3> x, U, W, u;
     std::vector<int> crossed;
     PairSet pairs;
     double offset = 0;
   } start_;
-  double strainSinceRebuild_ = 0, time_ = 0, listReach_ = 0;
-  long rebuilds_ = 0;
-  ListAhead<D> ahead_;
-  bool lookahead_ = true;
-  long builtAhead_ = 0;
-  double skinUsedBefore_ = 0;  // skinUsed() after the last move: its rise decides when to build ahead
+  double time_ = 0;
 };
 
 }  // namespace thicket
