@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 #include <variant>
@@ -22,75 +23,92 @@ using Member = std::variant<long Scene::*, double Scene::*, bool Scene::*, std::
                             Integrator Scene::*, ParticleOrder Scene::*, SolverMethod Scene::*, SolverOrdering Scene::*,
                             LinearSolve Scene::*, ZAverageChoice Scene::*, ScheduleKind Scene::*>;
 
+// The range a numeric key must lie in whatever the other keys say (the checks that depend on other keys are
+// validateScene's). Open bounds exclude the value; a missing bound is NaN.
+struct Range {
+  double lo = NAN, hi = NAN;
+  bool loOpen = false, hiOpen = false;
+  const char* why = nullptr;  // said after the range in the message
+};
+
 struct KeyInfo {
   const char* name;
   Member member;
   std::vector<std::string> choices;  // allowed strings (empty: any)
+  Range range;                       // numbers: the values allowed (none: any finite value)
 };
+
+constexpr double kNone = NAN;
+Range above(double lo, const char* why = nullptr) { return {lo, kNone, true, false, why}; }
+Range atLeast(double lo, const char* why = nullptr) { return {lo, kNone, false, false, why}; }
+Range atMost(double hi, const char* why = nullptr) { return {kNone, hi, false, false, why}; }
+Range between(double lo, double hi, bool loOpen, bool hiOpen, const char* why = nullptr) {
+  return {lo, hi, loOpen, hiOpen, why};
+}
 
 const std::vector<KeyInfo>& keyTable() {
   static const std::vector<KeyInfo> t = {
       {"system.dimension", &Scene::dimension, {}},
       {"system.n", &Scene::n, {}},
       {"system.phi", &Scene::phi, {}},
-      {"system.size_ratio", &Scene::size_ratio, {}},
+      {"system.size_ratio", &Scene::size_ratio, {}, between(1, 4, false, false)},
       {"system.configuration", &Scene::configuration, {}},
       {"system.seed", &Scene::seed, {}},
       {"system.mixing", &Scene::mixing, {"volume", "number"}},
-      {"system.number_fraction_large", &Scene::number_fraction_large, {}},
-      {"system.overlap_tolerance", &Scene::overlap_tolerance, {}},
+      {"system.number_fraction_large", &Scene::number_fraction_large, {}, between(0, 1, false, false)},
+      {"system.overlap_tolerance", &Scene::overlap_tolerance, {}, between(0, 1, false, true)},
       {"flow.control", &Scene::control, {"stress", "rate"}},
       {"flow.stress", &Scene::stress, {}},
       {"flow.rate", &Scene::rate, {}},
-      {"contact.mu", &Scene::mu, {}},
+      {"contact.mu", &Scene::mu, {}, atLeast(0)},
       {"contact.friction_law", &Scene::friction_law, {"critical_load", "coulomb"}},
       {"contact.friction_cap", &Scene::friction_cap, {"mu_fn", "mu_fn_minus_f0"}},
-      {"contact.kn", &Scene::kn, {}},
+      {"contact.kn", &Scene::kn, {}, above(0)},
       {"contact.kn_scaling", &Scene::kn_scaling, {"none", "stress", "adaptive"}},
-      {"contact.target_overlap", &Scene::target_overlap, {}},
-      {"contact.kt_ratio", &Scene::kt_ratio, {}},
+      {"contact.target_overlap", &Scene::target_overlap, {}, between(0, 0.5, true, true)},
+      {"contact.kt_ratio", &Scene::kt_ratio, {}, above(0)},
       {"contact.relaxation_time", &Scene::relaxation_time, {}},
       {"contact.springs", &Scene::springs, {"explicit", "implicit"}},
       {"lubrication.model", &Scene::model, {"tangential", "normal", "none"}},
       {"lubrication.max_gap", &Scene::max_gap, {}},
-      {"lubrication.regularization", &Scene::regularization, {}},
-      {"lubrication.drag", &Scene::drag, {}},
+      {"lubrication.regularization", &Scene::regularization, {}, between(0, 1, true, false)},
+      {"lubrication.drag", &Scene::drag, {}, above(0, "without drag R_FU is singular")},
       {"model.preset", &Scene::preset, {"paper", "lfdem"}},
       {"model.einstein", &Scene::einstein, {}},
       {"model.rotational_stresslet", &Scene::rotational_stresslet, {"YH", "YM"}},
-      {"run.strain_end", &Scene::strain_end, {}},
-      {"run.transient", &Scene::transient, {}},
+      {"run.strain_end", &Scene::strain_end, {}, atLeast(0)},
+      {"run.transient", &Scene::transient, {}, atLeast(0)},
       {"run.integrator", &Scene::integrator, {"euler", "predictor-corrector"}},
-      {"run.disp_max", &Scene::disp_max, {}},
+      {"run.disp_max", &Scene::disp_max, {}, between(0, 1, true, true)},
       {"run.dt_max", &Scene::dt_max, {}},
       {"run.dt_min", &Scene::dt_min, {}},
-      {"run.overlap_limit", &Scene::overlap_limit, {}},
-      {"run.pair_skin", &Scene::pair_skin, {}},
+      {"run.overlap_limit", &Scene::overlap_limit, {}, between(0, 2, true, true)},
+      {"run.pair_skin", &Scene::pair_skin, {}, atMost(5, "negative: the default for the dimension")},
       {"run.particle_order", &Scene::particle_order, {"spatial", "input"}},
       {"solver.method", &Scene::solver_method, {"supernodal", "simplicial", "auto"}},
       {"solver.ordering", &Scene::solver_ordering, {"auto", "default", "amd", "metis", "nesdis"}},
       {"solver.supernode_relax", &Scene::supernode_relax, {}},
       {"solver.linear", &Scene::solver_linear, {"auto", "cholesky", "cg"}},
-      {"solver.cg_tolerance", &Scene::cg_tolerance, {}},
-      {"solver.cg_max_iterations", &Scene::cg_max_iterations, {}},
+      {"solver.cg_tolerance", &Scene::cg_tolerance, {}, between(0, 1e-4, true, false)},
+      {"solver.cg_max_iterations", &Scene::cg_max_iterations, {}, between(1, 100000, false, false)},
       {"analysis.jamming_table", &Scene::jamming_table, {}},
       {"analysis.alpha", &Scene::alpha, {}},
       {"analysis.beta", &Scene::beta, {}},
       {"analysis.sliding_is_locked", &Scene::sliding_is_locked, {}},
       {"analysis.z_average", &Scene::z_average, {"all", "contacting", "non_rattler"}},
-      {"analysis.rattler_contacts", &Scene::rattler_contacts, {}},
-      {"analysis.rigidity_interval", &Scene::rigidity_interval, {}},
+      {"analysis.rattler_contacts", &Scene::rattler_contacts, {}, between(1, 12, false, false, "a particle with fewer contacts is a rattler; 2 by default")},
+      {"analysis.rigidity_interval", &Scene::rigidity_interval, {}, atLeast(0, "0: off")},
       {"output.schedule", &Scene::schedule, {"strain", "steps", "log"}},
-      {"output.interval", &Scene::interval, {}},
-      {"output.step_interval", &Scene::step_interval, {}},
-      {"output.per_decade", &Scene::per_decade, {}},
-      {"output.progress_seconds", &Scene::progress_seconds, {}},
+      {"output.interval", &Scene::interval, {}, above(0, "a schedule that never fires")},
+      {"output.step_interval", &Scene::step_interval, {}, above(0, "a schedule that never fires")},
+      {"output.per_decade", &Scene::per_decade, {}, above(0, "a schedule that never fires")},
+      {"output.progress_seconds", &Scene::progress_seconds, {}, atLeast(0)},
       {"output.snapshot_schedule", &Scene::snapshot_schedule, {"strain", "steps", "log"}},
-      {"output.snapshot_interval", &Scene::snapshot_interval, {}},
-      {"output.snapshot_step_interval", &Scene::snapshot_step_interval, {}},
-      {"output.snapshot_per_decade", &Scene::snapshot_per_decade, {}},
-      {"output.checkpoint_minutes", &Scene::checkpoint_minutes, {}},
-      {"output.checkpoint_steps", &Scene::checkpoint_steps, {}},
+      {"output.snapshot_interval", &Scene::snapshot_interval, {}, atLeast(0, "0: no snapshots")},
+      {"output.snapshot_step_interval", &Scene::snapshot_step_interval, {}, above(0)},
+      {"output.snapshot_per_decade", &Scene::snapshot_per_decade, {}, above(0)},
+      {"output.checkpoint_minutes", &Scene::checkpoint_minutes, {}, atLeast(0, "0: only at the end")},
+      {"output.checkpoint_steps", &Scene::checkpoint_steps, {}, atLeast(0, "0: off")},
   };
   return t;
 }
@@ -253,6 +271,51 @@ std::vector<std::string> knownKeys() {
   std::vector<std::string> v;
   for (const auto& k : keyTable()) v.push_back(k.name);
   return v;
+}
+
+namespace {
+
+// 1e-4 as "1e-4", 0.5 as "0.5", 100000 as "100000".
+std::string boundText(double v) {
+  char b[32];
+  if (v != 0 && std::abs(v) < 1e-3) {
+    std::snprintf(b, sizeof b, "%.0e", v);
+    std::string t = b;
+    const auto e = t.find("e-0");
+    return e == std::string::npos ? t : t.substr(0, e + 2) + t.substr(e + 3);
+  }
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+std::string rangeText(const Range& r) {
+  std::string t;
+  if (!std::isnan(r.lo) && !std::isnan(r.hi))
+    t = std::string("must be in ") + (r.loOpen ? "(" : "[") + boundText(r.lo) + ", " + boundText(r.hi) + (r.hiOpen ? ")" : "]");
+  else if (!std::isnan(r.lo))
+    t = std::string("must be ") + (r.loOpen ? "> " : ">= ") + boundText(r.lo);
+  else
+    t = "must be at most " + boundText(r.hi);
+  return r.why ? t + " (" + r.why + ")" : t;
+}
+
+}  // namespace
+
+void checkKeyRanges(const Scene& s) {
+  for (const KeyInfo& k : keyTable()) {
+    const Range& r = k.range;
+    if (std::isnan(r.lo) && std::isnan(r.hi)) continue;
+    double v = 0;
+    std::visit(
+        [&](auto member) {
+          using T = std::decay_t<decltype(s.*member)>;
+          if constexpr (std::is_same_v<T, long> || std::is_same_v<T, double>) v = static_cast<double>(s.*member);
+        },
+        k.member);
+    const bool ok = (std::isnan(r.lo) || (r.loOpen ? v > r.lo : v >= r.lo)) &&
+                    (std::isnan(r.hi) || (r.hiOpen ? v < r.hi : v <= r.hi));
+    if (!ok) throw InputError(s.locate(k.name) + ": key '" + k.name + "' " + rangeText(k.range));
+  }
 }
 
 std::string choiceText(const Scene& s, const std::string& key) {

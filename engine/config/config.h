@@ -14,6 +14,8 @@ Scene loadScene(const std::string& path, const std::vector<std::string>& overrid
 Scene sceneFromOverrides(const std::vector<std::string>& overrides);
 // Range and consistency checks with messages naming the key; called by loadScene.
 void validateScene(Scene& s);
+// The ranges of the key table (the checks that hold whatever the other keys are); part of validateScene.
+void checkKeyRanges(const Scene& s);
 // Every key with its value, as TOML.
 std::string resolvedToml(const Scene& s);
 // All known dotted keys.
