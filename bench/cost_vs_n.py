@@ -1,0 +1,107 @@
+#!/usr/bin/python3
+"""How the cost grows with N: short runs from generated packings (2D phi = 0.78, 3D phi = 0.56; mu = 1,
+sigma/sigma0 = 10, the defaults otherwise) at each N, with each linear solver that applies (2D: Cholesky and
+block-Jacobi conjugate gradients; 3D: conjugate gradients), at 1 and 2 threads. Per run: seconds per step
+(after the first, whose symbolic analysis and start-up are excluded by timing two run lengths), steps per
+unit strain of the short run, peak memory, nnz(L) or the mean iterations per solve. Fits the exponent of
+seconds per unit strain against N per (dimension, solver, threads). Writes OUT/cost_vs_n.csv and prints
+markdown tables.
+    /usr/bin/python3 bench/cost_vs_n.py [--thicket build/engine/thicket] [--out DIR]
+        [--n2d 500,2000,8000,32000] [--n3d 500,3000,10000] [--steps 30] [--threads 1,2]"""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+
+def run(thicket, out, d, n, linear, threads, steps_wanted):
+    """One run of about steps_wanted steps: the summary, and the wall seconds of the loop alone."""
+    phi = 0.78 if d == 2 else 0.56
+    packing = os.path.join(out, f"packing_d{d}_n{n}.dat")
+    if not os.path.exists(packing):
+        subprocess.run([thicket, "init", "-d", str(d), "-n", str(n), "--phi", str(phi), "--seed", "4", "--format",
+                        "thicket", "-o", packing], check=True, capture_output=True)
+    # a strain that gives about steps_wanted steps: strain per step is at most disp_max, and fresh packings
+    # take steps of about a third of that
+    strain = steps_wanted * 3e-4
+    res = []
+    for factor in (1, 2):  # two lengths: the difference is the cost of the steps alone
+        d_out = os.path.join(out, f"d{d}_n{n}_{linear}_t{threads}_x{factor}")
+        scene = d_out + ".toml"
+        with open(scene, "w") as f:
+            f.write(f'[system]\nconfiguration = "{os.path.abspath(packing)}"\n[flow]\nstress = 10.0\n[contact]\nmu = 1.0\n'
+                    f'[run]\nstrain_end = {strain * factor}\ntransient = 0.0\n[solver]\nlinear = "{linear}"\n'
+                    f'[output]\nprogress_seconds = 0\nsnapshot_interval = 0\ninterval = {strain}\n[analysis]\n'
+                    f'rigidity_interval = 0\n')
+        t0 = time.monotonic()
+        r = subprocess.run([thicket, "run", scene, "--out", d_out, "--overwrite", "--threads", str(threads)],
+                           capture_output=True, text=True)
+        wall = time.monotonic() - t0
+        if r.returncode != 0:
+            print(f"  d{d} n{n} {linear} t{threads}: exit {r.returncode}: {r.stderr.strip()[-200:]}", flush=True)
+            return None
+        res.append((json.load(open(os.path.join(d_out, "summary.json"))), wall))
+    (s1, w1), (s2, w2) = res
+    steps = s2["steps"] - s1["steps"]
+    per_step = (w2 - w1) / steps if steps > 0 else float("nan")
+    return {"d": d, "n": n, "linear": linear, "threads": threads, "seconds_per_step": per_step,
+            "steps_per_strain": s2["steps"] / s2["strain"], "seconds_per_strain": per_step * s2["steps"] / s2["strain"],
+            "peak_mb": s2["peak_rss_mb"], "factor_nonzeros": s2["factor_nonzeros"],
+            "cg_iterations": s2["pcg_iterations_mean"]}
+
+
+def exponent(rows):
+    pts = [(math.log(r["n"]), math.log(r["seconds_per_strain"])) for r in rows if r and r["seconds_per_strain"] > 0]
+    if len(pts) < 2:
+        return float("nan")
+    mx = sum(x for x, _ in pts) / len(pts)
+    my = sum(y for _, y in pts) / len(pts)
+    return sum((x - mx) * (y - my) for x, y in pts) / sum((x - mx) ** 2 for x, _ in pts)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--thicket", default=os.path.join(ROOT, "build", "engine", "thicket"))
+    ap.add_argument("--out", default="cost_vs_n")
+    ap.add_argument("--n2d", default="500,2000,8000,32000")
+    ap.add_argument("--n3d", default="500,3000,10000")
+    ap.add_argument("--steps", type=int, default=30)
+    ap.add_argument("--threads", default="1,2")
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    rows = []
+    cases = [(2, int(n), lin) for n in a.n2d.split(",") if n for lin in ("cholesky", "cg")]
+    cases += [(3, int(n), "cg") for n in a.n3d.split(",") if n]
+    for d, n, linear in cases:
+        for t in (int(x) for x in a.threads.split(",")):
+            r = run(a.thicket, a.out, d, n, linear, t, a.steps)
+            if r:
+                rows.append(r)
+                print(f"{d}D N = {n:>6} {linear:>8} {t} thread(s): {r['seconds_per_step']:.4f} s/step, "
+                      f"{r['steps_per_strain']:.0f} steps/strain, {r['peak_mb']:.0f} MB, nnz(L) {r['factor_nonzeros']:.3g}, "
+                      f"CG iterations {r['cg_iterations']:.1f}", flush=True)
+    with open(os.path.join(a.out, "cost_vs_n.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    print("\n| d | N | solver | threads | s/step | steps/strain | s/strain | peak MB | nnz(L) | CG iterations |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['d']} | {r['n']} | {r['linear']} | {r['threads']} | {r['seconds_per_step']:.4f} | "
+              f"{r['steps_per_strain']:.0f} | {r['seconds_per_strain']:.0f} | {r['peak_mb']:.0f} | "
+              f"{r['factor_nonzeros']:.3g} | {r['cg_iterations']:.1f} |")
+    print("\nfitted exponent of s/strain against N:")
+    for key in sorted({(r["d"], r["linear"], r["threads"]) for r in rows}):
+        sel = [r for r in rows if (r["d"], r["linear"], r["threads"]) == key]
+        print(f"  {key[0]}D {key[1]} {key[2]} thread(s): N^{exponent(sel):.2f} over N = {', '.join(str(r['n']) for r in sel)}")
+
+
+if __name__ == "__main__":
+    main()
