@@ -60,9 +60,12 @@ with tempfile.TemporaryDirectory() as tmp:
     check(r.returncode == 0, "resume for the second half")
     diff = same(ref, half)
     check(diff is None, f"half + resume equals the uninterrupted run bit for bit ({diff or 'identical'})")
+    import json
+    check(json.load(open(f"{ref}/summary.json"))["pair_lists_built_ahead"] > 0,
+          "the scene builds pair lists ahead (so the checks on lists on their way below mean something)")
 
     killed = f"{tmp}/killed"
-    p = subprocess.Popen([thicket, "run", scene, "--out", killed, "--threads", "2", "--set", "output.checkpoint_steps=200"],
+    p = subprocess.Popen([thicket, "run", scene, "--out", killed, "--threads", "2", "--set", "output.checkpoint_steps=3"],
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     while not os.path.exists(f"{killed}/checkpoint.h5") and p.poll() is None:
         time.sleep(0.02)
@@ -70,6 +73,8 @@ with tempfile.TemporaryDirectory() as tmp:
     p.send_signal(signal.SIGKILL)
     p.wait()
     check(not os.path.exists(f"{killed}/summary.json"), "SIGKILL landed in the middle of the run")
+    with h5py.File(f"{killed}/checkpoint.h5", "r") as h:  # scheduled checkpoints wait for a list on its way
+        check(h["dynamics/lookahead_steps"][()] == 0, "the scheduled checkpoint holds no pair list on its way")
     with h5py.File(f"{killed}/rheo.h5", "r", libver="latest", swmr=True) as h:
         check(h["observables/strain/value"].shape[0] > 0, "the killed run's rheo.h5 is readable")
     r = run("--resume", killed)
@@ -86,6 +91,8 @@ with tempfile.TemporaryDirectory() as tmp:
     p.send_signal(signal.SIGTERM)
     code = p.wait()
     check(code == 130 and '"interrupted"' in open(f"{term}/summary.json").read(), "SIGTERM: status interrupted, exit 130")
+    with h5py.File(f"{term}/checkpoint.h5", "r") as h:  # the signal waits for a list on its way to land
+        check(h["dynamics/lookahead_steps"][()] == 0, "the checkpoint after SIGTERM holds no pair list on its way")
     check(run("--resume", term).returncode == 0 and same(ref, term) is None, "SIGTERM + resume equals the uninterrupted run")
 
     import json

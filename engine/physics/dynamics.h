@@ -68,7 +68,9 @@ class Dynamics {
   // factor at every evaluation). Either way every pair within reach is in the list.
   void setLookahead(bool on) { lists_.setLookahead(on); }
   static constexpr long kLookaheadSteps = PairListKeeper<D>::kLookaheadSteps;
-  long listsBuiltAhead() const { return lists_.builtAhead(); }  // the rebuilds that switched to a list built ahead
+  long listsBuiltAhead() const { return lists_.builtAhead(); }
+  // A list built ahead that has not replaced the current one yet (it lands within kLookaheadSteps steps).
+  bool listOnItsWay() const { return lists_.listOnItsWay(); }  // the rebuilds that switched to a list built ahead
   void setIterativeSolve(const IterativeSolve& s) { solver_.setIterative(s); }
   const SolverCounts& solverCounts() const { return solver_.counts(); }
   double time() const { return time_; }

@@ -42,6 +42,7 @@ class PairListKeeper {
   const BlockLayout<D>& layout() const { return layout_; }
   long rebuilds() const { return rebuilds_; }
   long builtAhead() const { return builtAhead_; }
+  bool listOnItsWay() const { return ahead_.steps() > 0; }
   void setLookahead(bool on) { lookahead_ = on; }
 
   void save(DynamicsState& s) const;

@@ -1,5 +1,6 @@
 // The run's checkpoints: written on their schedule (output.checkpoint_minutes, output.checkpoint_steps) and at
 // the end, and, for a run the physics stops, the state kept at most kRollbackSteps steps before the failure
+// (a few more when a list built ahead was on its way: the run loop keeps states without one)
 // (the failing state itself would fail again on resume).
 #pragma once
 #include <string>

@@ -117,8 +117,11 @@ class RunLoop {
 
   void loop(long firstStep) {
     while (true) {
-      periodicCheckpoint(firstStep);
-      if (checkpoints_.rollbackDue(L_.step)) checkpoints_.keepRollback(L_, dyn_.saveState());
+      // Checkpoints and the rollback state wait for a list built ahead to land (a few steps), so that they
+      // hold the physics state alone; only the one at the end of a completed run may carry a list on its way.
+      const bool settled = !dyn_.listOnItsWay();
+      periodicCheckpoint(firstStep, settled);
+      if (settled && checkpoints_.rollbackDue(L_.step)) checkpoints_.keepRollback(L_, dyn_.saveState());
       if (implicitSprings_) dyn_.setSpringStep(L_.springDt);
       const double strain = dyn_.packing().strain;  // the evaluation does not move the particles
       const bool atEnd = strain >= strainEnd_ - eps_;
@@ -133,7 +136,7 @@ class RunLoop {
       }
       if (recordNow) record(ev, strain);
       if (atEnd) break;
-      if (SignalGuard::signal()) {
+      if (SignalGuard::signal() && settled) {  // a signal waits for a list on its way to land
         stop(RunStatus::kInterrupted, "signal " + std::to_string(SignalGuard::signal()));
         break;
       }
@@ -245,10 +248,14 @@ class RunLoop {
     return true;
   }
 
-  void periodicCheckpoint(long firstStep) {
+  void periodicCheckpoint(long firstStep, bool settled) {
     const bool bySteps = s_.checkpoint_steps > 0 && L_.step > firstStep && L_.step % s_.checkpoint_steps == 0;
     const bool byWall = s_.checkpoint_minutes > 0 && wall() - lastCheckpointWall_ > 60 * s_.checkpoint_minutes;
-    if (bySteps || byWall) checkpoint();
+    checkpointDue_ = checkpointDue_ || bySteps || byWall;
+    if (checkpointDue_ && settled) {
+      checkpoint();
+      checkpointDue_ = false;
+    }
   }
 
   void checkpoint() {
@@ -348,6 +355,7 @@ class RunLoop {
   Schedule records_, snapshots_;
   double strainEnd_ = 0, eps_ = 0, lastProgress_ = 0, lastCheckpointWall_ = 0;
   double startStrain_ = 0;
+  bool checkpointDue_ = false;  // a scheduled checkpoint waiting for a list built ahead to land
   RunStatus status_ = RunStatus::kCompleted;
   std::string reason_;
   RunSummary summary_;
