@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include "engine/analysis/analyzer.h"
+#include "engine/config/config.h"
 #include "engine/io/packing_io.h"
+#include "engine/run/run.h"
 
 using namespace thicket;
 
@@ -137,4 +139,36 @@ TEST(Analyzer, NoContactsGivesZeros) {
   EXPECT_EQ(c.activation, 0.0);
   EXPECT_EQ(c.slidingFraction, 0.0);
   EXPECT_EQ(c.by[static_cast<int>(ZAverage::kNonRattler)].particles, 0);
+}
+
+// The 3D path: a 3D scene's weights are alpha = 1/6 and beta = 1/Z_J(mu) from the table's 3D rows, and a
+// hand-made 3D network (a tetrahedron of locked contacts, one sliding contact to a fifth sphere, a
+// frictionless pair apart) gives the counts of each average and chi with those weights.
+TEST(Analyzer, ThreeDimensionalWeightsAndCensus) {
+  const ChiWeights w1 = chiWeightsOf(sceneFromOverrides({"system.dimension=3", "system.phi=0.5", "contact.mu=1.0"}));
+  EXPECT_DOUBLE_EQ(w1.alpha, 1.0 / 6);
+  EXPECT_DOUBLE_EQ(w1.beta, 1 / 4.15);
+  const ChiWeights w3 = chiWeightsOf(sceneFromOverrides({"system.dimension=3", "system.phi=0.5", "contact.mu=0.3"}));
+  EXPECT_DOUBLE_EQ(w3.beta, 1 / 4.5);
+  const ChiWeights w0 = chiWeightsOf(sceneFromOverrides({"system.dimension=3", "system.phi=0.5", "contact.mu=0.0"}));
+  EXPECT_DOUBLE_EQ(w0.beta, 1.0 / 6);
+  // spheres 0-3 a tetrahedron (6 locked), 3-4 sliding, 5-6 frictionless; 7 touches nothing
+  const std::vector<int> first = {0, 0, 0, 1, 1, 2, 3, 5}, second = {1, 2, 3, 2, 3, 3, 4, 6};
+  const std::vector<int> states = {2, 2, 2, 2, 2, 2, 3, 1};
+  const CensusOptions o{w1, false, ZAverage::kNonRattler, 2};
+  const ContactCensus c = contactCensus(first, second, states, 8, o);
+  const ZCounts& all = c.by[static_cast<int>(ZAverage::kAll)];
+  EXPECT_EQ(all.particles, 8);
+  EXPECT_DOUBLE_EQ(all.ZL, 12.0 / 8);
+  EXPECT_DOUBLE_EQ(all.ZNL, 4.0 / 8);
+  const ZCounts& touching = c.by[static_cast<int>(ZAverage::kContacting)];
+  EXPECT_EQ(touching.particles, 7);
+  EXPECT_DOUBLE_EQ(touching.Z, 16.0 / 7);
+  // non-rattlers: 4 (one contact) and the pair 5-6 go; the tetrahedron stays, Z = 3, all locked
+  EXPECT_EQ(c.by[static_cast<int>(ZAverage::kNonRattler)].particles, 4);
+  EXPECT_DOUBLE_EQ(c.Z, 3.0);
+  EXPECT_DOUBLE_EQ(c.ZL, 3.0);
+  EXPECT_DOUBLE_EQ(c.ZNL, 0.0);
+  EXPECT_DOUBLE_EQ(c.chi, 3.0 / 4.15);
+  EXPECT_DOUBLE_EQ(c.activation, 1.0);
 }
