@@ -14,12 +14,10 @@ namespace {
 
 hid_t extendable(hid_t group, const char* name, hid_t type) {
   const hsize_t dims[1] = {0}, maxdims[1] = {H5S_UNLIMITED}, chunk[1] = {256};
-  const hid_t space = H5Screate_simple(1, dims, maxdims);
-  const hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+  const H5Handle space = h5Space(H5Screate_simple(1, dims, maxdims));
+  const H5Handle plist = h5Plist(H5Pcreate(H5P_DATASET_CREATE));
   H5Pset_chunk(plist, 1, chunk);
   const hid_t d = H5Dcreate2(group, name, type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
-  H5Pclose(plist);
-  H5Sclose(space);
   if (d < 0) throw std::runtime_error(std::string("HDF5: cannot create dataset ") + name);
   return d;
 }
@@ -27,13 +25,10 @@ hid_t extendable(hid_t group, const char* name, hid_t type) {
 void appendOne(hid_t d, hid_t type, const void* value, hsize_t index) {
   const hsize_t size[1] = {index + 1}, start[1] = {index}, count[1] = {1};
   H5Dset_extent(d, size);
-  const hid_t file = H5Dget_space(d);
+  const H5Handle file = h5Space(H5Dget_space(d));
   H5Sselect_hyperslab(file, H5S_SELECT_SET, start, nullptr, count, nullptr);
-  const hid_t mem = H5Screate_simple(1, count, nullptr);
-  const herr_t st = H5Dwrite(d, type, mem, file, H5P_DEFAULT, value);
-  H5Sclose(mem);
-  H5Sclose(file);
-  if (st < 0) throw std::runtime_error("HDF5: write failed (disk full?)");
+  const H5Handle mem = h5Space(H5Screate_simple(1, count, nullptr));
+  if (H5Dwrite(d, type, mem, file, H5P_DEFAULT, value) < 0) throw std::runtime_error("HDF5: write failed (disk full?)");
 }
 
 void stringAttribute(hid_t obj, const char* name, const std::string& value) {
@@ -114,42 +109,30 @@ std::unique_ptr<ObservableWriter> ObservableWriter::resume(const std::string& pa
                                                            const std::string& scene, const std::string& version,
                                                            long records) {
   quietHdf5Errors();
-  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  const H5Handle fapl = h5Plist(H5Pcreate(H5P_FILE_ACCESS));
   H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
-  const hid_t old = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
-  H5Pclose(fapl);
-  if (old < 0) throw std::runtime_error(path + ": cannot read the stream to resume");
+  H5Handle old = h5File(H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl));
+  if (!old.valid()) throw std::runtime_error(path + ": cannot read the stream to resume");
   std::vector<long long> steps(records);
   std::vector<double> times(records);
   std::vector<std::vector<double>> values(names.size(), std::vector<double>(records));
   auto readFirst = [&](const std::string& name, hid_t type, void* out) {
-    const hid_t d = H5Dopen2(old, name.c_str(), H5P_DEFAULT);
-    const hid_t fs = d >= 0 ? H5Dget_space(d) : -1;
+    const H5Handle d = h5Dataset(H5Dopen2(old, name.c_str(), H5P_DEFAULT));
+    const H5Handle fs = h5Space(d.valid() ? H5Dget_space(d) : -1);
     hsize_t n = 0;
-    if (fs >= 0) H5Sget_simple_extent_dims(fs, &n, nullptr);
-    if (d < 0 || static_cast<long>(n) < records) {
-      if (fs >= 0) H5Sclose(fs);
-      if (d >= 0) H5Dclose(d);
+    if (fs.valid()) H5Sget_simple_extent_dims(fs, &n, nullptr);
+    if (!d.valid() || static_cast<long>(n) < records)
       throw std::runtime_error(path + ": " + name + " holds fewer records than the checkpoint");
-    }
     const hsize_t start[1] = {0}, count[1] = {static_cast<hsize_t>(records)};
     H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, nullptr, count, nullptr);
-    const hid_t ms = H5Screate_simple(1, count, nullptr);
+    const H5Handle ms = h5Space(H5Screate_simple(1, count, nullptr));
     if (records > 0) H5Dread(d, type, ms, fs, H5P_DEFAULT, out);
-    H5Sclose(ms);
-    H5Sclose(fs);
-    H5Dclose(d);
   };
-  try {
-    readFirst("/observables/" + names[0] + "/step", H5T_NATIVE_LLONG, steps.data());
-    readFirst("/observables/" + names[0] + "/time", H5T_NATIVE_DOUBLE, times.data());
-    for (std::size_t k = 0; k < names.size(); ++k)
-      readFirst("/observables/" + names[k] + "/value", H5T_NATIVE_DOUBLE, values[k].data());
-  } catch (...) {
-    H5Fclose(old);
-    throw;
-  }
-  H5Fclose(old);
+  readFirst("/observables/" + names[0] + "/step", H5T_NATIVE_LLONG, steps.data());
+  readFirst("/observables/" + names[0] + "/time", H5T_NATIVE_DOUBLE, times.data());
+  for (std::size_t k = 0; k < names.size(); ++k)
+    readFirst("/observables/" + names[k] + "/value", H5T_NATIVE_DOUBLE, values[k].data());
+  old.close();
   auto w = std::make_unique<ObservableWriter>(path + ".resume", names, scene, version);
   std::vector<double> row(names.size());
   for (long r = 0; r < records; ++r) {
@@ -195,20 +178,15 @@ Series createSeries(hid_t parent, const char* name, hsize_t cols, hsize_t inner)
 void appendFrame(const Series& s, long long step, double time, const double* data, hsize_t index) {
   appendOne(s.step, H5T_NATIVE_LLONG, &step, index);
   appendOne(s.time, H5T_NATIVE_DOUBLE, &time, index);
-  const hid_t space0 = H5Dget_space(s.value);
   hsize_t dims[3] = {0, 1, 1};
-  const int rank = H5Sget_simple_extent_dims(space0, dims, nullptr);
-  H5Sclose(space0);
+  const int rank = H5Sget_simple_extent_dims(h5Space(H5Dget_space(s.value)), dims, nullptr);
   dims[0] = index + 1;
   H5Dset_extent(s.value, dims);
-  const hid_t file = H5Dget_space(s.value);
+  const H5Handle file = h5Space(H5Dget_space(s.value));
   hsize_t start[3] = {index, 0, 0}, count[3] = {1, dims[1], rank > 2 ? dims[2] : 1};
   H5Sselect_hyperslab(file, H5S_SELECT_SET, start, nullptr, count, nullptr);
-  const hid_t mem = H5Screate_simple(rank, count, nullptr);
-  const herr_t st = H5Dwrite(s.value, H5T_NATIVE_DOUBLE, mem, file, H5P_DEFAULT, data);
-  H5Sclose(mem);
-  H5Sclose(file);
-  if (st < 0) throw std::runtime_error("HDF5: trajectory write failed (disk full?)");
+  const H5Handle mem = h5Space(H5Screate_simple(rank, count, nullptr));
+  if (H5Dwrite(s.value, H5T_NATIVE_DOUBLE, mem, file, H5P_DEFAULT, data) < 0) throw std::runtime_error("HDF5: trajectory write failed (disk full?)");
 }
 
 void closeSeries(const Series& s) {
