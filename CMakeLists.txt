@@ -37,11 +37,6 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                OUTPUT_VARIABLE THICKET_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT THICKET_GIT_REVISION)
-  set(THICKET_GIT_REVISION "unknown")
-endif()
 
 add_subdirectory(kernels)
 add_subdirectory(engine)

@@ -1,6 +1,12 @@
 # One static library per subsystem folder (engine/LAYERS: which folder links which), thicket_engine as
 # all of them together for the tests and benchmarks, and the thicket program from app/main.cpp.
-configure_file(app/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/engine/app/version.h @ONLY)
+# The version header, with the git revision of the tree at every build (cmake/write_version.cmake).
+add_custom_target(thicket_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/app/version.h.in
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/generated/engine/app/version.h -DPROJECT_VERSION=${PROJECT_VERSION}
+          -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/engine/app/version.h
+  COMMENT "version header")
 # The default jamming table (a copy of data/jamming_contact_numbers.csv), compiled in.
 file(READ ${CMAKE_SOURCE_DIR}/data/jamming_contact_numbers.csv THICKET_JAMMING_TABLE)
 configure_file(analysis/jamming_table.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/jamming_table.cpp @ONLY)
@@ -44,6 +50,7 @@ foreach(line IN LISTS layer_lines)
 endforeach()
 target_include_directories(thicket_io PRIVATE ${HDF5_INCLUDE_DIRS})
 target_include_directories(thicket_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(thicket_app thicket_version)
 
 add_library(thicket_engine INTERFACE)
 target_link_libraries(thicket_engine INTERFACE ${THICKET_ENGINE_LAYERS})
