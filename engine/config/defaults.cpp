@@ -18,8 +18,9 @@ void resolveDefaults(Scene& s) {
   if (!given("solver.supernode_relax") || s.supernode_relax <= 0)
     s.supernode_relax = twoD ? kSupernodeRelax2D : kSupernodeRelax3D;
   // In 3D block-Jacobi conjugate gradients beat the factorisation at every size measured (2.1-6.2x up to
-  // N = 500, 11-13x on S3, 1 and 2 threads); in 2D Cholesky stays faster (S2 1.2x).
-  if (!given("solver.linear") || s.solver_linear == LinearSolve::kAuto) s.solver_linear = twoD ? LinearSolve::kCholesky : LinearSolve::kCg;
+  // N = 500, 11-13x on S3, 1 and 2 threads); in 2D Cholesky is faster up to some 10 000 particles.
+  if (!given("solver.linear") || s.solver_linear == LinearSolve::kAuto)
+    s.solver_linear = twoD && s.n < kConjugateGradientsFrom2D ? LinearSolve::kCholesky : LinearSolve::kCg;
 }
 
 }  // namespace thicket
