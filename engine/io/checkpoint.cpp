@@ -91,6 +91,21 @@ void fields(Io& io, C& c) {
   io.real("dynamics", "lookahead_strain", D.lookahead.strain);
 }
 
+// The groups of the file opened so far ("" is the file itself); open() makes the handle of a new one.
+class GroupCache {
+ public:
+  template <class Open>
+  hid_t get(hid_t file, const std::string& g, const Open& open) {
+    if (g.empty()) return file;
+    auto it = groups_.find(g);
+    if (it == groups_.end()) it = groups_.emplace(g, open()).first;
+    return it->second;
+  }
+
+ private:
+  std::map<std::string, H5Handle> groups_;
+};
+
 class Writer {
  public:
   explicit Writer(hid_t file) : file_(file) {}
@@ -132,17 +147,14 @@ class Writer {
 
  private:
   hid_t group(const std::string& g) {
-    if (g.empty()) return file_;
-    auto it = groups_.find(g);
-    if (it == groups_.end()) {
+    return groups_.get(file_, g, [&] {
       H5Handle h = h5Group(H5Gcreate2(file_, g.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
       if (!h.valid()) throw std::runtime_error("checkpoint: cannot create group " + g + " (disk full?)");
-      it = groups_.emplace(g, std::move(h)).first;
-    }
-    return it->second;
+      return h;
+    });
   }
   hid_t file_;
-  std::map<std::string, H5Handle> groups_;
+  GroupCache groups_;
 };
 
 class Reader {
@@ -221,18 +233,15 @@ class Reader {
     if (!v.empty()) read(g, n, type, v.data());
   }
   hid_t group(const std::string& g) {
-    if (g.empty()) return file_;
-    auto it = groups_.find(g);
-    if (it == groups_.end()) {
+    return groups_.get(file_, g, [&] {
       H5Handle h = h5Group(H5Gopen2(file_, g.c_str(), H5P_DEFAULT));
       if (!h.valid()) throw InputError(path_ + ": truncated checkpoint (missing group " + g + ")");
-      it = groups_.emplace(g, std::move(h)).first;
-    }
-    return it->second;
+      return h;
+    });
   }
   hid_t file_;
   std::string path_;
-  std::map<std::string, H5Handle> groups_;
+  GroupCache groups_;
 };
 
 // Sizes and indices that agree with each other: a checkpoint that passes its checksum but not this was
