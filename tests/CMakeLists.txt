@@ -27,6 +27,9 @@ add_test(NAME output_contract COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DI
 add_test(NAME validate_flow_curve_2d COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/validate_flow_curve.py
   $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
 set_tests_properties(validate_flow_curve_2d PROPERTIES LABELS validate TIMEOUT 3600)
+# The Slurm plan on a real single-node Slurm (root, slurm-wlm and munge; skipped without them).
+add_test(NAME validate_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/validate_slurm.sh $<TARGET_FILE:thicket>)
+set_tests_properties(validate_slurm PROPERTIES LABELS validate TIMEOUT 600 SKIP_RETURN_CODE 77)
 
 add_test(NAME restart COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_restart.py $<TARGET_FILE:thicket>)
 add_test(NAME determinism COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_determinism.py $<TARGET_FILE:thicket>)
