@@ -40,6 +40,35 @@ try:
             with open(out, "rb") as f:
                 ok = f.read(8) == b"\x89PNG\r\n\x1a\n"
         check(ok, f"figure {n} writes a PNG ({r.stdout.strip() or r.stderr.strip()[-200:]})")
+    # 3D: the network is a slice in y; the bonds drawn are those between two particles within the slab
+    scene3 = os.path.join(work, "tiny3.toml")
+    with open(scene3, "w") as f:
+        f.write("[system]\ndimension = 3\nn = 60\nphi = 0.55\n[contact]\nmu = 1\n[flow]\nstress = 3\n"
+                "[run]\nstrain_end = 0.1\n[output]\nsnapshot_interval = 0.05\nprogress_seconds = 0\n")
+    subprocess.run([thicket, "run", scene3, "--out", f"{work}/tiny3"], capture_output=True, check=True)
+    sys.path.insert(0, os.path.join(root, "tools"))
+    import h5py
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from contact_network import draw_network
+    with h5py.File(f"{work}/tiny3/traj.h5", "r") as h:
+        t = h["particles/trajectory"]
+        x, r = t["position/value"][-1], t["radius"][:]
+        ly = t["box/edges/value"][-1][1][1]
+        c = h[f"contacts/{t['position/value'].shape[0] - 1:06d}"]
+        ci, cj, cs = c["i"][:], c["j"][:], c["state"][:]
+    for slab in (1.4, 3.0, 1e9):
+        dy = x[:, 1] - ly / 2
+        inside = np.abs(dy - ly * np.round(dy / ly)) < slab
+        both = inside[ci] & inside[cj]
+        fig, ax = plt.subplots()
+        locked, other, _, _ = draw_network(ax, f"{work}/tiny3/traj.h5", -1, slab)
+        plt.close(fig)
+        check(len(ci) > 0 and (locked, other) == (int((both & (cs == 2)).sum()), int((both & (cs != 2)).sum())),
+              f"3D slice |y - ly/2| < {slab:g}: {locked} locked + {other} other bonds drawn of {len(ci)}")
+    r = subprocess.run(figures + ["9", work, "--out", f"{work}/fig9_3d.png", "--run", f"{work}/tiny3"],
+                       capture_output=True, text=True)
+    check(r.returncode == 0 and os.path.getsize(f"{work}/fig9_3d.png") > 1000, "figure 9 draws a 3D slice")
 finally:
     shutil.rmtree(work, ignore_errors=True)
 

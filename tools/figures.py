@@ -298,16 +298,16 @@ def fig9(d, rows, a):
         run = a.run
     else:  # the point nearest eta_r = 100 at the largest mu, as in the paper's Fig. 3
         mus = sorted({r["mu"] for r in rows})
-        cands = [r for r in rows if r["mu"] == mus[-1] and r["d"] == 2] or [r for r in rows if r["d"] == 2]
-        if not cands:
-            raise Fail("figure 9 draws 2D networks; the sweep has no 2D points")
+        cands = [r for r in rows if r["mu"] == mus[-1]]
         run = os.path.join(d, min(cands, key=lambda r: abs(math.log(r["eta_r"] / 100)))["run_dir"])
     traj = os.path.join(run, "traj.h5")
     if not os.path.exists(traj):
         raise Fail(f"{traj}: no trajectory (output.snapshot_interval = 0?)")
     fig, ax = plt.subplots(figsize=(7, 7))
-    locked, other, k, _ = draw_network(ax, traj, a.frame)
-    ax.set_title(f"{os.path.basename(run)}, snapshot {k}: {locked} locked (red), {other} non-locked (blue)", fontsize=9)
+    locked, other, k, _ = draw_network(ax, traj, a.frame, a.slab)
+    where = f" ({ax.get_title()})" if ax.get_title() else ""
+    ax.set_title(f"{os.path.basename(run)}, snapshot {k}{where}: {locked} locked (red), {other} non-locked (blue)",
+                 fontsize=9)
     return fig
 
 
@@ -323,6 +323,7 @@ def main():
     ap.add_argument("--threshold", type=float, default=0.5, help="figure 6: median S_max/N that defines chi_p")
     ap.add_argument("--run", help="figure 9: a run directory (default: the point nearest eta_r = 100)")
     ap.add_argument("--frame", type=int, default=-1, help="figure 9: the snapshot (default: the last)")
+    ap.add_argument("--slab", type=float, help="figure 9, 3D: half-width of the y slice (default: the largest radius)")
     a = ap.parse_args()
     try:
         rows = load_summary(a.sweep_dir)
