@@ -110,8 +110,8 @@ with tempfile.TemporaryDirectory() as tmp:
     steps = [json.load(open(f"{d}/summary.json"))["steps"] for d in (ref, ref_imp)]
     check(steps[0] != steps[1], f"implicit springs take other steps than explicit ones ({steps[1]} against {steps[0]})")
 
-    # 3D, solved by block-Jacobi conjugate gradients (the 3D default): stateless between steps, so it resumes
-    # bit for bit with no extra checkpoint data.
+    # 3D, solved by block-Jacobi conjugate gradients (the 3D default), warm-started from the last solve: the
+    # checkpoint keeps that solve, so the resumed run continues bit for bit.
     scene3 = f"{tmp}/restart3d.toml"
     with open(scene3, "w") as f:
         f.write("[system]\ndimension = 3\nn = 400\nphi = 0.55\n[flow]\nstress = 10.0\n[contact]\nmu = 1.0\n"

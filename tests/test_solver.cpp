@@ -265,6 +265,35 @@ TEST(Pcg, EarlierFactorConvergesToTheNewMatrixsSolution) {
   for (double v : x0) EXPECT_EQ(v, 0.0);
 }
 
+// A warm start: from the exact solution no iteration is needed; from a guess near it fewer than from M^-1 b,
+// to the same answer within the tolerance.
+TEST(Pcg, WarmStartFromANearbySolutionTakesFewerIterations) {
+  const Banded m = banded(80, 2.0);
+  auto jacobi = makeBlockJacobi(1);
+  jacobi->analyze(m.pattern);
+  ASSERT_TRUE(jacobi->factorize(m.values));
+  const SymmetricCsr csr = SymmetricCsr::fromUpper(m.pattern);
+  std::vector<double> b(160), cold(160), direct(160);
+  for (int i = 0; i < 160; ++i) b[i] = (i < 80) ? 1.0 + 0.01 * i : std::cos(0.2 * i);
+  PcgScratch scratch;
+  const PcgResult c = preconditionedCg(csr, m.values, *jacobi, b.data(), cold.data(), 2, 1e-10, 500, scratch);
+  ASSERT_TRUE(c.converged);
+  auto exact = makeCholmodSolver();
+  exact->analyze(m.pattern);
+  ASSERT_TRUE(exact->factorize(m.values));
+  exact->solve(b.data(), direct.data(), 2);
+  std::vector<double> atSolution = direct;
+  const PcgResult none = preconditionedCg(csr, m.values, *jacobi, b.data(), atSolution.data(), 2, 1e-10, 500, scratch, true);
+  EXPECT_TRUE(none.converged);
+  EXPECT_EQ(none.iterations, 0);
+  std::vector<double> near = direct;
+  for (int i = 0; i < 160; ++i) near[i] *= 1 + 1e-4 * std::sin(1.3 * i);
+  const PcgResult warm = preconditionedCg(csr, m.values, *jacobi, b.data(), near.data(), 2, 1e-10, 500, scratch, true);
+  ASSERT_TRUE(warm.converged);
+  EXPECT_LT(warm.iterations, c.iterations);
+  for (int i = 0; i < 160; ++i) EXPECT_NEAR(near[i], direct[i], 1e-8 * (1 + std::abs(direct[i]))) << i;
+}
+
 // Block Jacobi (engine/linalg/block_jacobi.h): exact on a block-diagonal matrix, refuses a block that is not
 // positive definite.
 TEST(BlockJacobi, InvertsABlockDiagonalMatrixExactly) {

@@ -89,6 +89,7 @@ void fields(Io& io, C& c) {
   io.vectors("dynamics", "lookahead_drift", D.lookahead.drift);
   io.real("dynamics", "lookahead_offset", D.lookahead.offset);
   io.real("dynamics", "lookahead_strain", D.lookahead.strain);
+  io.reals("dynamics", "last_solution", D.solution);  // the warm start of the next iterative solve
 }
 
 // The groups of the file opened so far ("" is the file itself); open() makes the handle of a new one.
@@ -255,7 +256,7 @@ void checkConsistent(const Checkpoint& c, const std::string& path) {
                      p.tangential.size() == np && p.gap.size() == np && p.zOffset.size() == np &&
                      p.state.size() == np && p.kind.size() == np && p.factors.size() == np &&
                      p.resistance.size() == np && c.loop.hist.time.size() == c.loop.hist.strain.size() &&
-                     D.lookahead.steps >= 0 &&
+                     D.lookahead.steps >= 0 && (D.solution.empty() || (n > 0 && D.solution.size() % (2 * n) == 0)) &&
                      (D.lookahead.steps == 0 || (D.lookahead.x.size() == n && D.lookahead.drift.size() == n));
   bool indices = true;
   for (std::size_t k = 0; k < np && indices; ++k)

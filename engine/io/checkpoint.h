@@ -10,7 +10,7 @@
 
 namespace thicket {
 
-constexpr int kCheckpointVersion = 8;  // the only version read; another is refused with a message
+constexpr int kCheckpointVersion = 9;  // the only version read; another is refused with a message
 
 struct LoopState {
   long step = 0;

@@ -181,7 +181,7 @@ void symmetricMultiply(const SymmetricCsr& a, const std::vector<double>& full, c
 // direction. Every sum runs over fixed chunks of whole block rows, joined in chunk order.
 PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upperValues,
                            LinearSolver& preconditioner, const double* b, double* x, int ncols, double tolerance,
-                           int maxIterations, PcgScratch& s) {
+                           int maxIterations, PcgScratch& s, bool startFromX) {
   if (ncols < 1 || ncols > kMaxColumns) throw std::logic_error("conjugate gradients: 1 to 4 columns");
   const int n = a.n, block = a.block, rows = n / block;
   const int chunkRows = std::max(1, kChunk / block), chunk = chunkRows * block;
@@ -210,7 +210,7 @@ PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upp
   PcgResult result;
   const Sums bb = columnDots(b, b);
   for (int c = 0; c < ncols; ++c) bound[c] = tolerance * std::sqrt(bb.v[c]);
-  preconditioner.solve(b, x, ncols);  // x0 = M^-1 b
+  if (!startFromX) preconditioner.solve(b, x, ncols);  // x0 = M^-1 b
   auto residuals = [&] {              // r = b - A x; true when every column meets its bound
     const Sums rr = orderedReduce(rows, chunkRows, Sums{}, [&](int lo, int hi) {
       product(a, s.full.data(), x, r, ncols, lo, hi);

@@ -42,9 +42,10 @@ void symmetricMultiply(const SymmetricCsr& a, const std::vector<double>& full, c
                        int ncols);
 
 // Solves A x = b (n x ncols, column-major), A given by its upper-triangle values on the pattern behind
-// `a`; `preconditioner` applies an approximate inverse (an earlier factor, or block Jacobi).
+// `a`; `preconditioner` applies an approximate inverse (an earlier factor, or block Jacobi). The iteration
+// starts from x as given when `startFromX` (a warm start: the previous step's solution), else from M^-1 b.
 PcgResult preconditionedCg(const SymmetricCsr& a, const std::vector<double>& upperValues,
                            LinearSolver& preconditioner, const double* b, double* x, int ncols, double tolerance,
-                           int maxIterations, PcgScratch& scratch);
+                           int maxIterations, PcgScratch& scratch, bool startFromX = false);
 
 }  // namespace thicket

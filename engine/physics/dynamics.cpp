@@ -229,6 +229,7 @@ DynamicsState Dynamics<D>::saveState() const {
   s.kt = model_.frictionLaw.kt;
   s.analyses = solver_.analyses();
   s.pairs = pairs_;
+  s.solution = sol_;
   lists_.save(s);
   return s;
 }
@@ -243,6 +244,7 @@ void Dynamics<D>::restoreState(DynamicsState s) {
   solver_.setAnalyses(s.analyses);
   lists_.restore(s, packing_, solver_);  // the layout of the restored list, its motion, a list on its way
   pairs_ = std::move(s.pairs);
+  sol_ = std::move(s.solution);
   buildTouchLists(pairs_.list, n);
   pairs_.scalars.resize(pairs_.size());
   for (int k = 0; k < pairs_.size(); ++k)

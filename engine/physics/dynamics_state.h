@@ -23,6 +23,7 @@ struct DynamicsState {
   std::vector<Vec3> drift;
   PairSet pairs;  // scalars and touch lists are rebuilt from the list and the radii
   ListAheadState lookahead;   // a resumed run builds the same list again
+  std::vector<double> solution;  // the last velocity solve: the next conjugate-gradient solve starts from it
 };
 
 }  // namespace thicket

@@ -1,5 +1,8 @@
 #include "engine/physics/velocity_solver.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "engine/linalg/block_jacobi.h"
 
 namespace thicket {
@@ -45,9 +48,12 @@ bool VelocitySolver<D>::solveByBlockJacobiCg(const SparsePattern& p, const std::
     csrCurrent_ = true;
   }
   if (!jacobi_->factorize(values)) return false;  // a diagonal block not positive definite
+  // x holds the previous evaluation's solution (kept in the checkpoint): the velocities change by little
+  // from one step to the next, so starting from them saves iterations at the same tolerance
+  const bool warm = x.size() == rhs.size() && std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
   x.resize(rhs.size());
   const PcgResult r = preconditionedCg(csr_, values, *jacobi_, rhs.data(), x.data(), 2, iterative_.tolerance,
-                                       iterative_.maxIterations, pcg_);
+                                       iterative_.maxIterations, pcg_, warm);
   ++counts_.iterativeSolves;
   counts_.iterations += r.iterations;
   return r.converged;
