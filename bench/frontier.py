@@ -76,34 +76,58 @@ def one(thicket, out, k, name, sets, strain):
     return row
 
 
-def plot(out, rows):
-    """Signed deviation from the reference against cost: one panel each for eta_r and chi, with the
-    reference's own error bar as a band; each point's bar combines its error with the reference's."""
+def pareto(points):
+    """The frontier: the (cost, |deviation|) points that no other point beats on both, by cost."""
+    front, best = [], math.inf
+    for x, y in sorted(points):
+        if y < best:
+            front.append((x, y))
+            best = y
+    return front
+
+
+def plot(out, rows, title=None):
+    """Signed deviation from the reference against cost, one panel each for eta_r and chi: every run a
+    numbered marker (the legend beside the panels names it), its bar its error combined with the
+    reference's, the reference's own error bar a grey band, and the frontier (the runs that no other beats
+    on both cost and |deviation|) a line through them."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     ref = rows[0]
-    fig, axes = plt.subplots(1, 2, figsize=(13, 5.5))
+    markers = "osD^v<>phH*Xd8P"
+    fig, axes = plt.subplots(1, 2, figsize=(15, 5.8))
+    handles = {}
     for ax, key in zip(axes, ("eta_r", "chi")):
         r0, e0 = float(ref[key]), float(ref[key + "_err"])
-        ax.axhspan(-e0 / r0, e0 / r0, color="0.9", label="reference error bar")
-        ax.axhline(0, color="0.5", lw=0.8)
-        for k, r in enumerate(rows[1:]):
+        ax.axhspan(-e0 / abs(r0), e0 / abs(r0), color="0.88", zorder=0)
+        ax.axhline(0, color="0.5", lw=0.8, zorder=0.5)
+        points = {}
+        for k, r in enumerate(rows[1:], start=1):
             if not math.isfinite(float(r[key])):
                 continue
-            dev = (float(r[key]) - r0) / r0
-            bar = math.hypot(float(r[key + "_err"]), e0) / r0
-            color = "red" if r["name"].startswith("default") else "tab:blue"
+            dev = (float(r[key]) - r0) / abs(r0)
+            bar = math.hypot(float(r[key + "_err"]), e0) / abs(r0)
             x = float(r["cpu_per_strain"])
-            ax.errorbar(x, dev, yerr=bar, fmt="o", color=color, capsize=3)
-            ax.annotate(r["name"], (x, dev), fontsize=7, xytext=(5, 8 if k % 2 else -10), textcoords="offset points")
+            color = "red" if r["name"].startswith("default") else plt.cm.tab20((k - 1) % 20)
+            handles[k] = ax.errorbar(x, dev, yerr=bar, fmt=markers[(k - 1) % len(markers)], color=color, ms=7,
+                                     capsize=3, zorder=3)
+            ax.annotate(str(k), (x, dev), fontsize=7, xytext=(4, 4), textcoords="offset points", zorder=4)
+            points[(x, abs(dev))] = dev
+        front = pareto(list(points))
+        ax.plot([p[0] for p in front], [points[p] for p in front], "-", color="black", lw=1.3, zorder=2)
+        ax.set_xscale("log")
         ax.set_xlabel("CPU seconds per unit strain (one thread)")
         ax.set_ylabel(f"({key} − reference) / reference")
-        ax.legend(fontsize=8, loc="upper right")
-    fig.suptitle(f"2D N = 500, φ = 0.76, μ = 1, σ/σ0 = 10: reference (disp_max 2.5e-4, "
-                 f"{float(ref['cpu_per_strain']):.0f} CPU s/strain) η_r = {float(ref['eta_r']):.1f} ± "
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    fig.legend([Patch(color="0.88"), Line2D([], [], color="black", lw=1.3)] + [handles[k] for k in sorted(handles)],
+               ["reference error bar", "frontier"] + [f"{k}: {rows[k]['name']}" for k in sorted(handles)],
+               loc="center right", fontsize=8, frameon=False)
+    fig.suptitle(title or f"2D N = 500, φ = 0.76, μ = 1, σ/σ0 = 10: reference "
+                 f"({float(ref['cpu_per_strain']):.0f} CPU s/strain) η_r = {float(ref['eta_r']):.1f} ± "
                  f"{float(ref['eta_r_err']):.1f}, χ = {float(ref['chi']):.4f} ± {float(ref['chi_err']):.4f}")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 0.72, 1))
     fig.savefig(os.path.join(out, "frontier.png"), dpi=110)
 
 
@@ -113,6 +137,7 @@ def main():
     ap.add_argument("out")
     ap.add_argument("-j", type=int, default=2)
     ap.add_argument("--plot", action="store_true")
+    ap.add_argument("--title", help="the chart's title (default: the scene and the reference)")
     ap.add_argument("--strain", type=float, default=3.0, help="strain per run (the first 1 is discarded)")
     ap.add_argument("--speed", metavar="PACKING",
                     help="time the runs in OUT/frontier.csv again, one at a time, for --strain from PACKING (a steady "
@@ -179,7 +204,7 @@ def main():
     for r in rows:
         print(f"{r['name']:<46} {r['status']:<10} eta_r {float(r['eta_r']):8.2f} +- {float(r['eta_r_err']):6.2f}  chi "
               f"{float(r['chi']):.4f} +- {float(r['chi_err']):.4f}  cpu/strain {float(r['cpu_per_strain']):7.1f} s  steps {r['steps']}")
-    plot(a.out, rows)
+    plot(a.out, rows, a.title)
     print(f"wrote {path} and {a.out}/frontier.png")
 
 
