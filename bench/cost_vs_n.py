@@ -5,9 +5,10 @@ block-Jacobi conjugate gradients; 3D: conjugate gradients), at 1 and 2 threads. 
 (after the first, whose symbolic analysis and start-up are excluded by timing two run lengths), steps per
 unit strain of the short run, peak memory, nnz(L) or the mean iterations per solve. Fits the exponent of
 seconds per unit strain against N per (dimension, solver, threads). Writes OUT/cost_vs_n.csv and prints
-markdown tables.
+markdown tables and OUT/cost_vs_n.png (log-log, seconds per step against N, with the fitted exponents).
     /usr/bin/python3 bench/cost_vs_n.py [--thicket build/engine/thicket] [--out DIR]
-        [--n2d 500,2000,8000,32000] [--n3d 500,3000,10000] [--steps 30] [--threads 1,2]"""
+        [--n2d 500,2000,8000,32000] [--n3d 500,3000,10000] [--steps 30] [--threads 1,2]
+    /usr/bin/python3 bench/cost_vs_n.py --plot DIR/cost_vs_n.csv [--out DIR]   (the chart again)"""
 import argparse
 import csv
 import json
@@ -66,6 +67,35 @@ def exponent(rows):
     return sum((x - mx) * (y - my) for x, y in pts) / sum((x - mx) ** 2 for x, _ in pts)
 
 
+def plot(rows, path):
+    """Seconds per step against N, log-log: one line per (dimension, solver, threads), its exponent in the
+    legend, and N^1 and N^1.3 guides through the first 2D point."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    styles = {("2", "cholesky"): ("tab:blue", "o"), ("2", "cg"): ("tab:orange", "s"), ("3", "cg"): ("tab:green", "^")}
+    for key in sorted({(str(r["d"]), r["linear"], int(r["threads"])) for r in rows}):
+        sel = sorted((r for r in rows if (str(r["d"]), r["linear"], int(r["threads"])) == key), key=lambda r: int(r["n"]))
+        color, marker = styles.get(key[:2], ("black", "x"))
+        ax.plot([int(r["n"]) for r in sel], [float(r["seconds_per_step"]) for r in sel], marker=marker, color=color,
+                ls="-" if key[2] == 2 else "--", label=f"{key[0]}D {key[1]}, {key[2]} thread(s): N^{exponent(sel):.2f}")
+    first = min((r for r in rows if str(r["d"]) == "2"), key=lambda r: int(r["n"]), default=None)
+    if first:
+        n0, t0 = int(first["n"]), float(first["seconds_per_step"])
+        ns = [n0, max(int(r["n"]) for r in rows)]
+        for p, ls in ((1.0, ":"), (1.3, "-.")):
+            ax.plot(ns, [t0 * (n / n0) ** p for n in ns], ls, color="0.5", lw=1, label=f"N^{p:g}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("N")
+    ax.set_ylabel("seconds per step")
+    ax.legend(fontsize=8)
+    ax.set_title("cost per step against N (steps per strain about flat in N)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--thicket", default=os.path.join(ROOT, "build", "engine", "thicket"))
@@ -74,8 +104,16 @@ def main():
     ap.add_argument("--n3d", default="500,3000,10000")
     ap.add_argument("--steps", type=int, default=30)
     ap.add_argument("--threads", default="1,2")
+    ap.add_argument("--plot", metavar="CSV", help="draw the chart from a cost_vs_n.csv and stop")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
+    if a.plot:
+        rows = list(csv.DictReader(open(a.plot)))
+        for r in rows:
+            r["n"], r["seconds_per_strain"] = int(r["n"]), float(r["seconds_per_strain"])
+        plot(rows, os.path.join(a.out, "cost_vs_n.png"))
+        print(f"wrote {os.path.join(a.out, 'cost_vs_n.png')}")
+        return
     rows = []
     cases = [(2, int(n), lin) for n in a.n2d.split(",") if n for lin in ("cholesky", "cg")]
     cases += [(3, int(n), "cg") for n in a.n3d.split(",") if n]
@@ -97,6 +135,7 @@ def main():
         print(f"| {r['d']} | {r['n']} | {r['linear']} | {r['threads']} | {r['seconds_per_step']:.4f} | "
               f"{r['steps_per_strain']:.0f} | {r['seconds_per_strain']:.0f} | {r['peak_mb']:.0f} | "
               f"{r['factor_nonzeros']:.3g} | {r['cg_iterations']:.1f} |")
+    plot(rows, os.path.join(a.out, "cost_vs_n.png"))
     print("\nfitted exponent of s/strain against N:")
     for key in sorted({(r["d"], r["linear"], r["threads"]) for r in rows}):
         sel = [r for r in rows if (r["d"], r["linear"], r["threads"]) == key]
