@@ -61,10 +61,15 @@ def main():
               f"{m['beta0_err']:.3f}; second layer alpha = {m['alpha']:.3f}, beta = {m['beta']:.3f}; theory "
               f"{m['alpha_theory']:.3f}, {m['beta_theory']:.3f}; |alpha - theory| = {abs(m['alpha'] - m['alpha_theory']):.3f}, "
               f"|beta - theory| = {abs(m['beta'] - m['beta_theory']):.3f}")
-    pts = [(r["chi"], r["s_max_fraction_median"]) for r in rows if math.isfinite(r.get("s_max_fraction_median", math.nan))]
-    cp = chi_p(pts, a.threshold) if pts else None
-    out["chi_p"] = cp
-    print(f"chi_p (median S_max/N = {a.threshold:g}, theoretical chi): {cp if cp is None else round(cp, 3)}")
+    if all(int(r["d"]) == 3 for r in rows):  # rigid clusters come from the 2D pebble game only
+        out["chi_p"] = None
+        print("chi_p: not measured in 3D (no deterministic pebble game exists in 3D)")
+    else:
+        pts = [(r["chi"], r["s_max_fraction_median"]) for r in rows
+               if math.isfinite(r.get("s_max_fraction_median", math.nan))]
+        cp = chi_p(pts, a.threshold) if pts else None
+        out["chi_p"] = cp
+        print(f"chi_p (median S_max/N = {a.threshold:g}, theoretical chi): {cp if cp is None else round(cp, 3)}")
     with open(os.path.join(a.sweep_dir, "report.json"), "w") as f:
         json.dump(out, f, indent=2)
     return 0
