@@ -8,13 +8,10 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
+
 thicket, root = sys.argv[1], sys.argv[2]
-failures, passed = [], []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    (passed if cond else failures).append(what)
 
 
 figures = [sys.executable if sys.executable.startswith("/usr/bin/") else "/usr/bin/python3",
@@ -72,5 +69,4 @@ try:
 finally:
     shutil.rmtree(work, ignore_errors=True)
 
-print(f"figures: {len(passed)} passed, {len(failures)} failed")
-sys.exit(1 if failures else 0)
+finish("figures")

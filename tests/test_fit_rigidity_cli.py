@@ -12,13 +12,10 @@ import tempfile
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
+
 thicket = sys.argv[1]
-failures, passed = [], []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    (passed if cond else failures).append(what)
 
 
 work = tempfile.mkdtemp(prefix=f"thicket_fitcli_{os.getpid()}_")
@@ -71,5 +68,4 @@ try:
 finally:
     shutil.rmtree(work, ignore_errors=True)
 
-print(f"fit/rigidity cli: {len(passed)} passed, {len(failures)} failed")
-sys.exit(1 if failures else 0)
+finish("fit/rigidity cli")

@@ -16,13 +16,10 @@ import numpy as np
 warnings.filterwarnings("ignore", category=DeprecationWarning)
 from MDAnalysis.coordinates.H5MD import H5MDReader  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
+
 thicket, root = sys.argv[1], sys.argv[2]
-failures, passed = [], []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    (passed if cond else failures).append(what)
 
 
 work = tempfile.mkdtemp(prefix=f"thicket_h5md_{os.getpid()}_")
@@ -71,5 +68,4 @@ try:
 finally:
     shutil.rmtree(work, ignore_errors=True)
 
-print(f"h5md readers: {len(passed)} passed, {len(failures)} failed")
-sys.exit(1 if failures else 0)
+finish("h5md readers")

@@ -13,14 +13,10 @@ import tomllib
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
+
 thicket = sys.argv[1]
-failures = []
-passed = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what)
-    (passed if cond else failures).append(what)
 
 
 with tempfile.TemporaryDirectory() as tmp:
@@ -180,5 +176,4 @@ with tempfile.TemporaryDirectory() as tmp:
           "the checkpoint keeps the engine's order and its labels")
     check(np.allclose(back[:, :3], final, atol=1e-9), "tools/packing_from_run.py writes the packing in file order")
 
-print(f"output contract: {len(passed)} passed, {len(failures)} failed")
-sys.exit(1 if failures else 0)
+finish("output contract")

@@ -13,13 +13,10 @@ import time
 
 import h5py
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
+
 thicket = sys.argv[1]
-failures, passed = [], []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    (passed if cond else failures).append(what)
 
 
 def opens_plainly(path):
@@ -112,5 +109,4 @@ try:
 finally:
     shutil.rmtree(work, ignore_errors=True)
 
-print(f"repair: {len(passed)} passed, {len(failures)} failed")
-sys.exit(1 if failures else 0)
+finish("repair")

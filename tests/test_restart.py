@@ -13,13 +13,10 @@ import time
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
+
 thicket = sys.argv[1]
-failures, passed = [], []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    (passed if cond else failures).append(what)
 
 
 def run(*args):
@@ -155,5 +152,4 @@ with tempfile.TemporaryDirectory() as tmp:
     r = run("--resume", bad)
     check(r.returncode == 1 and "no checkpoint" in r.stderr, "a missing checkpoint refused")
 
-print(f"restart: {len(passed)} passed, {len(failures)} failed")
-sys.exit(1 if failures else 0)
+finish("restart")

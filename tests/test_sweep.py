@@ -12,13 +12,10 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
+
 thicket = sys.argv[1]
-failures, passed = [], []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    (passed if cond else failures).append(what)
 
 
 SWEEP = """
@@ -156,5 +153,4 @@ try:
 finally:
     shutil.rmtree(work, ignore_errors=True)
 
-print(f"sweep: {len(passed)} passed, {len(failures)} failed")
-sys.exit(1 if failures else 0)
+finish("sweep")
