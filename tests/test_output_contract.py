@@ -2,7 +2,6 @@
 """The files a run writes, read as outside scripts read them (docs/outputs.md, docs/commands.md): h5py on rheo.h5, tomllib on
 scene.resolved.toml, json on summary.json. Runs a tiny scene with the thicket binary."""
 import json
-import math
 import os
 import subprocess
 import sys
@@ -43,7 +42,7 @@ with tempfile.TemporaryDirectory() as tmp:
         check("scene" in h["parameters"].attrs, "resolved scene stored in /parameters")
     with open(f"{out}/scene.resolved.toml", "rb") as f:
         resolved = tomllib.load(f)
-    check(resolved["system"]["n"] == 120 and abs(resolved["contact"]["kn"] - 1000 / (6 * math.pi)) < 1e-12
+    check(resolved["system"]["n"] == 120 and resolved["contact"]["kn"] == 200.0
           and resolved["contact"]["kn_scaling"] == "stress", "resolved scene has every key, defaults included")
     check(resolved["solver"]["ordering"] == "nesdis" and resolved["run"]["pair_skin"] == 0.2
           and resolved["solver"]["supernode_relax"] == 1.5,

@@ -2,7 +2,8 @@
 """S2-sized regression (issue 6): 65 steps of the S2 scene (2D N = 2000, phi = 0.78, mu = 1, sigma/sigma0 = 10,
 fresh packing of seed 2), every observable at every 20th step against tests/data/regression_s2.csv to
 1e-12 (|a - b| <= 1e-12 max(|a|, 1)): an approximation-free optimisation must pass it. The stored numbers
-were made at kn = 200 per unit stress (the default until issue 19), which the run pins. It is run with
+were made with explicit springs at disp_max 1e-3 and kn = 200 per unit stress, which the run pins (the 2D
+default is now implicit springs at 2e-3). It is run with
 each CHOLMOD method (supernodal, simplicial, auto), which are exact to that level.
     /usr/bin/python3 tests/test_regression_s2.py THICKET ROOT [--write]   (--write stores new numbers)"""
 import csv
@@ -27,6 +28,7 @@ def run(work, method):
                         "--set", "run.strain_end=0.02", "--set", "output.schedule=\"steps\"",
                         "--set", "output.step_interval=20", "--set", "output.snapshot_interval=0",
                         "--set", f"solver.method=\"{method}\"", "--set", "contact.kn=200.0",
+                        "--set", "contact.springs=\"explicit\"", "--set", "run.disp_max=1e-3",
                         "--threads", "2"], capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit(f"run failed: {r.stderr[-300:]}")

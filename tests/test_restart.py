@@ -93,19 +93,20 @@ with tempfile.TemporaryDirectory() as tmp:
     check(run("--resume", term).returncode == 0 and same(ref, term) is None, "SIGTERM + resume equals the uninterrupted run")
 
     import json
-    # Implicit springs: the checkpoint carries the step the next evaluation linearises the springs over
-    # (loop/spring_dt), so the resumed run continues bit for bit.
-    imp = ("--set", 'contact.springs="implicit"', "--set", "run.disp_max=2e-3")
-    ref_imp, half_imp = f"{tmp}/ref_implicit", f"{tmp}/half_implicit"
-    check(run(scene, "--out", ref_imp, *imp).returncode == 0, "uninterrupted run with implicit springs")
-    check(run(scene, "--out", half_imp, *imp, "--set", "run.strain_end=0.15").returncode == 0, "first half, implicit springs")
-    with h5py.File(f"{half_imp}/checkpoint.h5") as h:
+    # The 2D default is implicit springs: the checkpoint carries the step the next evaluation linearises the
+    # springs over (loop/spring_dt), so the resumed runs above continued bit for bit. Explicit springs (the 3D
+    # default, and LF_DEM's) resume bit for bit as well.
+    with h5py.File(f"{half}/checkpoint.h5") as h:
         check(h["loop/spring_dt"][()][0] > 0, "the checkpoint keeps the spring step")
-    check(run("--resume", half_imp, "--set", "run.strain_end=0.3").returncode == 0, "resume, implicit springs")
-    diff = same(ref_imp, half_imp)
-    check(diff is None, f"implicit springs: half + resume equals the uninterrupted run bit for bit ({diff or 'identical'})")
-    steps = [json.load(open(f"{d}/summary.json"))["steps"] for d in (ref, ref_imp)]
-    check(steps[0] != steps[1], f"implicit springs take other steps than explicit ones ({steps[1]} against {steps[0]})")
+    exp_ = ("--set", 'contact.springs="explicit"', "--set", "run.disp_max=1e-3")
+    ref_exp, half_exp = f"{tmp}/ref_explicit", f"{tmp}/half_explicit"
+    check(run(scene, "--out", ref_exp, *exp_).returncode == 0, "uninterrupted run with explicit springs")
+    check(run(scene, "--out", half_exp, *exp_, "--set", "run.strain_end=0.15").returncode == 0, "first half, explicit springs")
+    check(run("--resume", half_exp, "--set", "run.strain_end=0.3").returncode == 0, "resume, explicit springs")
+    diff = same(ref_exp, half_exp)
+    check(diff is None, f"explicit springs: half + resume equals the uninterrupted run bit for bit ({diff or 'identical'})")
+    steps = [json.load(open(f"{d}/summary.json"))["steps"] for d in (ref, ref_exp)]
+    check(steps[0] != steps[1], f"implicit springs take other steps than explicit ones ({steps[0]} against {steps[1]})")
 
     # 3D, solved by block-Jacobi conjugate gradients (the 3D default), warm-started from the last solve: the
     # checkpoint keeps that solve, so the resumed run continues bit for bit.

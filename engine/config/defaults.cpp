@@ -11,7 +11,12 @@ void resolveDefaults(Scene& s) {
   if (!given("model.rotational_stresslet")) s.rotational_stresslet = lfdem ? RotationalStresslet::kYM : RotationalStresslet::kYH;
   if (!given("contact.friction_cap")) s.friction_cap = lfdem ? FrictionCap::kMuFnMinusF0 : FrictionCap::kMuFn;
   if (!given("contact.kn_scaling")) s.kn_scaling = s.control == Control::kStress ? KnScaling::kStress : KnScaling::kNone;
-  if (!given("contact.kn")) s.kn = s.kn_scaling == KnScaling::kStress ? kStressKnDefault : kRateKnDefault;
+  if (!given("contact.kn"))
+    s.kn = s.kn_scaling != KnScaling::kStress ? kRateKnDefault : lfdem ? kStressKnLfdem : kStressKnDefault;
+  // the spring scheme and the step (docs/performance.md, the frontier)
+  if (!given("contact.springs"))
+    s.springs = twoD && s.integrator == Integrator::kEuler ? Springs::kImplicit : Springs::kExplicit;
+  if (!given("run.disp_max")) s.disp_max = s.springs == Springs::kImplicit ? kDispMaxImplicit : kDispMaxExplicit;
   // the solver per dimension (docs/performance.md)
   if (!given("run.pair_skin") || s.pair_skin < 0) s.pair_skin = twoD ? kPairSkin2D : kPairSkin3D;
   if (!given("solver.ordering") || s.solver_ordering == SolverOrdering::kAuto) s.solver_ordering = twoD ? SolverOrdering::kNesdis : SolverOrdering::kDefault;
