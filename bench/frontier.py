@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Speed-accuracy frontier (issue 6): a converged reference for a 2D N = 500 frictional scene (phi = 0.76,
-mu = 1, sigma/sigma0 = 10; Euler with disp_max 2.5e-4) and runs that trade accuracy for speed: the step
+mu = 1, sigma/sigma0 = 10; Euler, explicit springs, disp_max 2.5e-4) and runs that trade accuracy for speed: the step
 (disp_max), the integrator, the lubrication cutoff xi_max, the contact stiffness, the h_min regularisation,
 implicit contact springs (contact.springs), the tolerance of block-Jacobi conjugate gradients (solver.linear = "cg",
 the 3D default) and an exact change (supernode setting) whose difference is chaos only. For each: steady-state eta_r and chi with block error
@@ -37,26 +37,27 @@ transient = 1.0
 progress_seconds = 0
 snapshot_interval = 0
 """
+EXP = ["contact.springs=\"explicit\""]  # the variants of explicit springs (the default in 2D is implicit)
 RUNS = [  # name, --set overrides; the first is the reference
-    ("reference (euler, disp_max 2.5e-4)", ["run.disp_max=2.5e-4"]),
-    ("default (euler, disp_max 1e-3)", []),
-    ("disp_max 5e-4", ["run.disp_max=5e-4"]),
-    ("disp_max 2e-3", ["run.disp_max=2e-3"]),
-    ("disp_max 4e-3", ["run.disp_max=4e-3"]),
-    ("predictor-corrector, disp_max 1e-3", ["run.integrator=\"predictor-corrector\""]),
+    ("reference (explicit springs, disp_max 2.5e-4)", EXP + ["run.disp_max=2.5e-4"]),
+    ("explicit springs, disp_max 1e-3 (the default until issue 23)", EXP + ["run.disp_max=1e-3"]),
+    ("explicit springs, disp_max 5e-4", EXP + ["run.disp_max=5e-4"]),
+    ("explicit springs, disp_max 2e-3", EXP + ["run.disp_max=2e-3"]),
+    ("explicit springs, disp_max 4e-3", EXP + ["run.disp_max=4e-3"]),
+    ("predictor-corrector, disp_max 1e-3", ["run.integrator=\"predictor-corrector\"", "run.disp_max=1e-3"]),
     ("predictor-corrector, disp_max 2e-3", ["run.integrator=\"predictor-corrector\"", "run.disp_max=2e-3"]),
     ("xi_max 0.25", ["lubrication.max_gap=0.25"]),
-    ("kn 53.05 (LF_DEM's 1000s)", ["contact.kn=53.05"]),
-    ("kn 100", ["contact.kn=100.0"]),
+    ("kn 53.05 (LF_DEM's 1000s), explicit springs 1e-3", EXP + ["contact.kn=53.05", "run.disp_max=1e-3"]),
+    ("kn 100, explicit springs 1e-3", EXP + ["contact.kn=100.0", "run.disp_max=1e-3"]),
     ("h_min (regularization) 1e-2", ["lubrication.regularization=1e-2"]),
     ("supernode_relax 3 (exact: the chaos yardstick)", ["solver.supernode_relax=3.0"]),
     ("block-Jacobi cg, tolerance 1e-10", ["solver.linear=\"cg\"", "solver.cg_tolerance=1e-10"]),
     ("block-Jacobi cg, tolerance 1e-5", ["solver.linear=\"cg\"", "solver.cg_tolerance=1e-5"]),
     ("block-Jacobi cg, tolerance 1e-6", ["solver.linear=\"cg\"", "solver.cg_tolerance=1e-6"]),
     ("block-Jacobi cg, tolerance 1e-8 (3D default)", ["solver.linear=\"cg\""]),
-    ("implicit springs, disp_max 1e-3", ["contact.springs=\"implicit\""]),
-    ("implicit springs, disp_max 2e-3", ["contact.springs=\"implicit\"", "run.disp_max=2e-3"]),
-    ("implicit springs, disp_max 4e-3", ["contact.springs=\"implicit\"", "run.disp_max=4e-3"]),
+    ("implicit springs, disp_max 1e-3", ["run.disp_max=1e-3"]),
+    ("default (implicit springs, disp_max 2e-3)", []),
+    ("implicit springs, disp_max 4e-3", ["run.disp_max=4e-3"]),
 ]
 
 

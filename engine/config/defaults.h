@@ -9,11 +9,13 @@
 
 namespace thicket {
 
-// Stiffness under stress control, F0/a per unit sigma/sigma0. The paper preset: 200, stiff enough that the
-// points near jamming sit on the paper's eta(chi) curve (at 53.05 their eta_r was up to 1.7x lower at the
-// same chi; mean overlaps 0.6-0.9 % of a radius; docs/physics-choices.md). The lfdem preset: LF_DEM's 1000
-// in its stress units, 1000/(6 pi) = 53.05, the stiffness of the peer's parameter file.
-constexpr double kStressKnDefault = 200.0;
+// Stiffness under stress control, F0/a per unit sigma/sigma0. The paper preset: 800, stiff enough that the
+// points near jamming sit on the paper's eta(chi) curve: over 200, 400, 800, 1600 per unit stress, eta_r
+// over the curve's value at the same chi was 0.67, 0.63, 0.98, 1.03 and 0.51, 0.56, 0.75, 0.86 at two
+// points near jamming (2D N = 500, mu = 0.1, phi = 0.82, sigma/sigma0 = 3 and 30; at 53.05, LF_DEM's, 0.66
+// and 0.58); docs/physics-choices.md. The lfdem preset: LF_DEM's 1000 in its stress units, 1000/(6 pi) =
+// 53.05, the stiffness of the peer's parameter file.
+constexpr double kStressKnDefault = 800.0;
 constexpr double kStressKnLfdem = 1000.0 / (6 * M_PI);
 // Stiffness under rate control (no stress scale to follow), F0/a.
 constexpr double kRateKnDefault = 2000.0;
