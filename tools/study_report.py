@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """The numbers the paper quotes, measured on a sweep directory (summary.csv, fit.json from thicket fit):
 chi at eta_r = 100 (theoretical and fitted alpha, beta), the slope of log eta_r against log(1 - chi), the
-fitted alpha, beta against 1/(2d) and 1/Z_J(mu), and chi_p where the median S_max/N crosses 0.5 (2D).
+fitted alpha, beta against 1/(2d) and 1/Z_J(mu), chi_p where the median S_max/N crosses 0.5 (2D), and
+eta_r over the paper's own curve, eta_r = 100 ((1 - chi_100)/(1 - chi))^2 (slope -2 through the paper's chi at
+eta_r = 100: 0.72 in 2D, 0.66 in 3D), in bins of 0.05 in the theoretical chi.
     /usr/bin/python3 tools/study_report.py SWEEP_DIR [--threshold 0.5]"""
 import argparse
 import json
@@ -34,6 +36,24 @@ def slope(rows, chis):
     return s, math.sqrt(cov[0][0]), len(pts)
 
 
+PAPER_CHI_AT_100 = {2: 0.72, 3: 0.66}
+
+
+def paper_curve_ratio(rows, chis, d, width=0.05):
+    """Mean and standard error of eta_r / (100 ((1 - chi_100) / (1 - chi))^2) per bin of chi (chi < 1)."""
+    c100, bins = PAPER_CHI_AT_100[d], {}
+    for r, c in zip(rows, chis):
+        if c is not None and c < 1 and math.isfinite(r["eta_r"]):
+            k = round(math.floor(c / width + 1e-9) * width, 10)  # 1e-9: 0.55 / 0.05 is 10.999...
+            bins.setdefault(k, []).append(r["eta_r"] / (100 * ((1 - c100) / (1 - c)) ** 2))
+    out = []
+    for k in sorted(bins):
+        v = np.array(bins[k])
+        out.append({"chi_from": k, "chi_to": round(k + width, 10), "points": len(v), "mean": float(v.mean()),
+                    "err": float(v.std(ddof=1) / math.sqrt(len(v))) if len(v) > 1 else None})
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("sweep_dir")
@@ -56,6 +76,10 @@ def main():
         out[f"slope_{name}_err"] = se
         print(f"{name:7s} alpha, beta: chi at eta_r = 100: {c:.3f} ({n} points within a factor 2, chi scatter "
               f"{spread if spread is None else round(spread, 3)}); slope of log eta_r vs log(1 - chi): {s:.2f} +- {se:.2f} ({m} points)")
+    d = int(rows[0]["d"])
+    out["paper_curve_ratio"] = paper_curve_ratio(rows, [r["chi"] for r in rows], d)
+    print("eta_r over the paper's curve (theoretical chi): " + ", ".join(
+        f"{b['chi_from']:.2f}-{b['chi_to']:.2f}: {b['mean']:.2f} ({b['points']})" for b in out["paper_curve_ratio"]))
     for mu, m in sorted(fit["per_mu"].items(), key=lambda kv: kv[1]["mu"]):
         print(f"mu = {mu:>4}: alpha0 = {m['alpha0']:.3f} +- {m['alpha0_err']:.3f}, beta0 = {m['beta0']:.3f} +- "
               f"{m['beta0_err']:.3f}; second layer alpha = {m['alpha']:.3f}, beta = {m['beta']:.3f}; theory "

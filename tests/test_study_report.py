@@ -1,0 +1,54 @@
+#!/usr/bin/python3
+"""tools/study_report.py on a hand-made study whose points lie on the paper's 2D curve, eta_r = 100 (0.28 /
+(1 - chi))^2: chi at eta_r = 100 is 0.72, the slope of log eta_r against log(1 - chi) is -2, and eta_r over
+the paper's curve is 1 in every bin; points at half the curve's eta_r give 0.5; a jammed point is left out.
+    /usr/bin/python3 tests/test_study_report.py ROOT"""
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
+
+root = sys.argv[1]
+columns = ["d", "mu", "phi", "stress", "eta_r", "Z_L", "Z_NL", "chi", "status", "s_max_fraction_median"]
+
+
+def study(tmp, factor):
+    """Points with chi from 0.55 to 0.95 (Z_NL only: chi = Z_NL / 4), eta_r = factor x the paper's curve."""
+    rows = []
+    for k in range(17):
+        chi = 0.55 + 0.025 * k
+        rows.append({"d": 2, "mu": 1, "phi": 0.7 + 0.005 * k, "stress": 1, "eta_r": factor * 100 * (0.28 / (1 - chi)) ** 2,
+                     "Z_L": 0, "Z_NL": 4 * chi, "chi": chi, "status": "completed", "s_max_fraction_median": 0.0})
+    rows.append({"d": 2, "mu": 1, "phi": 0.8, "stress": 100, "eta_r": "nan", "Z_L": "nan", "Z_NL": "nan", "chi": "nan",
+                 "status": "jammed", "s_max_fraction_median": "nan"})
+    with open(os.path.join(tmp, "summary.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=columns)
+        w.writeheader()
+        w.writerows(rows)
+    theory = {"mu": 1, "alpha0": 0.25, "beta0": 0.3226, "alpha0_err": 0.01, "beta0_err": 0.01, "alpha": 0.25,
+              "beta": 0.3226, "alpha_theory": 0.25, "beta_theory": 0.3226}
+    with open(os.path.join(tmp, "fit.json"), "w") as f:
+        json.dump({"d": 2, "per_mu": {"1": theory}}, f)
+    r = subprocess.run(["/usr/bin/python3", os.path.join(root, "tools", "study_report.py"), tmp],
+                       capture_output=True, text=True)
+    check(r.returncode == 0, f"study_report runs (factor {factor}) {r.stderr[-200:]}")
+    return json.load(open(os.path.join(tmp, "report.json")))
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    rep = study(tmp, 1.0)
+    check(abs(rep["chi_at_eta100_theory"] - 0.72) < 0.01, f"chi at eta_r = 100 is 0.72 ({rep['chi_at_eta100_theory']:.4f})")
+    check(abs(rep["slope_theory"] + 2) < 1e-9, f"slope -2 ({rep['slope_theory']:.6f})")
+    bins = rep["paper_curve_ratio"]
+    check(len(bins) == 9 and sum(b["points"] for b in bins) == 17, f"9 bins of 0.05 hold the 17 completed points ({len(bins)})")
+    check(all(abs(b["mean"] - 1) < 1e-12 for b in bins), "on the paper's curve: ratio 1 in every bin")
+    check(bins[0]["chi_from"] == 0.55 and bins[-1]["chi_to"] == 1.0, "bins from 0.55 to 1")
+with tempfile.TemporaryDirectory() as tmp:
+    rep = study(tmp, 0.5)
+    check(all(abs(b["mean"] - 0.5) < 1e-12 for b in rep["paper_curve_ratio"]), "half the curve's eta_r: ratio 0.5 in every bin")
+finish("study_report")
