@@ -46,9 +46,9 @@ TEST(Config, DefaultsAndPresets) {
   EXPECT_EQ(lfdem.rotational_stresslet, RotationalStresslet::kYM);
   const Scene mixed = loadScene(sceneFile("[model]\npreset = \"lfdem\"\neinstein = true\n"), {});
   EXPECT_TRUE(mixed.einstein);  // an explicit key wins over the preset
-  // the stiffness per unit stress follows the preset: 800 (paper), LF_DEM's 1000/(6 pi) (lfdem); a given kn wins
+  // the stiffness per unit stress follows the preset: 200 (paper), LF_DEM's 1000/(6 pi) (lfdem); a given kn wins
   EXPECT_EQ(paper.kn_scaling, KnScaling::kStress);
-  EXPECT_DOUBLE_EQ(paper.kn, 800.0);
+  EXPECT_DOUBLE_EQ(paper.kn, 200.0);
   EXPECT_NEAR(lfdem.kn, 53.051647697298, 1e-9);
   EXPECT_DOUBLE_EQ(loadScene(sceneFile("[model]\npreset = \"lfdem\"\n[contact]\nkn = 80\n"), {}).kn, 80.0);
   EXPECT_DOUBLE_EQ(loadScene(sceneFile("[flow]\ncontrol = \"rate\"\nrate = 1.0\n"), {}).kn, 2000.0);

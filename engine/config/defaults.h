@@ -9,13 +9,13 @@
 
 namespace thicket {
 
-// Stiffness under stress control, F0/a per unit sigma/sigma0. The paper preset: 800, stiff enough that the
-// points near jamming sit on the paper's eta(chi) curve: over 200, 400, 800, 1600 per unit stress, eta_r
-// over the curve's value at the same chi was 0.67, 0.63, 0.98, 1.03 and 0.51, 0.56, 0.75, 0.86 at two
-// points near jamming (2D N = 500, mu = 0.1, phi = 0.82, sigma/sigma0 = 3 and 30; at 53.05, LF_DEM's, 0.66
-// and 0.58); docs/physics-choices.md. The lfdem preset: LF_DEM's 1000 in its stress units, 1000/(6 pi) =
-// 53.05, the stiffness of the peer's parameter file.
-constexpr double kStressKnDefault = 800.0;
+// Stiffness under stress control, F0/a per unit sigma/sigma0. The paper preset: 200. Near jamming eta_r at
+// LF_DEM's 53.05 fell to 0.4-0.7 of the paper's eta(chi) curve; at 200 the 2D study follows it within 5 % up
+// to chi = 0.9 (docs/physics-choices.md). Stiffer contacts move the last points further toward it (800: 0.82
+// and 0.65 of it at two points where 200 gives 0.70 and 0.50) but need a smaller step than the default (at
+// 800 disp_max 2e-3 is not converged: chi 0.012 low), four times the steps. The lfdem preset: LF_DEM's 1000
+// in its stress units, 1000/(6 pi) = 53.05, the stiffness of the peer's parameter file.
+constexpr double kStressKnDefault = 200.0;
 constexpr double kStressKnLfdem = 1000.0 / (6 * M_PI);
 // Stiffness under rate control (no stress scale to follow), F0/a.
 constexpr double kRateKnDefault = 2000.0;
