@@ -2,7 +2,9 @@
 """tools/study_report.py on a hand-made study whose points lie on the paper's 2D curve, eta_r = 100 (0.28 /
 (1 - chi))^2: chi at eta_r = 100 is 0.72, the slope of log eta_r against log(1 - chi) is -2, and eta_r over
 the paper's curve is 1 in every bin; points at half the curve's eta_r give 0.5; a jammed point is left out.
-    /usr/bin/python3 tests/test_study_report.py ROOT"""
+tools/fit_control.py on the half-curve study: its control points sit on the paper's curve at their own eta_r
+with their locked share of chi kept, and thicket fit runs on them.
+    /usr/bin/python3 tests/test_study_report.py ROOT THICKET"""
 import csv
 import json
 import os
@@ -13,17 +15,19 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from checks import check, finish  # noqa: E402
 
-root = sys.argv[1]
-columns = ["d", "mu", "phi", "stress", "eta_r", "Z_L", "Z_NL", "chi", "status", "s_max_fraction_median"]
+root, thicket = sys.argv[1], sys.argv[2]
+columns = ["d", "mu", "phi", "stress", "eta_r", "Z_L", "Z_NL", "chi", "status", "s_max_fraction_median", "alpha", "beta"]
 
 
 def study(tmp, factor):
-    """Points with chi from 0.55 to 0.95 (Z_NL only: chi = Z_NL / 4), eta_r = factor x the paper's curve."""
+    """Points with chi from 0.55 to 0.95, a quarter of it from locked contacts (chi = Z_NL / 4 + Z_L / 3.1),
+    eta_r = factor x the paper's curve."""
     rows = []
     for k in range(17):
         chi = 0.55 + 0.025 * k
         rows.append({"d": 2, "mu": 1, "phi": 0.7 + 0.005 * k, "stress": 1, "eta_r": factor * 100 * (0.28 / (1 - chi)) ** 2,
-                     "Z_L": 0, "Z_NL": 4 * chi, "chi": chi, "status": "completed", "s_max_fraction_median": 0.0})
+                     "Z_L": 0.25 * chi * 3.1, "Z_NL": 0.75 * chi * 4, "chi": chi, "status": "completed",
+                     "s_max_fraction_median": 0.0, "alpha": 0.25, "beta": 1 / 3.1})
     rows.append({"d": 2, "mu": 1, "phi": 0.8, "stress": 100, "eta_r": "nan", "Z_L": "nan", "Z_NL": "nan", "chi": "nan",
                  "status": "jammed", "s_max_fraction_median": "nan"})
     with open(os.path.join(tmp, "summary.csv"), "w", newline="") as f:
@@ -51,4 +55,16 @@ with tempfile.TemporaryDirectory() as tmp:
 with tempfile.TemporaryDirectory() as tmp:
     rep = study(tmp, 0.5)
     check(all(abs(b["mean"] - 0.5) < 1e-12 for b in rep["paper_curve_ratio"]), "half the curve's eta_r: ratio 0.5 in every bin")
+    r = subprocess.run(["/usr/bin/python3", os.path.join(root, "tools", "fit_control.py"), tmp, "--thicket", thicket],
+                       capture_output=True, text=True)
+    check(r.returncode == 0 and os.path.exists(os.path.join(tmp, "control.json")), f"fit_control runs {r.stderr[-200:]}")
+    with open(os.path.join(tmp, "control", "summary.csv")) as f:
+        ctrl = list(csv.DictReader(f))
+    on_curve = [abs(float(c["chi"]) - (1 - 0.28 * (100 / float(c["eta_r"])) ** 0.5)) < 1e-9 for c in ctrl]
+    check(len(ctrl) == 17 and all(on_curve), "every control point has the paper's chi at its own eta_r")
+    check(all(abs((float(c["Z_L"]) / 3.1) / float(c["chi"]) - 0.25) < 1e-9 and
+              abs(float(c["Z_L"]) / 3.1 + float(c["Z_NL"]) / 4 - float(c["chi"])) < 1e-9 for c in ctrl),
+          "the control keeps each point's locked share of chi (1/4) and chi = alpha Z_NL + beta Z_L")
+    control = json.load(open(os.path.join(tmp, "control.json")))["1"]
+    check(0.2 <= control["control"]["alpha"] <= 0.3, f"the control has a fitted alpha ({control['control']['alpha']:.3f})")
 finish("study_report")
