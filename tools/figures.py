@@ -66,6 +66,11 @@ def load_fit(d, required=True):
         return json.load(f)
 
 
+def load_study(d):
+    """A sweep directory's completed points and its fit (Fail if either is missing)."""
+    return load_summary(d), load_fit(d)
+
+
 def by(rows, key):
     groups = {}
     for r in rows:

@@ -17,7 +17,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from figures import Fail, load_fit, load_summary  # noqa: E402
+from figures import Fail, load_fit, load_study  # noqa: E402
 from study_report import PAPER_CHI_AT_100  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -36,8 +36,7 @@ def main():
     ap.add_argument("--thicket", default=os.path.join(ROOT, "build", "engine", "thicket"))
     a = ap.parse_args()
     try:
-        rows = load_summary(a.sweep_dir)
-        fit = load_fit(a.sweep_dir)
+        rows, fit = load_study(a.sweep_dir)
     except Fail as e:
         print(f"error: {e}", file=sys.stderr)
         return 1

@@ -14,7 +14,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from figures import Fail, chi_p, fitted_chi, load_fit, load_summary  # noqa: E402
+from figures import Fail, chi_p, fitted_chi, load_study  # noqa: E402
 
 
 def chi_at(rows, chis, eta=100.0, window=(0.5, 2.0)):
@@ -60,8 +60,7 @@ def main():
     ap.add_argument("--threshold", type=float, default=0.5)
     a = ap.parse_args()
     try:
-        rows = load_summary(a.sweep_dir)
-        fit = load_fit(a.sweep_dir)
+        rows, fit = load_study(a.sweep_dir)
     except Fail as e:
         print(f"error: {e}", file=sys.stderr)
         return 1
