@@ -35,7 +35,7 @@ struct KeyInfo {
   const char* name;
   Member member;
   std::vector<std::string> choices;  // allowed strings (empty: any)
-  Range range;                       // numbers: the values allowed (none: any finite value)
+  Range range = {};                  // numbers: the values allowed (none: any finite value)
 };
 
 constexpr double kNone = NAN;
