@@ -12,9 +12,9 @@ namespace thicket {
 // Stiffness under stress control, F0/a per unit sigma/sigma0. The paper preset: 200. Near jamming eta_r at
 // LF_DEM's 53.05 fell to 0.4-0.7 of the paper's eta(chi) curve; at 200 the 2D study follows it within 7 % up
 // to chi = 0.9 (docs/physics-choices.md). Stiffer contacts move the last points further toward it (800 at
-// disp_max 1e-3: 0.89 of it on average over four packings where 200 gives 0.70) but need a smaller step than
-// the default (at 800 disp_max 2e-3 leaves chi 0.009 +- 0.004 low), four times the steps. The lfdem preset: LF_DEM's 1000
-// in its stress units, 1000/(6 pi) = 53.05, the stiffness of the peer's parameter file.
+// disp_max 1e-3: 0.89 of it on average over four packings where 200 gives 0.70) but need a smaller step
+// than the default (at 800 disp_max 2e-3 leaves chi 0.009 +- 0.004 low), four times the steps. The lfdem
+// preset: LF_DEM's 1000 in its stress units, 1000/(6 pi) = 53.05, the stiffness of the peer's parameter file.
 constexpr double kStressKnDefault = 200.0;
 constexpr double kStressKnLfdem = 1000.0 / (6 * M_PI);
 // Stiffness under rate control (no stress scale to follow), F0/a.
