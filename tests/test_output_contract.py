@@ -58,7 +58,7 @@ with tempfile.TemporaryDirectory() as tmp:
 with tempfile.TemporaryDirectory() as tmp:
     scene = f"{tmp}/live.toml"
     with open(scene, "w") as f:
-        f.write("[system]\nn = 200\nphi = 0.76\n[flow]\nstress = 10.0\n[run]\nstrain_end = 0.6\n"
+        f.write("[system]\nn = 200\nphi = 0.76\n[flow]\nstress = 10.0\n[run]\nstrain_end = 2.0\n"
                 "[output]\nprogress_seconds = 0\n")
     out = f"{tmp}/live"
     proc = subprocess.Popen([thicket, "run", scene, "--out", out, "--threads", "1"], stdout=subprocess.DEVNULL)
@@ -70,10 +70,10 @@ with tempfile.TemporaryDirectory() as tmp:
         except OSError:
             time.sleep(0.05)
     d = h["observables/strain/value"]
-    while proc.poll() is None and len(seen) < 6:
+    while proc.poll() is None and len(seen) < 20:  # until the run ends: records must appear before it does
         d.refresh()
         seen.append(d.shape[0])
-        time.sleep(0.5)
+        time.sleep(0.2)
     proc.wait()
     h.close()
     check(len(seen) >= 2 and seen[-1] > seen[0], f"a reader sees records grow during the run ({seen})")

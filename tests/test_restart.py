@@ -93,9 +93,9 @@ with tempfile.TemporaryDirectory() as tmp:
     check(run("--resume", term).returncode == 0 and same(ref, term) is None, "SIGTERM + resume equals the uninterrupted run")
 
     import json
-    # The 2D default is implicit springs: the checkpoint carries the step the next evaluation linearises the
-    # springs over (loop/spring_dt), so the resumed runs above continued bit for bit. Explicit springs (the 3D
-    # default, and LF_DEM's) resume bit for bit as well.
+    # The default is implicit springs: the checkpoint carries the step the next evaluation linearises the
+    # springs over (loop/spring_dt), so the resumed runs above continued bit for bit. Explicit springs (LF_DEM's,
+    # and the predictor-corrector's) resume bit for bit as well.
     with h5py.File(f"{half}/checkpoint.h5") as h:
         check(h["loop/spring_dt"][()][0] > 0, "the checkpoint keeps the spring step")
     exp_ = ("--set", 'contact.springs="explicit"', "--set", "run.disp_max=1e-3")

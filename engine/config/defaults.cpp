@@ -15,7 +15,7 @@ void resolveDefaults(Scene& s) {
     s.kn = s.kn_scaling != KnScaling::kStress ? kRateKnDefault : lfdem ? kStressKnLfdem : kStressKnDefault;
   // the spring scheme and the step (docs/performance.md, the frontier)
   if (!given("contact.springs"))
-    s.springs = twoD && s.integrator == Integrator::kEuler ? Springs::kImplicit : Springs::kExplicit;
+    s.springs = s.integrator == Integrator::kEuler ? Springs::kImplicit : Springs::kExplicit;
   if (!given("run.disp_max")) s.disp_max = s.springs == Springs::kImplicit ? kDispMaxImplicit : kDispMaxExplicit;
   // the solver per dimension (docs/performance.md)
   if (!given("run.pair_skin") || s.pair_skin < 0) s.pair_skin = twoD ? kPairSkin2D : kPairSkin3D;

@@ -19,12 +19,13 @@ constexpr double kStressKnDefault = 200.0;
 constexpr double kStressKnLfdem = 1000.0 / (6 * M_PI);
 // Stiffness under rate control (no stress scale to follow), F0/a.
 constexpr double kRateKnDefault = 2000.0;
-// The step in 2D: implicit springs at disp_max 2e-3 (Euler). Against an explicit reference at disp_max 2.5e-4
-// (2D N = 500, kn 200 per unit stress, 3 strain) it stays inside the reference's error bars near jamming and
-// at low stress, where explicit springs at 1e-3 do not (eta_r 35 % low at mu = 0.1, phi = 0.82, sigma/sigma0
-// = 30; chi 0.010 low at sigma/sigma0 = 1), in 2.5-8x fewer steps (docs/performance.md, the frontier).
+// The step: implicit springs at disp_max 2e-3 (Euler). Against an explicit reference at disp_max 2.5e-4
+// (kn 200 per unit stress, 3 strain) it stays inside the reference's error bars in 2D near jamming and at low
+// stress, where explicit springs at 1e-3 do not (eta_r 35 % low at mu = 0.1, phi = 0.82, sigma/sigma0 = 30;
+// chi 0.010 low at sigma/sigma0 = 1), and in 3D at sigma/sigma0 = 1 and 10 (and agrees with explicit springs
+// over three packings), in 2-8x fewer steps (docs/performance.md, the step).
 constexpr double kDispMaxImplicit = 2e-3;
-// Explicit springs (3D, or the predictor-corrector): the step of LF_DEM's parameter files.
+// Explicit springs (the predictor-corrector): the step of LF_DEM's parameter files.
 constexpr double kDispMaxExplicit = 1e-3;
 // Pair-list skin, units of a: the pattern lasts many steps, but its idle pairs fill the factor; with nested
 // dissection 0.2 made the S2 step 1.20x faster than 0.5 (median of eight pairs); in 3D 0.1.
