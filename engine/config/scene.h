@@ -45,13 +45,13 @@ struct Scene {
   double mu = 1.0;                 // friction coefficient (0: frictionless)
   FrictionLawChoice friction_law = FrictionLawChoice::kCriticalLoad;  // friction only while F_n >= F0, or Coulomb
   FrictionCap friction_cap = FrictionCap::kMuFn;  // paper: mu F_n; lfdem preset: mu (F_n - F0)
-  double kn = 2000.0;              // normal stiffness, F0/a (default 200 with kn_scaling = "stress")
+  double kn = 2000.0;              // normal stiffness, F0/a; resolved: 200 per unit stress (53.05 with the lfdem preset)
   KnScaling kn_scaling = KnScaling::kNone;  // fixed, kn x sigma/sigma0, adaptive; default: stress
                                    // under stress control, "none" under rate control
   double target_overlap = 0.03;    // for "adaptive"
   double kt_ratio = 0.5;           // kt/kn
   double relaxation_time = 1e-3;   // contact dashpot t_r in t*; <= 0: lubrication value at contact
-  Springs springs = Springs::kExplicit;  // LF_DEM's, or linearised backward Euler (Euler only)
+  Springs springs = Springs::kExplicit;  // LF_DEM's, or linearised backward Euler (Euler only); resolved: implicit with Euler
   // [lubrication]
   LubricationChoice model = LubricationChoice::kTangential;  // squeeze+shear+pump, squeeze only, none
   double max_gap = 0.5;            // xi_max
@@ -65,7 +65,7 @@ struct Scene {
   double strain_end = 10.0;        // 0: evaluate the initial state and stop
   double transient = 1.0;          // strain discarded before steady-state averages
   Integrator integrator = Integrator::kEuler;
-  double disp_max = 1e-3;          // largest displacement per step (units of a)
+  double disp_max = 1e-3;          // largest displacement per step (units of a); resolved: 2e-3 with implicit springs
   double dt_max = -1.0;            // <= 0: off
   double dt_min = 1e-12;           // a smaller step stops the run (timestep_collapse); <= 0: off
   double overlap_limit = 0.2;      // an overlap beyond this (units of abar) stops the run (status 2)
