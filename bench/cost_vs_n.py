@@ -20,6 +20,12 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
+AUTO_CG_FROM_2D = 16000  # solver.linear = "auto" in 2D: kConjugateGradientsFrom2D, engine/config/defaults.h
+
+
+def auto_rows(rows):
+    """The 2D rows that the default solver choice would have run: Cholesky below AUTO_CG_FROM_2D, CG from it."""
+    return [r for r in rows if str(r["d"]) == "2" and (r["linear"] == "cg") == (int(r["n"]) >= AUTO_CG_FROM_2D)]
 
 
 def run(thicket, out, d, n, linear, threads, steps_wanted):
@@ -140,6 +146,11 @@ def main():
     for key in sorted({(r["d"], r["linear"], r["threads"]) for r in rows}):
         sel = [r for r in rows if (r["d"], r["linear"], r["threads"]) == key]
         print(f"  {key[0]}D {key[1]} {key[2]} thread(s): N^{exponent(sel):.2f} over N = {', '.join(str(r['n']) for r in sel)}")
+    for t in sorted({r["threads"] for r in rows}):
+        sel = [r for r in auto_rows(rows) if r["threads"] == t]
+        print(f"  2D default solver (auto: CG from N = {AUTO_CG_FROM_2D}) {t} thread(s): N^{exponent(sel):.2f} over "
+              f"N = {', '.join(str(r['n']) for r in sel)}; up to 32 000: "
+              f"N^{exponent([r for r in sel if int(r['n']) <= 32000]):.2f}")
 
 
 if __name__ == "__main__":

@@ -5,10 +5,13 @@ build it). The physics is the peer's parameter file's in both codes (thicket: it
 model.preset = "lfdem" and contact.relaxation_time = -1, i.e. LF_DEM's stiffness, stresslet, friction cap and
 dashpot); the numerics are each code's defaults. LF_DEM runs on one thread (its best setting here), thicket
 on --threads (default 2). The scenes start from steady-state packings (bench/packings/), sigma/sigma0 = 10,
-mu = 1; eta_r is sigma / (delta strain / delta time) over the whole short run, so it is a check that both
-codes ran the same flow, not a steady-state value.
+mu = 1; eta_r is sigma / (delta strain / delta time) over the run, with the standard error of --blocks equal
+strain blocks (each code's output is read at 4 records per block and interpolated in strain), so over a short
+run it is a check that both codes ran the same flow; the steady-state eta_r with an error bar under 5 % needs
+several realisations of many strain (docs/performance.md).
     /usr/bin/python3 bench/side_by_side.py LF_DEM_BINARY [--thicket build/engine/thicket] [--out DIR]
         [--scenes n500_2d,s2,n500_3d,s3] [--strain 2d=0.02,3d=0.005] [--threads 2] [--params clm_stress.txt]
+        [--blocks 5]
 Writes OUT/side_by_side.csv and prints a table (markdown) to paste into docs/performance.md."""
 import argparse
 import csv
@@ -58,15 +61,19 @@ def write_lfdem_packing(src, dst):
             f.write(f"{x!r} {0.0 if dim == 2 else y!r} {z!r} {r!r}\n")
 
 
-def eta_r(strain, t):
-    return STRESS * (t[-1] - t[0]) / (strain[-1] - strain[0])
+def eta_r(strain, t, blocks):
+    """eta_r over the run and the standard error of its equal-strain blocks (0 for one block)."""
+    edges = np.interp(np.linspace(strain[0], strain[-1], blocks + 1), strain, t)
+    block = STRESS * np.diff(edges) / ((strain[-1] - strain[0]) / blocks)
+    err = block.std(ddof=1) / np.sqrt(blocks) if blocks > 1 else 0.0
+    return STRESS * (t[-1] - t[0]) / (strain[-1] - strain[0]), err
 
 
-def run_lfdem(binary, params, packing, strain, work):
+def run_lfdem(binary, params, packing, strain, blocks, work):
     os.makedirs(work, exist_ok=True)
     with open(params) as f:
         text = re.sub(r"time_end\s*=\s*[^;]*;", f"time_end = {strain}h;", f.read())
-    text = re.sub(r"time_interval_output_data\s*=\s*[^;]*;", f"time_interval_output_data = {strain / 10}h;", text)
+    text = re.sub(r"time_interval_output_data\s*=\s*[^;]*;", f"time_interval_output_data = {strain / (4 * blocks)}h;", text)
     with open(os.path.join(work, "params.txt"), "w") as f:
         f.write(text)
     env = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", OMP_THREAD_LIMIT="1")
@@ -78,15 +85,15 @@ def run_lfdem(binary, params, packing, strain, work):
     if r.returncode != 0 or not data:
         sys.exit(f"LF_DEM failed in {work} (exit {r.returncode}): {r.stderr[-400:]}")
     d = np.loadtxt(data[0], ndmin=2)
-    return wall, d[-1, 1] - d[0, 1], eta_r(d[:, 1], d[:, 0])
+    return wall, d[-1, 1] - d[0, 1], eta_r(d[:, 1], d[:, 0], blocks)
 
 
-def run_thicket(binary, packing, strain, threads, work):
+def run_thicket(binary, packing, strain, threads, blocks, work):
     scene = os.path.join(work + ".toml")
     with open(scene, "w") as f:
         f.write(f'[system]\nconfiguration = "{os.path.abspath(packing)}"\noverlap_tolerance = 0.2\n[flow]\nstress = {STRESS}\n[contact]\nmu = 1.0\n'
                 f'relaxation_time = -1.0\n[model]\npreset = "lfdem"\n[run]\nstrain_end = {strain}\ntransient = 0.0\n'
-                f'[output]\nprogress_seconds = 0\nsnapshot_interval = 0\ninterval = {strain / 10}\n[analysis]\nrigidity_interval = 0\n')
+                f'[output]\nprogress_seconds = 0\nsnapshot_interval = 0\ninterval = {strain / (4 * blocks)}\n[analysis]\nrigidity_interval = 0\n')
     t0 = time.monotonic()
     r = subprocess.run([binary, "run", scene, "--out", work, "--overwrite", "--threads", str(threads)],
                        capture_output=True, text=True)
@@ -95,7 +102,7 @@ def run_thicket(binary, packing, strain, threads, work):
         sys.exit(f"thicket failed in {work} (exit {r.returncode}): {r.stderr[-400:]}")
     with h5py.File(os.path.join(work, "rheo.h5"), "r") as h:
         s, t = h["observables/strain/value"][:], h["observables/strain/time"][:]
-    return wall, s[-1] - s[0], eta_r(s, t)
+    return wall, s[-1] - s[0], eta_r(s, t, blocks)
 
 
 def main():
@@ -107,10 +114,13 @@ def main():
     ap.add_argument("--scenes", default="n500_2d,s2,n500_3d,s3")
     ap.add_argument("--strain", default="2d=0.02,3d=0.005", help="strain per run, per dimension")
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--blocks", type=int, default=5, help="equal-strain blocks for eta_r's error bar")
     a = ap.parse_args()
     for path, what in ((a.lfdem, "the LF_DEM binary"), (a.thicket, "the thicket binary"), (a.params, "the peer's parameter file")):
         if not os.path.exists(path):
             sys.exit(f"{path}: {what} is not there")
+    if a.blocks < 1:
+        sys.exit(f"--blocks {a.blocks}: needs at least 1")
     strains = {int(k[0]): float(v) for k, v in (kv.split("=") for kv in a.strain.split(","))}
     os.makedirs(a.out, exist_ok=True)
     version = subprocess.run([a.thicket, "--version"], capture_output=True, text=True).stdout.split("\n")[0]
@@ -123,13 +133,14 @@ def main():
         lf_packing = os.path.join(a.out, f"{name}_lfdem.dat")
         write_lfdem_packing(packing, lf_packing)
         strain = strains[dim]
-        lw, ls, le = run_lfdem(a.lfdem, a.params, lf_packing, strain, os.path.join(a.out, f"{name}_lfdem"))
-        tw, ts, te = run_thicket(a.thicket, packing, strain, a.threads, os.path.join(a.out, f"{name}_thicket"))
+        lw, ls, (le, lerr) = run_lfdem(a.lfdem, a.params, lf_packing, strain, a.blocks, os.path.join(a.out, f"{name}_lfdem"))
+        tw, ts, (te, terr) = run_thicket(a.thicket, packing, strain, a.threads, a.blocks,
+                                         os.path.join(a.out, f"{name}_thicket"))
         rows.append({"scene": name, "what": what, "strain": strain, "lfdem_s_per_strain": lw / ls,
                      "thicket_s_per_strain": tw / ts, "ratio": (lw / ls) / (tw / ts), "lfdem_eta_r": le,
-                     "thicket_eta_r": te})
+                     "lfdem_eta_r_err": lerr, "thicket_eta_r": te, "thicket_eta_r_err": terr})
         print(f"{name}: LF_DEM {lw / ls:.1f} s/strain, thicket {tw / ts:.1f} s/strain, ratio {rows[-1]['ratio']:.1f}; "
-              f"eta_r {le:.0f} / {te:.0f}", flush=True)
+              f"eta_r {le:.0f} +- {lerr:.0f} / {te:.0f} +- {terr:.0f}", flush=True)
     with open(os.path.join(a.out, "side_by_side.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
@@ -139,7 +150,8 @@ def main():
     print("|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['what']} | {r['strain']:g} | {r['lfdem_s_per_strain']:.0f} | {r['thicket_s_per_strain']:.0f} | "
-              f"{r['ratio']:.1f}× | {r['lfdem_eta_r']:.0f} | {r['thicket_eta_r']:.0f} |")
+              f"{r['ratio']:.1f}× | {r['lfdem_eta_r']:.0f} ± {r['lfdem_eta_r_err']:.0f} | "
+              f"{r['thicket_eta_r']:.0f} ± {r['thicket_eta_r_err']:.0f} |")
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include "engine/core/limits.h"
 #include "engine/physics/packing_generator.h"
 #include "engine/io/packing_io.h"
 #include "engine/physics/neighbors.h"
@@ -101,6 +102,7 @@ TEST(Generator, RefusesOutOfRange) {
   EXPECT_THROW(generatePacking(request(3, 100, 0.65)), InputError);
   EXPECT_THROW(generatePacking(request(4, 100, 0.5)), InputError);
   EXPECT_THROW(generatePacking(request(2, 1, 0.5)), InputError);
+  EXPECT_THROW(generatePacking(request(2, kMaxGeneratedParticles + 1, 0.5)), InputError);
 }
 
 TEST(PackingFiles, RoundTripBothFormats) {

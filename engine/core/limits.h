@@ -8,6 +8,6 @@ namespace thicket {
 // compressed from there.
 constexpr double kMaxPhi2D = 0.835, kMaxPhi3D = 0.635;
 constexpr double kDirectPhi2D = 0.80, kDirectPhi3D = 0.60;
-constexpr int kMaxGeneratedParticles = 100000;
+constexpr int kMaxGeneratedParticles = 200000;  // the cost-against-N study goes to 128 000 disks
 
 }  // namespace thicket
