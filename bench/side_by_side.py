@@ -5,12 +5,15 @@ build it). The physics is the peer's parameter file's in both codes (thicket: it
 model.preset = "lfdem" and contact.relaxation_time = -1, i.e. LF_DEM's stiffness, stresslet, friction cap and
 dashpot); the numerics are each code's defaults. LF_DEM runs on one thread (its best setting here), thicket
 on --threads (default 2). The scenes start from steady-state packings (bench/packings/), sigma/sigma0 = 10,
-mu = 1; eta_r is sigma / (delta strain / delta time) over the run, with the standard error of --blocks equal
+mu = 1. Each code runs each scene twice, to the scene's strain and to twice it: the seconds per unit strain
+in steady state are the difference of the two wall times over the difference of the strains (each code's
+start-up drops out), and the ratio is LF_DEM's over thicket's; eta_r (from the longer run) is sigma / (delta strain / delta time) over the run, with the standard error of --blocks equal
 strain blocks (each code's output is read at 4 records per block and interpolated in strain), so over a short
 run it is a check that both codes ran the same flow; the steady-state eta_r with an error bar under 5 % needs
 several realisations of many strain (docs/performance.md).
     /usr/bin/python3 bench/side_by_side.py LF_DEM_BINARY [--thicket build/engine/thicket] [--out DIR]
-        [--scenes n500_2d,s2,n500_3d,s3] [--strain 2d=0.02,3d=0.005] [--threads 2] [--params clm_stress.txt]
+        [--scenes n500_2d,s2,n500_3d,s3] [--strain n500_2d=0.2,s2=0.05,n500_3d=0.01,s3=0.005] [--threads 2]
+        [--params clm_stress.txt]
         [--blocks 5]
 Writes OUT/side_by_side.csv and prints a table (markdown) to paste into docs/performance.md."""
 import argparse
@@ -112,7 +115,8 @@ def main():
     ap.add_argument("--params", default=os.path.join(ROOT, "..", "shared", "peer", "clm_stress.txt"))
     ap.add_argument("--out", default="side_by_side")
     ap.add_argument("--scenes", default="n500_2d,s2,n500_3d,s3")
-    ap.add_argument("--strain", default="2d=0.02,3d=0.005", help="strain per run, per dimension")
+    ap.add_argument("--strain", default="n500_2d=0.2,s2=0.05,n500_3d=0.01,s3=0.005",
+                    help="the shorter run's strain, per scene or per dimension (2d=..., 3d=...); a scene's own wins")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--blocks", type=int, default=5, help="equal-strain blocks for eta_r's error bar")
     a = ap.parse_args()
@@ -121,7 +125,12 @@ def main():
             sys.exit(f"{path}: {what} is not there")
     if a.blocks < 1:
         sys.exit(f"--blocks {a.blocks}: needs at least 1")
-    strains = {int(k[0]): float(v) for k, v in (kv.split("=") for kv in a.strain.split(","))}
+    strains = {}
+    for kv in a.strain.split(","):
+        key, _, value = kv.partition("=")
+        if key not in SCENES and key not in ("2d", "3d") or not value:
+            sys.exit(f"--strain: {kv!r} is not SCENE=STRAIN or 2d=/3d=STRAIN (scenes: {', '.join(SCENES)})")
+        strains[key] = float(value)
     os.makedirs(a.out, exist_ok=True)
     version = subprocess.run([a.thicket, "--version"], capture_output=True, text=True).stdout.split("\n")[0]
     rows = []
@@ -132,24 +141,35 @@ def main():
         packing = os.path.join(HERE, rel)
         lf_packing = os.path.join(a.out, f"{name}_lfdem.dat")
         write_lfdem_packing(packing, lf_packing)
-        strain = strains[dim]
-        lw, ls, (le, lerr) = run_lfdem(a.lfdem, a.params, lf_packing, strain, a.blocks, os.path.join(a.out, f"{name}_lfdem"))
-        tw, ts, (te, terr) = run_thicket(a.thicket, packing, strain, a.threads, a.blocks,
-                                         os.path.join(a.out, f"{name}_thicket"))
-        rows.append({"scene": name, "what": what, "strain": strain, "lfdem_s_per_strain": lw / ls,
-                     "thicket_s_per_strain": tw / ts, "ratio": (lw / ls) / (tw / ts), "lfdem_eta_r": le,
-                     "lfdem_eta_r_err": lerr, "thicket_eta_r": te, "thicket_eta_r_err": terr})
-        print(f"{name}: LF_DEM {lw / ls:.1f} s/strain, thicket {tw / ts:.1f} s/strain, ratio {rows[-1]['ratio']:.1f}; "
-              f"eta_r {le:.0f} +- {lerr:.0f} / {te:.0f} +- {terr:.0f}", flush=True)
+        strain = strains.get(name, strains.get(f"{dim}d"))
+        if strain is None:
+            sys.exit(f"--strain: no strain for {name} (give {name}=... or {dim}d=...)")
+        runs = {}
+        for code in ("lfdem", "thicket"):
+            for factor in (1, 2):
+                work = os.path.join(a.out, f"{name}_{code}_x{factor}")
+                runs[code, factor] = (run_lfdem(a.lfdem, a.params, lf_packing, factor * strain, a.blocks, work)
+                                      if code == "lfdem" else
+                                      run_thicket(a.thicket, packing, factor * strain, a.threads, a.blocks, work))
+        (lw1, ls1, _), (lw2, ls2, (le, lerr)) = runs["lfdem", 1], runs["lfdem", 2]
+        (tw1, ts1, _), (tw2, ts2, (te, terr)) = runs["thicket", 1], runs["thicket", 2]
+        lps, tps = (lw2 - lw1) / (ls2 - ls1), (tw2 - tw1) / (ts2 - ts1)
+        rows.append({"scene": name, "what": what, "strain": strain, "lfdem_s_per_strain": lps,
+                     "thicket_s_per_strain": tps, "ratio": lps / tps, "lfdem_s_per_strain_whole": lw2 / ls2,
+                     "thicket_s_per_strain_whole": tw2 / ts2, "lfdem_eta_r": le, "lfdem_eta_r_err": lerr,
+                     "thicket_eta_r": te, "thicket_eta_r_err": terr})
+        print(f"{name}: LF_DEM {lps:.1f} s/strain, thicket {tps:.1f} s/strain, ratio {lps / tps:.1f} "
+              f"(whole runs {lw2 / ls2:.1f}, {tw2 / ts2:.1f}); eta_r {le:.0f} +- {lerr:.0f} / {te:.0f} +- {terr:.0f}",
+              flush=True)
     with open(os.path.join(a.out, "side_by_side.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
     print(f"\n{time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores, {version}, LF_DEM {a.lfdem} on 1 thread, thicket on {a.threads}:\n")
-    print("| scene | strain | LF_DEM s/strain | thicket s/strain | ratio | η_r LF_DEM | η_r thicket |")
+    print("| scene | strain, then twice it | LF_DEM s/strain | thicket s/strain | ratio | η_r LF_DEM | η_r thicket |")
     print("|---|---|---|---|---|---|---|")
     for r in rows:
-        print(f"| {r['what']} | {r['strain']:g} | {r['lfdem_s_per_strain']:.0f} | {r['thicket_s_per_strain']:.0f} | "
+        print(f"| {r['what']} | {r['strain']:g} | {r['lfdem_s_per_strain']:.0f} | {r['thicket_s_per_strain']:.1f} | "
               f"{r['ratio']:.1f}× | {r['lfdem_eta_r']:.0f} ± {r['lfdem_eta_r_err']:.0f} | "
               f"{r['thicket_eta_r']:.0f} ± {r['thicket_eta_r_err']:.0f} |")
 
