@@ -156,3 +156,17 @@ TEST(Config, AutoLinearSolverFollowsTheDimensionAndN) {
   EXPECT_EQ(sceneFromOverrides({"system.n=32000", "solver.linear=\"cholesky\""}).solver_linear, LinearSolve::kCholesky);
   EXPECT_EQ(sceneFromOverrides({"system.dimension=3", "system.phi=0.5", "system.n=500"}).solver_linear, LinearSolve::kCg);
 }
+
+// The step (docs/performance.md, the step): implicit springs with Euler at disp_max 2e-3 in 2D and 1e-3 in 3D
+// (2e-3 leaves chi 0.02 low there at sigma/sigma0 = 100); explicit springs (the predictor-corrector) at 1e-3;
+// a step the user gave stays.
+TEST(Config, DefaultStepFollowsTheSpringsAndTheDimension) {
+  const Scene twoD = sceneFromOverrides({});
+  EXPECT_EQ(twoD.springs, Springs::kImplicit);
+  EXPECT_DOUBLE_EQ(twoD.disp_max, 2e-3);
+  const Scene threeD = sceneFromOverrides({"system.dimension=3", "system.phi=0.5"});
+  EXPECT_EQ(threeD.springs, Springs::kImplicit);
+  EXPECT_DOUBLE_EQ(threeD.disp_max, 1e-3);
+  EXPECT_DOUBLE_EQ(sceneFromOverrides({"contact.springs=\"explicit\""}).disp_max, 1e-3);
+  EXPECT_DOUBLE_EQ(sceneFromOverrides({"system.dimension=3", "system.phi=0.5", "run.disp_max=4e-3"}).disp_max, 4e-3);
+}

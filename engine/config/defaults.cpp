@@ -16,7 +16,8 @@ void resolveDefaults(Scene& s) {
   // the spring scheme and the step (docs/performance.md, the frontier)
   if (!given("contact.springs"))
     s.springs = s.integrator == Integrator::kEuler ? Springs::kImplicit : Springs::kExplicit;
-  if (!given("run.disp_max")) s.disp_max = s.springs == Springs::kImplicit ? kDispMaxImplicit : kDispMaxExplicit;
+  if (!given("run.disp_max"))
+    s.disp_max = s.springs != Springs::kImplicit ? kDispMaxExplicit : twoD ? kDispMaxImplicit2D : kDispMaxImplicit3D;
   // the solver per dimension (docs/performance.md)
   if (!given("run.pair_skin") || s.pair_skin < 0) s.pair_skin = twoD ? kPairSkin2D : kPairSkin3D;
   if (!given("solver.ordering") || s.solver_ordering == SolverOrdering::kAuto) s.solver_ordering = twoD ? SolverOrdering::kNesdis : SolverOrdering::kDefault;

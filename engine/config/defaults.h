@@ -23,8 +23,13 @@ constexpr double kRateKnDefault = 2000.0;
 // (kn 200 per unit stress, 3 strain) it stays inside the reference's error bars in 2D near jamming and at low
 // stress, where explicit springs at 1e-3 do not (eta_r 35 % low at mu = 0.1, phi = 0.82, sigma/sigma0 = 30;
 // chi 0.010 low at sigma/sigma0 = 1), and in 3D at sigma/sigma0 = 1 and 10 (and agrees with explicit springs
-// over three packings), in 2-8x fewer steps (docs/performance.md, the step).
-constexpr double kDispMaxImplicit = 2e-3;
+// over three packings), in 2-8x fewer steps (docs/performance.md, the step); in 2D also at sigma/sigma0 = 100
+// over three packings (eta_r -55 +- 60 against implicit springs at 5e-4).
+constexpr double kDispMaxImplicit2D = 2e-3;
+// In 3D at sigma/sigma0 = 100 (N = 300, mu = 1, phi = 0.55, three packings, against implicit springs at 5e-4)
+// 2e-3 leaves chi 0.020 +- 0.005 low and eta_r 22 % low; 1e-3 stays inside (chi -0.005 +- 0.004, eta_r
+// -52 +- 70), in 1.4-1.9x the steps of 2e-3.
+constexpr double kDispMaxImplicit3D = 1e-3;
 // Explicit springs (the predictor-corrector): the step of LF_DEM's parameter files.
 constexpr double kDispMaxExplicit = 1e-3;
 // Pair-list skin, units of a: the pattern lasts many steps, but its idle pairs fill the factor; with nested
