@@ -65,7 +65,7 @@ struct Scene {
   double strain_end = 10.0;        // 0: evaluate the initial state and stop
   double transient = 1.0;          // strain discarded before steady-state averages
   Integrator integrator = Integrator::kEuler;
-  double disp_max = 1e-3;          // largest displacement per step (units of a); resolved: 2e-3 with implicit springs
+  double disp_max = 1e-3;          // largest displacement per step (units of a); resolved: implicit springs 2e-3 in 2D, 1e-3 in 3D
   double dt_max = -1.0;            // <= 0: off
   double dt_min = 1e-12;           // a smaller step stops the run (timestep_collapse); <= 0: off
   double overlap_limit = 0.2;      // an overlap beyond this (units of abar) stops the run (status 2)
