@@ -148,9 +148,10 @@ def main():
         print(f"  {key[0]}D {key[1]} {key[2]} thread(s): N^{exponent(sel):.2f} over N = {', '.join(str(r['n']) for r in sel)}")
     for t in sorted({r["threads"] for r in rows}):
         sel = [r for r in auto_rows(rows) if r["threads"] == t]
+        upto = [r for r in sel if int(r["n"]) <= 32000]
         print(f"  2D default solver (auto: CG from N = {AUTO_CG_FROM_2D}) {t} thread(s): N^{exponent(sel):.2f} over "
-              f"N = {', '.join(str(r['n']) for r in sel)}; up to 32 000: "
-              f"N^{exponent([r for r in sel if int(r['n']) <= 32000]):.2f}")
+              f"N = {', '.join(str(r['n']) for r in sel)}"
+              + (f"; up to 32 000: N^{exponent(upto):.2f}" if 2 <= len(upto) < len(sel) else ""))
 
 
 if __name__ == "__main__":

@@ -7,14 +7,14 @@ dashpot); the numerics are each code's defaults. LF_DEM runs on one thread (its 
 on --threads (default 2). The scenes start from steady-state packings (bench/packings/), sigma/sigma0 = 10,
 mu = 1. Each code runs each scene twice, to the scene's strain and to twice it: the seconds per unit strain
 in steady state are the difference of the two wall times over the difference of the strains (each code's
-start-up drops out), and the ratio is LF_DEM's over thicket's; eta_r (from the longer run) is sigma / (delta strain / delta time) over the run, with the standard error of --blocks equal
-strain blocks (each code's output is read at 4 records per block and interpolated in strain), so over a short
-run it is a check that both codes ran the same flow; the steady-state eta_r with an error bar under 5 % needs
-several realisations of many strain (docs/performance.md).
+start-up drops out), and the ratio is LF_DEM's over thicket's. eta_r (from the longer run) is
+sigma / (delta strain / delta time) over the run, with the standard error of --blocks equal strain blocks
+(each code's output is read at 4 records per block and interpolated in strain), so over a short run it is a
+check that both codes ran the same flow; the steady-state eta_r with an error bar under 5 % needs several
+realisations of many strain (docs/performance.md).
     /usr/bin/python3 bench/side_by_side.py LF_DEM_BINARY [--thicket build/engine/thicket] [--out DIR]
         [--scenes n500_2d,s2,n500_3d,s3] [--strain n500_2d=0.2,s2=0.05,n500_3d=0.01,s3=0.005] [--threads 2]
-        [--params clm_stress.txt]
-        [--blocks 5]
+        [--params clm_stress.txt] [--blocks 5]
 Writes OUT/side_by_side.csv and prints a table (markdown) to paste into docs/performance.md."""
 import argparse
 import csv
@@ -144,15 +144,12 @@ def main():
         strain = strains.get(name, strains.get(f"{dim}d"))
         if strain is None:
             sys.exit(f"--strain: no strain for {name} (give {name}=... or {dim}d=...)")
-        runs = {}
-        for code in ("lfdem", "thicket"):
-            for factor in (1, 2):
-                work = os.path.join(a.out, f"{name}_{code}_x{factor}")
-                runs[code, factor] = (run_lfdem(a.lfdem, a.params, lf_packing, factor * strain, a.blocks, work)
-                                      if code == "lfdem" else
-                                      run_thicket(a.thicket, packing, factor * strain, a.threads, a.blocks, work))
-        (lw1, ls1, _), (lw2, ls2, (le, lerr)) = runs["lfdem", 1], runs["lfdem", 2]
-        (tw1, ts1, _), (tw2, ts2, (te, terr)) = runs["thicket", 1], runs["thicket", 2]
+        def work(code, factor):
+            return os.path.join(a.out, f"{name}_{code}_x{factor}")
+        (lw1, ls1, _), (lw2, ls2, (le, lerr)) = (
+            run_lfdem(a.lfdem, a.params, lf_packing, f * strain, a.blocks, work("lfdem", f)) for f in (1, 2))
+        (tw1, ts1, _), (tw2, ts2, (te, terr)) = (
+            run_thicket(a.thicket, packing, f * strain, a.threads, a.blocks, work("thicket", f)) for f in (1, 2))
         lps, tps = (lw2 - lw1) / (ls2 - ls1), (tw2 - tw1) / (ts2 - ts1)
         rows.append({"scene": name, "what": what, "strain": strain, "lfdem_s_per_strain": lps,
                      "thicket_s_per_strain": tps, "ratio": lps / tps, "lfdem_s_per_strain_whole": lw2 / ls2,

@@ -19,16 +19,15 @@ constexpr double kStressKnDefault = 200.0;
 constexpr double kStressKnLfdem = 1000.0 / (6 * M_PI);
 // Stiffness under rate control (no stress scale to follow), F0/a.
 constexpr double kRateKnDefault = 2000.0;
-// The step: implicit springs at disp_max 2e-3 (Euler). Against an explicit reference at disp_max 2.5e-4
-// (kn 200 per unit stress, 3 strain) it stays inside the reference's error bars in 2D near jamming and at low
+// The step in 2D: implicit springs at disp_max 2e-3 (Euler). Against an explicit reference at disp_max 2.5e-4
+// (kn 200 per unit stress, 3 strain) it stays inside the reference's error bars near jamming and at low
 // stress, where explicit springs at 1e-3 do not (eta_r 35 % low at mu = 0.1, phi = 0.82, sigma/sigma0 = 30;
-// chi 0.010 low at sigma/sigma0 = 1), and in 3D at sigma/sigma0 = 1 and 10 (and agrees with explicit springs
-// over three packings), in 2-8x fewer steps (docs/performance.md, the step); in 2D also at sigma/sigma0 = 100
-// over three packings (eta_r -55 +- 60 against implicit springs at 5e-4).
+// chi 0.010 low at sigma/sigma0 = 1), in 2.5-8x fewer steps; at sigma/sigma0 = 100 too, over three packings
+// (eta_r -55 +- 60 against implicit springs at 5e-4; docs/performance.md, the step).
 constexpr double kDispMaxImplicit2D = 2e-3;
-// In 3D at sigma/sigma0 = 100 (N = 300, mu = 1, phi = 0.55, three packings, against implicit springs at 5e-4)
-// 2e-3 leaves chi 0.020 +- 0.005 low and eta_r 22 % low; 1e-3 stays inside (chi -0.005 +- 0.004, eta_r
-// -52 +- 70), in 1.4-1.9x the steps of 2e-3.
+// The step in 3D: implicit springs at 1e-3. 2e-3 is inside at sigma/sigma0 = 1 and 10 but at 100 (N = 300,
+// mu = 1, phi = 0.55, three packings, against implicit springs at 5e-4) leaves chi 0.020 +- 0.005 low and
+// eta_r 22 % low; 1e-3 stays inside (chi -0.005 +- 0.004, eta_r -52 +- 70), in 1.4-1.9x the steps of 2e-3.
 constexpr double kDispMaxImplicit3D = 1e-3;
 // Explicit springs (the predictor-corrector): the step of LF_DEM's parameter files.
 constexpr double kDispMaxExplicit = 1e-3;
