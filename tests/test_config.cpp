@@ -46,9 +46,12 @@ TEST(Config, DefaultsAndPresets) {
   EXPECT_EQ(lfdem.rotational_stresslet, RotationalStresslet::kYM);
   const Scene mixed = loadScene(sceneFile("[model]\npreset = \"lfdem\"\neinstein = true\n"), {});
   EXPECT_TRUE(mixed.einstein);  // an explicit key wins over the preset
-  // the stiffness per unit stress follows the preset: 200 (paper), LF_DEM's 1000/(6 pi) (lfdem); a given kn wins
+  // the stiffness per unit stress follows the preset and the dimension: 800 in 2D, 200 in 3D (paper),
+  // LF_DEM's 1000/(6 pi) (lfdem); a given kn wins
   EXPECT_EQ(paper.kn_scaling, KnScaling::kStress);
-  EXPECT_DOUBLE_EQ(paper.kn, 200.0);
+  EXPECT_EQ(paper.dimension, 2);
+  EXPECT_DOUBLE_EQ(paper.kn, 800.0);
+  EXPECT_DOUBLE_EQ(loadScene(sceneFile("[system]\ndimension = 3\nphi = 0.5\n"), {}).kn, 200.0);
   EXPECT_NEAR(lfdem.kn, 53.051647697298, 1e-9);
   EXPECT_DOUBLE_EQ(loadScene(sceneFile("[model]\npreset = \"lfdem\"\n[contact]\nkn = 80\n"), {}).kn, 80.0);
   EXPECT_DOUBLE_EQ(loadScene(sceneFile("[flow]\ncontrol = \"rate\"\nrate = 1.0\n"), {}).kn, 2000.0);
@@ -160,13 +163,20 @@ TEST(Config, AutoLinearSolverFollowsTheDimensionAndN) {
 // The step (docs/performance.md, the step): implicit springs with Euler at disp_max 2e-3 in 2D and 1e-3 in 3D
 // (2e-3 leaves chi 0.02 low there at sigma/sigma0 = 100); explicit springs (the predictor-corrector) at 1e-3;
 // a step the user gave stays.
-TEST(Config, DefaultStepFollowsTheSpringsAndTheDimension) {
+TEST(Config, DefaultStepFollowsTheSpringsTheDimensionAndTheStiffness) {
+  // implicit springs: 2e-3 in 2D, 1e-3 in 3D at 200 per unit stress or softer, times sqrt(200 / kn) above
   const Scene twoD = sceneFromOverrides({});
   EXPECT_EQ(twoD.springs, Springs::kImplicit);
-  EXPECT_DOUBLE_EQ(twoD.disp_max, 2e-3);
+  EXPECT_DOUBLE_EQ(twoD.disp_max, 1e-3);  // the 2D default stiffness, 800
+  EXPECT_DOUBLE_EQ(sceneFromOverrides({"model.preset=\"lfdem\""}).disp_max, 2e-3);
+  EXPECT_DOUBLE_EQ(sceneFromOverrides({"contact.kn=200"}).disp_max, 2e-3);
+  EXPECT_DOUBLE_EQ(sceneFromOverrides({"contact.kn=3200"}).disp_max, 5e-4);
   const Scene threeD = sceneFromOverrides({"system.dimension=3", "system.phi=0.5"});
   EXPECT_EQ(threeD.springs, Springs::kImplicit);
   EXPECT_DOUBLE_EQ(threeD.disp_max, 1e-3);
+  EXPECT_DOUBLE_EQ(sceneFromOverrides({"system.dimension=3", "system.phi=0.5", "contact.kn=800"}).disp_max, 5e-4);
+  // no stress scale: the stiffness is in F0/a, and the step is the dimension's own
+  EXPECT_DOUBLE_EQ(sceneFromOverrides({"flow.control=\"rate\"", "flow.rate=1.0"}).disp_max, 2e-3);
   EXPECT_DOUBLE_EQ(sceneFromOverrides({"contact.springs=\"explicit\""}).disp_max, 1e-3);
   EXPECT_DOUBLE_EQ(sceneFromOverrides({"system.dimension=3", "system.phi=0.5", "run.disp_max=4e-3"}).disp_max, 4e-3);
 }

@@ -98,7 +98,7 @@ try:
 
     # 2. numerical guards: overlap runaway and step collapse stop with status 2, step and reason, and a checkpoint
     d = f"{work}/overlap"
-    r = run(scene, "--out", d, "--set", "run.overlap_limit=0.002")
+    r = run(scene, "--out", d, "--set", "run.overlap_limit=0.001")
     s = summary(d)
     check(r.returncode == 2 and s["status"] == "overlap" and "at step" in s["reason"], f"overlap guard: {s['reason']}")
     check(s.get("checkpoint_step", -1) >= 0 and os.path.exists(f"{d}/checkpoint.h5"), "a checkpoint from before it")

@@ -42,7 +42,7 @@ with tempfile.TemporaryDirectory() as tmp:
         check("scene" in h["parameters"].attrs, "resolved scene stored in /parameters")
     with open(f"{out}/scene.resolved.toml", "rb") as f:
         resolved = tomllib.load(f)
-    check(resolved["system"]["n"] == 120 and resolved["contact"]["kn"] == 200.0
+    check(resolved["system"]["n"] == 120 and resolved["contact"]["kn"] == 800.0 and resolved["run"]["disp_max"] == 1e-3
           and resolved["contact"]["kn_scaling"] == "stress", "resolved scene has every key, defaults included")
     check(resolved["solver"]["ordering"] == "nesdis" and resolved["run"]["pair_skin"] == 0.2
           and resolved["solver"]["supernode_relax"] == 1.5,

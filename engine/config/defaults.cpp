@@ -2,6 +2,12 @@
 
 namespace thicket {
 
+double implicitStep(int dimension, KnScaling scaling, double kn) {
+  const double base = dimension == 2 ? kDispMaxImplicit2D : kDispMaxImplicit3D;
+  if (scaling != KnScaling::kStress || kn <= kStepKnReference) return base;
+  return base * std::sqrt(kStepKnReference / kn);
+}
+
 void resolveDefaults(Scene& s) {
   const bool lfdem = s.preset == Preset::kLfdem;
   const bool twoD = s.dimension == 2;
@@ -12,12 +18,15 @@ void resolveDefaults(Scene& s) {
   if (!given("contact.friction_cap")) s.friction_cap = lfdem ? FrictionCap::kMuFnMinusF0 : FrictionCap::kMuFn;
   if (!given("contact.kn_scaling")) s.kn_scaling = s.control == Control::kStress ? KnScaling::kStress : KnScaling::kNone;
   if (!given("contact.kn"))
-    s.kn = s.kn_scaling != KnScaling::kStress ? kRateKnDefault : lfdem ? kStressKnLfdem : kStressKnDefault;
+    s.kn = s.kn_scaling != KnScaling::kStress ? kRateKnDefault
+           : lfdem                           ? kStressKnLfdem
+           : twoD                            ? kStressKnDefault2D
+                                             : kStressKnDefault3D;
   // the spring scheme and the step (docs/performance.md, the frontier)
   if (!given("contact.springs"))
     s.springs = s.integrator == Integrator::kEuler ? Springs::kImplicit : Springs::kExplicit;
   if (!given("run.disp_max"))
-    s.disp_max = s.springs != Springs::kImplicit ? kDispMaxExplicit : twoD ? kDispMaxImplicit2D : kDispMaxImplicit3D;
+    s.disp_max = s.springs != Springs::kImplicit ? kDispMaxExplicit : implicitStep(s.dimension, s.kn_scaling, s.kn);
   // the solver per dimension (docs/performance.md)
   if (!given("run.pair_skin") || s.pair_skin < 0) s.pair_skin = twoD ? kPairSkin2D : kPairSkin3D;
   if (!given("solver.ordering") || s.solver_ordering == SolverOrdering::kAuto) s.solver_ordering = twoD ? SolverOrdering::kNesdis : SolverOrdering::kDefault;

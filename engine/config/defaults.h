@@ -9,26 +9,29 @@
 
 namespace thicket {
 
-// Stiffness under stress control, F0/a per unit sigma/sigma0. The paper preset: 200. Near jamming eta_r at
-// LF_DEM's 53.05 fell to 0.4-0.7 of the paper's eta(chi) curve; at 200 the 2D study follows it within 7 % up
-// to chi = 0.9 (docs/physics-choices.md). Stiffer contacts move the last points further toward it (800 at
-// disp_max 1e-3: 0.89 of it on average over four packings where 200 gives 0.70) but need a smaller step
-// than the default (at 800 disp_max 2e-3 leaves chi 0.009 +- 0.004 low), four times the steps. The lfdem
-// preset: LF_DEM's 1000 in its stress units, 1000/(6 pi) = 53.05, the stiffness of the peer's parameter file.
-constexpr double kStressKnDefault = 200.0;
+// Stiffness under stress control, F0/a per unit sigma/sigma0 (docs/physics-choices.md, contact stiffness).
+// Near jamming eta_r still rises with the stiffness (2D, mu = 0.1, phi = 0.83, sigma/sigma0 = 0.3: 594,
+// 850, 1057 at 200, 800, 1600), so no affordable stiffness is the rigid limit. 2D: 800, where the study's
+// slope of log eta_r against log(1 - chi) is the paper's (-1.83 on the mu = 0.1 branch against -1.33 at 200)
+// and chi at eta_r = 100 stays 0.71. 3D: 200, not yet measured stiffer. The lfdem preset: LF_DEM's 1000 in
+// its stress units, 1000/(6 pi) = 53.05, the stiffness of the peer's parameter file.
+constexpr double kStressKnDefault2D = 800.0, kStressKnDefault3D = 200.0;
 constexpr double kStressKnLfdem = 1000.0 / (6 * M_PI);
 // Stiffness under rate control (no stress scale to follow), F0/a.
 constexpr double kRateKnDefault = 2000.0;
-// The step in 2D: implicit springs at disp_max 2e-3 (Euler). Against an explicit reference at disp_max 2.5e-4
-// (kn 200 per unit stress, 3 strain) it stays inside the reference's error bars near jamming and at low
-// stress, where explicit springs at 1e-3 do not (eta_r 35 % low at mu = 0.1, phi = 0.82, sigma/sigma0 = 30;
-// chi 0.010 low at sigma/sigma0 = 1), in 2.5-8x fewer steps; at sigma/sigma0 = 100 too, over three packings
-// (eta_r -55 +- 60 against implicit springs at 5e-4; docs/performance.md, the step).
+// The step with implicit springs (Euler), at the stiffness kStepKnReference per unit stress or softer.
+// 2D 2e-3: against an explicit reference at disp_max 2.5e-4 (kn 200, 3 strain) it stays inside the
+// reference's error bars near jamming and at low stress, where explicit springs at 1e-3 do not (eta_r 35 %
+// low at mu = 0.1, phi = 0.82, sigma/sigma0 = 30), and at sigma/sigma0 = 100 over three packings. 3D 1e-3:
+// 2e-3 is inside at sigma/sigma0 = 1 and 10 but at 100 (N = 300, mu = 1, phi = 0.55, three packings, against
+// 5e-4) leaves chi 0.020 +- 0.005 low; 1e-3 stays inside (docs/performance.md, the step).
 constexpr double kDispMaxImplicit2D = 2e-3;
-// The step in 3D: implicit springs at 1e-3. 2e-3 is inside at sigma/sigma0 = 1 and 10 but at 100 (N = 300,
-// mu = 1, phi = 0.55, three packings, against implicit springs at 5e-4) leaves chi 0.020 +- 0.005 low and
-// eta_r 22 % low; 1e-3 stays inside (chi -0.005 +- 0.004, eta_r -52 +- 70), in 1.4-1.9x the steps of 2e-3.
 constexpr double kDispMaxImplicit3D = 1e-3;
+// Stiffer contacts than kStepKnReference per unit stress take the step times sqrt(reference / kn): at 800
+// (2D, mu = 0.1, phi = 0.82, sigma/sigma0 = 3, four packings) 2e-3 left chi 0.007 +- 0.004 and eta_r 133 +- 75
+// below 5e-4, 1e-3 is inside (chi -0.001 +- 0.005, eta_r -21 +- 89).
+constexpr double kStepKnReference = 200.0;
+double implicitStep(int dimension, KnScaling scaling, double kn);
 // Explicit springs (the predictor-corrector): the step of LF_DEM's parameter files.
 constexpr double kDispMaxExplicit = 1e-3;
 // Pair-list skin, units of a: the pattern lasts many steps, but its idle pairs fill the factor; with nested

@@ -45,7 +45,8 @@ struct Scene {
   double mu = 1.0;                 // friction coefficient (0: frictionless)
   FrictionLawChoice friction_law = FrictionLawChoice::kCriticalLoad;  // friction only while F_n >= F0, or Coulomb
   FrictionCap friction_cap = FrictionCap::kMuFn;  // paper: mu F_n; lfdem preset: mu (F_n - F0)
-  double kn = 2000.0;              // normal stiffness, F0/a; resolved: 200 per unit stress (53.05 with the lfdem preset)
+  // normal stiffness, F0/a; resolved: 800 per unit stress in 2D, 200 in 3D (53.05 with the lfdem preset)
+  double kn = 2000.0;
   KnScaling kn_scaling = KnScaling::kNone;  // fixed, kn x sigma/sigma0, adaptive; default: stress
                                    // under stress control, "none" under rate control
   double target_overlap = 0.03;    // for "adaptive"
@@ -65,7 +66,9 @@ struct Scene {
   double strain_end = 10.0;        // 0: evaluate the initial state and stop
   double transient = 1.0;          // strain discarded before steady-state averages
   Integrator integrator = Integrator::kEuler;
-  double disp_max = 1e-3;          // largest displacement per step (units of a); resolved: implicit springs 2e-3 in 2D, 1e-3 in 3D
+  // largest displacement per step (units of a); resolved: implicit springs 2e-3 in 2D, 1e-3 in 3D, times
+  // sqrt(200 / kn) above 200 per unit stress (engine/config/defaults.h)
+  double disp_max = 1e-3;
   double dt_max = -1.0;            // <= 0: off
   double dt_min = 1e-12;           // a smaller step stops the run (timestep_collapse); <= 0: off
   double overlap_limit = 0.2;      // an overlap beyond this (units of abar) stops the run (status 2)
@@ -78,7 +81,10 @@ struct Scene {
   SolverOrdering solver_ordering = SolverOrdering::kAuto;
   double supernode_relax = 0.0;  // supernode amalgamation factor (CHOLMOD's = 1); <= 0: 1.5 in 2D, 1 in 3D (docs/performance.md)
   LinearSolve solver_linear = LinearSolve::kAuto;  // "cholesky", "cg" (block-Jacobi conjugate gradients), "auto": cg in 3D, cholesky in 2D
-  double cg_tolerance = 1e-8;          // ||b - R x|| / ||b|| of those solves (docs/performance.md)
+  // ||b - R x|| / ||b|| of those solves. 1e-6: 3D, sigma/sigma0 = 100, five packings, eta_r and chi the same
+  // as at 1e-8 (+21 +- 79, +0.003 +- 0.006) in 0.65x the iterations; 1e-4 put eta_r 160 +- 17 low
+  // (docs/performance.md, the solve's tolerance)
+  double cg_tolerance = 1e-6;
   long cg_max_iterations = 2000;       // past this, that evaluation is solved by Cholesky
   // [analysis]
   std::string jamming_table;       // Z_J(mu) table for beta = 1/Z_J(mu); "" = the built-in copy of
