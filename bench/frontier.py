@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Speed-accuracy frontier (issue 6): a converged reference for a 2D N = 500 frictional scene (phi = 0.76,
-mu = 1, sigma/sigma0 = 10; Euler, explicit springs, disp_max 2.5e-4) and runs that trade accuracy for speed: the step
+mu = 1, sigma/sigma0 = 10, kn = 200 per unit stress, the stiffness it was measured at; Euler, explicit springs, disp_max 2.5e-4) and runs that trade accuracy for speed: the step
 (disp_max), the integrator, the lubrication cutoff xi_max, the contact stiffness, the h_min regularisation,
 implicit contact springs (contact.springs), the tolerance of block-Jacobi conjugate gradients (solver.linear = "cg",
 the 3D default) and an exact change (supernode setting) whose difference is chaos only. For each: steady-state eta_r and chi with block error
@@ -30,6 +30,7 @@ seed = 7
 stress = 10.0
 [contact]
 mu = 1.0
+kn = 200.0
 [run]
 strain_end = 3.0
 transient = 1.0
@@ -53,10 +54,10 @@ RUNS = [  # name, --set overrides; the first is the reference
     ("supernode_relax 3 (exact: the chaos yardstick)", ["solver.supernode_relax=3.0"]),
     ("block-Jacobi cg, tolerance 1e-10", ["solver.linear=\"cg\"", "solver.cg_tolerance=1e-10"]),
     ("block-Jacobi cg, tolerance 1e-5", ["solver.linear=\"cg\"", "solver.cg_tolerance=1e-5"]),
-    ("block-Jacobi cg, tolerance 1e-6", ["solver.linear=\"cg\"", "solver.cg_tolerance=1e-6"]),
-    ("block-Jacobi cg, tolerance 1e-8 (3D default)", ["solver.linear=\"cg\""]),
+    ("block-Jacobi cg, tolerance 1e-6 (the default)", ["solver.linear=\"cg\""]),
+    ("block-Jacobi cg, tolerance 1e-8", ["solver.linear=\"cg\"", "solver.cg_tolerance=1e-8"]),
     ("implicit springs, disp_max 1e-3", ["run.disp_max=1e-3"]),
-    ("default (implicit springs, disp_max 2e-3)", []),
+    ("implicit springs, disp_max 2e-3 (the default at kn 200)", []),
     ("implicit springs, disp_max 4e-3", ["run.disp_max=4e-3"]),
 ]
 
