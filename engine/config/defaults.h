@@ -11,10 +11,11 @@ namespace thicket {
 
 // Stiffness under stress control, F0/a per unit sigma/sigma0 (docs/physics-choices.md, contact stiffness).
 // Near jamming eta_r still rises with the stiffness (2D, mu = 0.1, phi = 0.83, sigma/sigma0 = 0.3: 594,
-// 850, 1057 at 200, 800, 1600), so no affordable stiffness is the rigid limit. 2D: 800, where the study's
-// slope of log eta_r against log(1 - chi) is the paper's (-1.83 on the mu = 0.1 branch against -1.33 at 200)
-// and chi at eta_r = 100 stays 0.71. 3D: 200, not yet measured stiffer. The lfdem preset: LF_DEM's 1000 in
-// its stress units, 1000/(6 pi) = 53.05, the stiffness of the peer's parameter file.
+// 850, 1057 at 200, 800, 1600), so no affordable stiffness is the rigid limit. 2D: 800, where the whole
+// study's slope of log eta_r against log(1 - chi) is the paper's (-2.00 +- 0.03 against -1.49 at 200), chi at
+// eta_r = 100 stays 0.71 and eta_r follows the paper's curve up to chi = 0.95, for 2-4x the steps of 200.
+// 3D: 200, not yet measured stiffer. The lfdem preset: LF_DEM's 1000 in its stress units, 1000/(6 pi) =
+// 53.05, the stiffness of the peer's parameter file.
 constexpr double kStressKnDefault2D = 800.0, kStressKnDefault3D = 200.0;
 constexpr double kStressKnLfdem = 1000.0 / (6 * M_PI);
 // Stiffness under rate control (no stress scale to follow), F0/a.
