@@ -11,6 +11,7 @@ import tempfile
 import time
 
 import h5py
+import tomllib
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -98,6 +99,11 @@ with tempfile.TemporaryDirectory() as tmp:
     # and the predictor-corrector's) resume bit for bit as well.
     with h5py.File(f"{half}/checkpoint.h5") as h:
         check(h["loop/spring_dt"][()][0] > 0, "the checkpoint keeps the spring step")
+        # and the scene's step beside the step reached, so that a resume with the same scene keeps a step the
+        # shear-jamming handler has lowered (it was 0 for a fresh run, and every resume restarted the step)
+        resolved = tomllib.loads(open(f"{half}/scene.resolved.toml").read())["run"]["disp_max"]
+        check(h["loop/scene_disp_max"][()][0] == resolved, "the checkpoint keeps the scene's step "
+              f"({h['loop/scene_disp_max'][()][0]} against run.disp_max {resolved})")
     exp_ = ("--set", 'contact.springs="explicit"', "--set", "run.disp_max=1e-3")
     ref_exp, half_exp = f"{tmp}/ref_explicit", f"{tmp}/half_explicit"
     check(run(scene, "--out", ref_exp, *exp_).returncode == 0, "uninterrupted run with explicit springs")

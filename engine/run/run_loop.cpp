@@ -80,13 +80,17 @@ class RunLoop {
     if (resume) {
       dyn_.restoreState(resume->dyn);
       L_ = resume->loop;
-      if (s.disp_max != L_.sceneDispMax) L_.dispMax = L_.sceneDispMax = s.disp_max;  // continued with another step
+      // continued with another step: start from it; with the same one keep the step the run had reached (the
+      // shear-jamming handler lowers it). A checkpoint that holds no scene step (0, written before it was
+      // stored) keeps its step as well.
+      if (L_.sceneDispMax == 0) L_.sceneDispMax = s.disp_max;
+      if (s.disp_max != L_.sceneDispMax) L_.dispMax = L_.sceneDispMax = s.disp_max;
       stiffness_.kn = resume->dyn.kn;
       stiffness_.average = L_.stiffnessAverage;
     } else {
       L_.strain0 = L_.lastRecordStrain = dyn_.packing().strain;
       L_.nextOut = L_.nextSnapshot = -1;  // strain 0 always writes
-      L_.dispMax = s.disp_max;
+      L_.dispMax = L_.sceneDispMax = s.disp_max;
     }
     outputs_ = std::make_unique<RunOutputs>(s, o.outDir, resolved, o.version,
                                             inInputOrder(dyn_.packing(), dyn_.packing().radius), D == 3,
