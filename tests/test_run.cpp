@@ -236,6 +236,19 @@ TEST(StepControl, AdaptiveStepJammingCollapseLandingAndSprings) {
   c = implicitControl.choose(P, 0.01, 0.1, 0.0, 0.0, 10.0);  // the rule allows 1e-2, the springs 2e-3
   EXPECT_DOUBLE_EQ(c.dt, 2e-3);
   EXPECT_DOUBLE_EQ(P.springDt, 1e-2);
+  // a flow that stops with a positive rate: speeds and rate near zero make the step huge, and implicit
+  // springs linearised over it would swamp the matrix, so the run stops as jammed
+  Scene stopping = sceneFromOverrides({"contact.springs=\"implicit\""});
+  LoopState S;
+  S.dispMax = 1e-3;
+  const StepControl stoppingControl(stopping);
+  c = stoppingControl.choose(S, 1e-12, 1e-15, 0.0, 0.0, 10.0, 8e4);
+  EXPECT_FALSE(c.ok);
+  EXPECT_EQ(c.stop, RunStatus::kJammed);
+  EXPECT_NE(c.reason.find("the flow stopped"), std::string::npos) << c.reason;
+  c = stoppingControl.choose(S, 0.1, 5.0, 0.0, 0.0, 10.0, 8e4);  // a flowing step at that stiffness: kn dt 16
+  EXPECT_TRUE(c.ok);
+  EXPECT_DOUBLE_EQ(c.dt, 2e-4);
 }
 
 // A run puts back the SIGINT and SIGTERM handlers the process had before it.

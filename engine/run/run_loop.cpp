@@ -226,7 +226,7 @@ class RunLoop {
   // One time step from the evaluation at X_n; false when the physics stops the run.
   bool step(const Evaluation& ev, double strain) {
     const double target = std::min(records_.landing(L_.nextOut), strainEnd_);
-    const StepChoice c = steps_.choose(L_, ev.shearRate, ev.maxSpeed, ev.maxSliding, strain, target);
+    const StepChoice c = steps_.choose(L_, ev.shearRate, ev.maxSpeed, ev.maxSliding, strain, target, dyn_.model().kn);
     if (!c.ok) {
       stop(c.stop, c.reason);
       return false;

@@ -17,7 +17,7 @@ StepControl::StepControl(const Scene& s)
       dtMin_(s.dt_min) {}
 
 StepChoice StepControl::choose(LoopState& L, double shearRate, double maxSpeed, double maxSliding, double strain,
-                               double target) const {
+                               double target, double springStiffness) const {
   StepChoice c;
   if (stressControlled_ && shearRate <= 0) {  // LF_DEM's shear-jamming handler
     L.dispMax /= kJammingReduction;
@@ -30,6 +30,13 @@ StepChoice StepControl::choose(LoopState& L, double shearRate, double maxSpeed, 
   }
   double dt = adaptiveStep(L.dispMax, maxSpeed, maxSliding, shearRate);
   if (dtMax_ > 0) dt = std::min(dt, dtMax_);
+  if (stressControlled_ && implicitSprings_ && springStiffness * dt > kStoppedSpringDashpot) {
+    c.ok = false;
+    c.stop = RunStatus::kJammed;
+    c.reason = "the flow stopped under stress control (the step grew to " + std::to_string(dt) +
+               ", the implicit springs' kn dt past 1e10)";
+    return c;
+  }
   if (implicitSprings_) {
     // The springs of this evaluation were linearised over L.springDt (0 at the start: explicit). Never
     // step further than that; the next evaluation linearises over this one's adaptive step.

@@ -26,11 +26,17 @@ class StepControl {
   explicit StepControl(const Scene& s);
   // The step from the evaluation at the current strain; lands on `target` strain at most. Updates the loop
   // state it owns: disp_max (reduced on a non-positive rate under stress control) and the springs' step.
+  // springStiffness: the normal stiffness in use (kn, F0/a), for the stopped-flow check of implicit springs.
   StepChoice choose(LoopState& L, double shearRate, double maxSpeed, double maxSliding, double strain,
-                    double target) const;
+                    double target, double springStiffness = 0) const;
 
   // Shear jamming: each non-positive rate divides disp_max by this; below kJammedDispMax the run stops.
   static constexpr double kJammingReduction = 1.1, kJammedDispMax = 1e-6;
+  // A flow that stops without its rate turning negative: speeds and shear rate go to zero together, the
+  // adaptive step grows without bound, and implicit springs linearised over it (a dashpot kn dt) swamp the
+  // resistance (kn dt reached 1e17 where a 2D run's factor failed). The run stops as jammed once kn dt would
+  // pass this, some 10^8 times what a flowing run takes (kn dt is 10-1000 there).
+  static constexpr double kStoppedSpringDashpot = 1e10;
 
  private:
   bool stressControlled_, implicitSprings_;
