@@ -9,9 +9,9 @@ import subprocess
 import sys
 import tempfile
 import time
+import tomllib
 
 import h5py
-import tomllib
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
