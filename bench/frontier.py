@@ -1,16 +1,18 @@
 #!/usr/bin/python3
-"""Speed-accuracy frontier (issue 6): a converged reference for a 2D N = 500 frictional scene (phi = 0.76,
-mu = 1, sigma/sigma0 = 10, kn = 200 per unit stress, the stiffness it was measured at; Euler, explicit springs, disp_max 2.5e-4) and runs that trade accuracy for speed: the step
-(disp_max), the integrator, the lubrication cutoff xi_max, the contact stiffness, the h_min regularisation,
-implicit contact springs (contact.springs), the tolerance of block-Jacobi conjugate gradients (solver.linear = "cg",
-the 3D default) and an exact change (supernode setting) whose difference is chaos only. For each: steady-state eta_r and chi with block error
-bars against the reference, and CPU seconds per unit strain (the process's user + system time, less
-sensitive than wall time to a shared machine). Writes OUT/frontier.csv and OUT/frontier.png.
-    /usr/bin/python3 bench/frontier.py THICKET OUT [-j 2] [--strain 3] [--runs 1,3,8]   (3 strain: ~30 CPU minutes)
+"""Speed-accuracy frontier (issues 6 and 23): a converged reference for a 2D N = 500 frictional scene (phi = 0.76,
+mu = 1, sigma/sigma0 = 10) at the 2D default stiffness (kn = 800 per unit stress; implicit springs at disp_max
+2.5e-4, run for twice the strain of the others) and runs that trade accuracy for speed: the step (disp_max), the
+spring scheme (contact.springs), the integrator, the lubrication cutoff xi_max, the h_min regularisation, the
+stiffness itself, block-Jacobi conjugate gradients (solver.linear = "cg", the 3D default) and an exact change
+(supernode setting) whose difference is chaos only. For each: steady-state eta_r and chi with block error bars
+against the reference, and CPU seconds per unit strain (the process's user + system time, less sensitive than
+wall time to a shared machine). Writes OUT/frontier.csv and OUT/frontier.png.
+    /usr/bin/python3 bench/frontier.py THICKET OUT [-j 2] [--strain 3] [--runs 1,3,8]   (10 strain: ~70 CPU minutes)
     /usr/bin/python3 bench/frontier.py THICKET OUT --add 13,14 (run these only; add or replace their rows)
-    /usr/bin/python3 bench/frontier.py THICKET OUT --speed PACKING --strain 0.5 [--add 1,17]  (time again, one at a time:
+    /usr/bin/python3 bench/frontier.py THICKET OUT --speed PACKING --strain 0.5 [--add 1,11]  (time again, one at a time:
                                                       CPU s per step there times the long run's steps per strain)
-    /usr/bin/python3 bench/frontier.py --plot OUT             (the chart again from frontier.csv)"""
+    /usr/bin/python3 bench/frontier.py --plot OUT             (the chart again from frontier.csv)
+The kn = 200 frontier of the earlier sessions is in git history (bench/frontier_results.csv before 2026-12-21)."""
 import argparse
 import concurrent.futures
 import csv
@@ -30,7 +32,7 @@ seed = 7
 stress = 10.0
 [contact]
 mu = 1.0
-kn = 200.0
+kn = 800.0
 [run]
 strain_end = 3.0
 transient = 1.0
@@ -39,27 +41,22 @@ progress_seconds = 0
 snapshot_interval = 0
 """
 EXP = ["contact.springs=\"explicit\""]  # the variants of explicit springs (the default in 2D is implicit)
-RUNS = [  # name, --set overrides; the first is the reference
-    ("reference (explicit springs, disp_max 2.5e-4)", EXP + ["run.disp_max=2.5e-4"]),
-    ("explicit springs, disp_max 1e-3 (the default until issue 23)", EXP + ["run.disp_max=1e-3"]),
+RUNS = [  # name, --set overrides; the first is the reference (run for twice --strain)
+    ("reference (implicit springs, disp_max 2.5e-4)", ["run.disp_max=2.5e-4"]),
+    ("implicit springs, disp_max 5e-4", ["run.disp_max=5e-4"]),
+    ("implicit springs, disp_max 1e-3 (the default)", []),
+    ("implicit springs, disp_max 2e-3", ["run.disp_max=2e-3"]),
+    ("implicit springs, disp_max 4e-3", ["run.disp_max=4e-3"]),
+    ("explicit springs, disp_max 1e-3", EXP + ["run.disp_max=1e-3"]),
     ("explicit springs, disp_max 5e-4", EXP + ["run.disp_max=5e-4"]),
-    ("explicit springs, disp_max 2e-3", EXP + ["run.disp_max=2e-3"]),
-    ("explicit springs, disp_max 4e-3", EXP + ["run.disp_max=4e-3"]),
-    ("predictor-corrector, disp_max 1e-3", ["run.integrator=\"predictor-corrector\"", "run.disp_max=1e-3"]),
     ("predictor-corrector, disp_max 2e-3", ["run.integrator=\"predictor-corrector\"", "run.disp_max=2e-3"]),
     ("xi_max 0.25", ["lubrication.max_gap=0.25"]),
-    ("kn 53.05 (LF_DEM's 1000s), explicit springs 1e-3", EXP + ["contact.kn=53.05", "run.disp_max=1e-3"]),
-    ("kn 100, explicit springs 1e-3", EXP + ["contact.kn=100.0", "run.disp_max=1e-3"]),
     ("h_min (regularization) 1e-2", ["lubrication.regularization=1e-2"]),
+    ("block-Jacobi cg, tolerance 1e-6 (the 3D default)", ["solver.linear=\"cg\""]),
     ("supernode_relax 3 (exact: the chaos yardstick)", ["solver.supernode_relax=3.0"]),
-    ("block-Jacobi cg, tolerance 1e-10", ["solver.linear=\"cg\"", "solver.cg_tolerance=1e-10"]),
-    ("block-Jacobi cg, tolerance 1e-5", ["solver.linear=\"cg\"", "solver.cg_tolerance=1e-5"]),
-    ("block-Jacobi cg, tolerance 1e-6 (the default)", ["solver.linear=\"cg\""]),
-    ("block-Jacobi cg, tolerance 1e-8", ["solver.linear=\"cg\"", "solver.cg_tolerance=1e-8"]),
-    ("implicit springs, disp_max 1e-3", ["run.disp_max=1e-3"]),
-    ("implicit springs, disp_max 2e-3 (the default at kn 200)", []),
-    ("implicit springs, disp_max 4e-3", ["run.disp_max=4e-3"]),
+    ("kn 200 (the 2D default until 2026-12-20), disp_max 2e-3", ["contact.kn=200.0"]),
 ]
+REFERENCE_STRAIN_FACTOR = 2  # the reference's error bar under 5 %: 2 strain - 1 of steady state, not strain - 1
 
 
 def one(thicket, out, k, name, sets, strain):
@@ -111,7 +108,7 @@ def plot(out, rows, title=None):
             dev = (float(r[key]) - r0) / abs(r0)
             bar = math.hypot(float(r[key + "_err"]), e0) / abs(r0)
             x = float(r["cpu_per_strain"])
-            color = "red" if r["name"].startswith("default") else plt.cm.tab20((k - 1) % 20)
+            color = "red" if "(the default)" in r["name"] else plt.cm.tab20((k - 1) % 20)
             handles[k] = ax.errorbar(x, dev, yerr=bar, fmt=markers[(k - 1) % len(markers)], color=color, ms=7,
                                      capsize=3, zorder=3)
             ax.annotate(str(k), (x, dev), fontsize=7, xytext=(4, 4), textcoords="offset points", zorder=4)
@@ -192,7 +189,8 @@ def main():
                 picked = sorted({int(k) for k in a.add.split(",") if k})
             else:
                 picked = sorted({0} | {int(k) for k in a.runs.split(",") if k}) if a.runs else range(len(RUNS))
-            rows = list(pool.map(lambda k: one(a.thicket, a.out, k, *RUNS[k], a.strain), picked))
+            rows = list(pool.map(lambda k: one(a.thicket, a.out, k, *RUNS[k],
+                                               a.strain * (REFERENCE_STRAIN_FACTOR if k == 0 else 1)), picked))
         if a.add:
             new = {r["name"]: r for r in rows}
             rows = [new.pop(r["name"], r) for r in old] + list(new.values())
