@@ -36,6 +36,18 @@ TEST(CollapseFit, DivergeLossByHand) {
   EXPECT_EQ(tail, 1);
 }
 
+TEST(CollapseFit, TailThresholdKeepsAtLeastMinPoints) {
+  // log eta sorted: 0, 0.5, 1, 2
+  EXPECT_DOUBLE_EQ(tailThreshold(kHand, 0.5, 2), 0.75);  // the median leaves two above it
+  EXPECT_DOUBLE_EQ(tailThreshold(kHand, 0.5, 3), 0.25);  // lowered to halfway between the third and fourth
+  EXPECT_DOUBLE_EQ(tailThreshold(kHand, 0.9, 2), 0.75);  // the 0.9-quantile (1.7) leaves one: lowered
+  EXPECT_DOUBLE_EQ(tailThreshold(kHand, 0.9, 4), -1.0);  // all four: below the smallest
+  EXPECT_DOUBLE_EQ(tailThreshold(kHand, 0.9, 9), -1.0);
+  int tail = 0;
+  divergeLoss(kHand, 0.25, 0.3, tailThreshold(kHand, 0.9, 3), 3.0, &tail);
+  EXPECT_EQ(tail, 3);
+}
+
 TEST(CollapseFit, WeightedMomentsOfABowl) {
   Landscape l;
   for (int k = 0; k < 81; ++k) {
@@ -104,6 +116,29 @@ TEST(CollapseFit, RecoversKnownAlphaBeta) {
     EXPECT_NEAR(j.alpha[m], alpha, 0.005) << "mu " << m;
     EXPECT_NEAR(j.beta[m], betas[m], 0.005) << "mu " << m;
   }
+}
+
+// The paper's curve, eta_r = 100 ((1 - 0.72) / (1 - chi))^2, sampled only up to eta_r ~ 3000 as a 2D study at
+// N = 500 is: a straight line through the upper half of log10 eta_r(chi) is steeper than the curve near its
+// top, so the median tail pulls alpha, beta below the truth; a tail of the top tenth is nearer the curve's
+// local slope (docs/physics-choices.md, the fit's tail).
+TEST(CollapseFit, ANarrowTailIsLessBiasedOnACurvedMasterCurve) {
+  const double logEtaMax = std::log10(3e4), alpha = 0.25, beta = 0.30;
+  std::vector<FitPoint> p;
+  std::uint64_t s = 5;
+  while (p.size() < 40) {
+    const double znl = uniform(s, 0.3, 3.2), zl = uniform(s, 0.0, 2.6);
+    const double chi = alpha * znl + beta * zl;
+    if (chi > 0.95 || chi < 0.4) continue;
+    p.push_back({znl, zl, 2 + 2 * std::log10(0.28 / (1 - chi))});
+  }
+  const auto offBy = [&](double tail) {
+    const BestFit f = weightedMoments(lossLandscape(p, 0.20, 0.30, 0.22, 1.0 / 3 + 0.03, 101, tail, logEtaMax), 0.05);
+    return std::hypot(f.alpha0 - alpha, f.beta0 - beta);
+  };
+  const double median = offBy(tailThreshold(p, 0.5, 3)), top = offBy(tailThreshold(p, 0.9, 3));
+  EXPECT_GT(median, 0.01);
+  EXPECT_LT(top, 0.6 * median);
 }
 
 }  // namespace

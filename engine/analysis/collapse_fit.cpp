@@ -136,6 +136,18 @@ double logEtaQuantile(const std::vector<FitPoint>& p, double q) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
+double tailThreshold(const std::vector<FitPoint>& p, double q, int minPoints) {
+  const double t = logEtaQuantile(p, q);
+  std::vector<double> v;
+  for (const FitPoint& x : p) v.push_back(x.logEta);
+  std::sort(v.begin(), v.end(), std::greater<>());
+  const size_t above = static_cast<size_t>(std::count_if(v.begin(), v.end(), [t](double x) { return x > t; }));
+  const size_t want = static_cast<size_t>(std::max(minPoints, 0));
+  if (above >= want || v.empty()) return t;
+  if (want >= v.size()) return v.back() - 1;
+  return 0.5 * (v[want - 1] + v[want]);
+}
+
 Landscape lossLandscape(const std::vector<FitPoint>& p, double aLo, double aHi, double bLo, double bHi, int n,
                         double tailThreshold, double logEtaMax) {
   Landscape l;

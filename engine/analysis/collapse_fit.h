@@ -25,6 +25,9 @@ LossTerms fitLoss(const std::vector<FitPoint>& p, double alpha, double beta, dou
 
 // The q-quantile of the points' log10 eta_r (q = 0.5: the median; linear interpolation).
 double logEtaQuantile(const std::vector<FitPoint>& p, double q);
+// The diverging tail's threshold: the q-quantile of log10 eta_r, lowered where fewer than minPoints points lie
+// above it to halfway between the minPoints-th and the next largest value (all points: below the smallest).
+double tailThreshold(const std::vector<FitPoint>& p, double q, int minPoints);
 
 struct Landscape {
   std::vector<double> alpha, beta;  // grid axes

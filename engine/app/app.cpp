@@ -151,7 +151,8 @@ int appMain(int argc, char** argv) {
   fit->add_option("--beta-min", fq.betaLo, "beta range (default 1/(2d) - 0.03 to 1/(d+1) + 0.03)");
   fit->add_option("--beta-max", fq.betaHi);
   fit->add_option("--best-fraction", fq.bestFraction, "T = the loss spread of this best fraction of the grid (default 0.05)");
-  fit->add_option("--tail-quantile", fq.tailQuantile, "the diverging tail: log10 eta_r above this quantile per mu (default 0.5)");
+  fit->add_option("--tail-quantile", fq.tailQuantile, "the diverging tail: log10 eta_r above this quantile per mu (default 0.9)");
+  fit->add_option("--tail-min-points", fq.tailMinPoints, "the diverging tail holds at least this many points per mu (default 3)");
   fit->add_option("--status", fq.statusFilter, "use rows with this status only (default completed; \"\": all)");
   fit->add_option("--restarts", fq.restarts, "restarts of the second-layer Nelder-Mead (default 8)");
   fit->add_option("--seed", fq.seed, "seed of the restarts (default 1)");

@@ -23,7 +23,8 @@ struct FitRequest {
   // grid ranges; NaN: alpha 1/(2d) +- 0.05, beta from 1/(2d) - 0.03 to 1/(d+1) + 0.03
   double alphaLo = NAN, alphaHi = NAN, betaLo = NAN, betaHi = NAN;
   double bestFraction = 0.05;   // T = the loss spread of this best fraction of the grid
-  double tailQuantile = 0.5;    // the diverging tail: log10 eta_r above this quantile of the mu's data
+  double tailQuantile = 0.9;    // the diverging tail: log10 eta_r above this quantile of the mu's data,
+  int tailMinPoints = 3;        // and at least this many points (docs/physics-choices.md, the fit's tail)
   std::string statusFilter = "completed";  // rows with another status are dropped (with a warning); "" keeps all
   int restarts = 8;
   long seed = 1;

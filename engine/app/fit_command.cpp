@@ -85,6 +85,7 @@ int fitCommand(const FitRequest& request) {
   if (q.grid < 3 || q.grid > 2001) throw InputError("thicket fit --grid must be between 3 and 2001");
   if (!(q.bestFraction > 0 && q.bestFraction <= 1)) throw InputError("thicket fit --best-fraction must be in (0, 1]");
   if (!(q.tailQuantile >= 0 && q.tailQuantile < 1)) throw InputError("thicket fit --tail-quantile must be in [0, 1)");
+  if (q.tailMinPoints < 2) throw InputError("thicket fit --tail-min-points must be at least 2 (a line needs two points)");
   const FitInput in = readFitInput(q.summary, q.statusFilter);
   const double d = in.dimension;
   if (std::isnan(q.alphaLo)) q.alphaLo = 1 / (2 * d) - 0.05;
@@ -113,7 +114,7 @@ int fitCommand(const FitRequest& request) {
   std::vector<double> thresholds;
   Landscape axes;
   for (const auto& [mu, p] : in.perMu) {
-    const double threshold = logEtaQuantile(p, q.tailQuantile);
+    const double threshold = tailThreshold(p, q.tailQuantile, q.tailMinPoints);
     const Landscape l = lossLandscape(p, q.alphaLo, q.alphaHi, q.betaLo, q.betaHi, q.grid, threshold, logEtaMax);
     mus.push_back(mu);
     points.push_back(p);
@@ -133,8 +134,8 @@ int fitCommand(const FitRequest& request) {
   j.integer("rows_dropped_nan", in.droppedNan).integer("rows_dropped_status", in.droppedStatus);
   j.number("log10_eta_max", logEtaMax);
   char rule[256];
-  std::snprintf(rule, sizeof rule, "points with log10 eta_r above the %g-quantile of that mu's data (0.5: the median)",
-                q.tailQuantile);
+  std::snprintf(rule, sizeof rule, "points with log10 eta_r above the %g-quantile of that mu's data, at least %d of them",
+                q.tailQuantile, q.tailMinPoints);
   j.string("tail_rule", rule);
   std::snprintf(rule, sizeof rule,
                 "weighted moments of the landscape, w = exp(-(L - L_min)/T), T = the loss spread of the best %g of the "
