@@ -3,7 +3,8 @@
 (1 - chi))^2: chi at eta_r = 100 is 0.72, the slope of log eta_r against log(1 - chi) is -2, and eta_r over
 the paper's curve is 1 in every bin; points at half the curve's eta_r give 0.5; a jammed point is left out.
 tools/fit_control.py on the half-curve study: its control points sit on the paper's curve at their own eta_r
-with their locked share of chi kept, and thicket fit runs on them.
+with their locked share of chi kept, and thicket fit runs on them. tools/fit_tail_scan.py on it: the median tail
+holds half the points, the 0.9 tail its floor of 3, and on the paper's curve the narrower tail is less biased.
     /usr/bin/python3 tests/test_study_report.py ROOT THICKET"""
 import csv
 import json
@@ -67,4 +68,15 @@ with tempfile.TemporaryDirectory() as tmp:
           "the control keeps each point's locked share of chi (1/4) and chi = alpha Z_NL + beta Z_L")
     control = json.load(open(os.path.join(tmp, "control.json")))["1"]
     check(0.2 <= control["control"]["alpha"] <= 0.3, f"the control has a fitted alpha ({control['control']['alpha']:.3f})")
+    r = subprocess.run(["/usr/bin/python3", os.path.join(root, "tools", "fit_tail_scan.py"), tmp, "--thicket", thicket,
+                        "--quantiles", "0.5,0.9", "--repeats", "3"], capture_output=True, text=True)
+    check(r.returncode == 0 and os.path.exists(os.path.join(tmp, "tail_scan.json")), f"fit_tail_scan runs {r.stderr[-200:]}")
+    scan = json.load(open(os.path.join(tmp, "tail_scan.json")))["quantiles"]
+    median, top = scan["0.5"]["1"], scan["0.9"]["1"]
+    check(median["tail_points"] == 8 and top["tail_points"] == 3,
+          f"the median tail holds 8 of 17 points, the 0.9 tail its floor of 3 ({median['tail_points']}, {top['tail_points']})")
+    check(abs(top["control_alpha"]) < abs(median["control_alpha"]) and abs(top["control_beta"]) < abs(median["control_beta"]),
+          f"on the paper's curve the 0.9 tail is less biased than the median ({top['control_alpha']:+.3f} {top['control_beta']:+.3f} "
+          f"against {median['control_alpha']:+.3f} {median['control_beta']:+.3f})")
+    check(top["alpha_err"] >= 0 and median["beta_err"] >= 0, "the subsample scatter is reported")
 finish("study_report")
