@@ -1,6 +1,10 @@
-"""Scene text shared by the bench scripts (bench/frontier.py, bench/stability_map.py)."""
+"""Scene text and runs shared by the bench scripts (bench/frontier.py, bench/stability_map.py, bench/side_by_side.py,
+bench/solver_crossover.py)."""
 import os
 import re
+import subprocess
+import sys
+import time
 
 
 def from_packing(scene, packing):
@@ -10,3 +14,15 @@ def from_packing(scene, packing):
     if count != 1:
         raise ValueError("the scene has no n/phi/seed lines to replace with a packing")
     return out
+
+
+def timed_run(thicket, scene, out, threads):
+    """thicket run SCENE --out OUT on THREADS threads: its wall seconds; a failed run stops the script with its
+    exit code and the end of its error output."""
+    t0 = time.monotonic()
+    r = subprocess.run([thicket, "run", scene, "--out", out, "--overwrite", "--threads", str(threads)],
+                       capture_output=True, text=True)
+    wall = time.monotonic() - t0
+    if r.returncode != 0:
+        sys.exit(f"thicket failed in {out} (exit {r.returncode}): {r.stderr.strip()[-400:]}")
+    return wall

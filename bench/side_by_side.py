@@ -28,6 +28,8 @@ import time
 import h5py
 import numpy as np
 
+from scene_text import timed_run
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 SCENES = {  # name: (packing in the project's format, dimension, what it is)
@@ -97,12 +99,7 @@ def run_thicket(binary, packing, strain, threads, blocks, work):
         f.write(f'[system]\nconfiguration = "{os.path.abspath(packing)}"\noverlap_tolerance = 0.2\n[flow]\nstress = {STRESS}\n[contact]\nmu = 1.0\n'
                 f'relaxation_time = -1.0\n[model]\npreset = "lfdem"\n[run]\nstrain_end = {strain}\ntransient = 0.0\n'
                 f'[output]\nprogress_seconds = 0\nsnapshot_interval = 0\ninterval = {strain / (4 * blocks)}\n[analysis]\nrigidity_interval = 0\n')
-    t0 = time.monotonic()
-    r = subprocess.run([binary, "run", scene, "--out", work, "--overwrite", "--threads", str(threads)],
-                       capture_output=True, text=True)
-    wall = time.monotonic() - t0
-    if r.returncode != 0:
-        sys.exit(f"thicket failed in {work} (exit {r.returncode}): {r.stderr[-400:]}")
+    wall = timed_run(binary, scene, work, threads)
     with h5py.File(os.path.join(work, "rheo.h5"), "r") as h:
         s, t = h["observables/strain/value"][:], h["observables/strain/time"][:]
     return wall, s[-1] - s[0], eta_r(s, t, blocks)
