@@ -2,7 +2,7 @@
 """Which 2D linear solver wins at which N on sheared packings (issue 23): for each N, a generated packing
 (phi = 0.78, seed 4) is sheared at the defaults (mu = 1, sigma/sigma0 = 10) for --shear strain, its last
 state taken as the start (tools/packing_from_run.py; kept in OUT for later calls), and from it Cholesky and
-block-Jacobi conjugate gradients (the defaults otherwise) each run two lengths, --steps and twice that, in
+block-Jacobi conjugate gradients (the defaults otherwise) each run two lengths, about --steps and twice that (from the shearing run's steps per strain), in
 --rounds interleaved rounds: seconds per step are the difference of the two wall times over the difference
 of the steps (start-up and the first symbolic analysis drop out). Run it on a quiet machine. Prints a
 markdown table (the median over rounds) and writes OUT/solver_crossover.csv.
@@ -35,9 +35,11 @@ def run(thicket, toml, out, threads):
 
 
 def sheared_packing(thicket, out, n, shear, threads):
+    """The packing after --shear strain, and that run's steps per unit strain."""
     path = os.path.join(out, f"sheared_n{n}.dat")
     if os.path.exists(path):
-        return path
+        s = json.load(open(os.path.join(out, f"shear_n{n}", "summary.json")))
+        return path, s["steps"] / s["strain"]
     fresh = os.path.join(out, f"fresh_n{n}.dat")
     subprocess.run([thicket, "init", "-d", "2", "-n", str(n), "--phi", "0.78", "--seed", "4", "--format", "thicket",
                     "-o", fresh], check=True, capture_output=True)
@@ -47,7 +49,7 @@ def sheared_packing(thicket, out, n, shear, threads):
     print(f"N = {n}: sheared {s['strain']:.3f} strain in {wall:.0f} s ({s['status']}, eta_r {s.get('eta_r')})", flush=True)
     subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "tools", "packing_from_run.py"), os.path.join(out, f"shear_n{n}"),
                     path], check=True)
-    return path
+    return path, s["steps"] / s["strain"]
 
 
 def main():
@@ -64,10 +66,9 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     rows = []
     for n in (int(x) for x in a.n.split(",")):
-        packing = sheared_packing(a.thicket, a.out, n, a.shear, a.threads)
+        packing, steps_per_strain = sheared_packing(a.thicket, a.out, n, a.shear, a.threads)
         if a.prepare:
             continue
-        # a strain of about --steps steps: read the step count of a probe run per solver
         per = {"cholesky": [], "cg": []}
         info = {}
         for _ in range(a.rounds):
@@ -75,7 +76,7 @@ def main():
                 walls, steps = [], []
                 for factor in (1, 2):
                     toml = os.path.join(a.out, f"n{n}_{linear}_x{factor}.toml")
-                    strain = a.steps * factor * 1e-3 / 3  # sheared packings step about a third of disp_max
+                    strain = a.steps * factor / steps_per_strain  # runs from the sheared state take 1-2x --steps
                     scene(toml, packing, strain, f'[solver]\nlinear = "{linear}"\n')
                     s, wall = run(a.thicket, toml, os.path.join(a.out, f"n{n}_{linear}_x{factor}"), a.threads)
                     walls.append(wall)

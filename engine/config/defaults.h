@@ -42,10 +42,11 @@ constexpr double kPairSkin2D = 0.2, kPairSkin3D = 0.1;
 // less); 3D keeps CHOLMOD's own (1).
 constexpr double kSupernodeRelax2D = 1.5, kSupernodeRelax3D = 1.0;
 
-// 2D from this many particles on, block-Jacobi conjugate gradients instead of Cholesky: on steady packings
-// (phi = 0.78, mu = 1, sigma/sigma0 = 10, 2 threads) Cholesky was 1.09x faster at N = 8000 and conjugate
-// gradients 1.47x faster at 32 000 (148 iterations a solve, eta_r the same to 1e-9); the geometric middle.
-constexpr long kConjugateGradientsFrom2D = 16000;
+// 2D from this many particles on, block-Jacobi conjugate gradients instead of Cholesky: on sheared packings
+// (phi = 0.78, mu = 1, sigma/sigma0 = 10, 0.3 strain at the defaults, 2 threads; bench/solver_crossover.py)
+// Cholesky is 1.46x faster at N = 2000 and conjugate gradients 1.16x, 1.63x, 1.72x faster at 4000, 8000,
+// 32 000 (79-82 iterations a solve at 1e-6); the ratio crosses 1 near 3300.
+constexpr long kConjugateGradientsFrom2D = 3000;
 
 void resolveDefaults(Scene& s);
 
