@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Speed-accuracy frontier (issues 6 and 23): a converged reference for a 2D N = 500 frictional scene (phi = 0.76,
 mu = 1, sigma/sigma0 = 10) at the 2D default stiffness (kn = 800 per unit stress; implicit springs at disp_max
-2.5e-4, run for twice the strain of the others) and runs that trade accuracy for speed: the step (disp_max), the
+2.5e-4, run for 1.5 times the strain of the others) and runs that trade accuracy for speed: the step (disp_max), the
 spring scheme (contact.springs), the integrator, the lubrication cutoff xi_max, the h_min regularisation, the
 stiffness itself, block-Jacobi conjugate gradients (solver.linear = "cg", the 3D default) and an exact change
 (supernode setting) whose difference is chaos only. For each: steady-state eta_r and chi with block error bars
@@ -41,14 +41,13 @@ progress_seconds = 0
 snapshot_interval = 0
 """
 EXP = ["contact.springs=\"explicit\""]  # the variants of explicit springs (the default in 2D is implicit)
-RUNS = [  # name, --set overrides; the first is the reference (run for twice --strain)
+RUNS = [  # name, --set overrides; the first is the reference (run for 1.5 times --strain)
     ("reference (implicit springs, disp_max 2.5e-4)", ["run.disp_max=2.5e-4"]),
     ("implicit springs, disp_max 5e-4", ["run.disp_max=5e-4"]),
     ("implicit springs, disp_max 1e-3 (the default)", []),
     ("implicit springs, disp_max 2e-3", ["run.disp_max=2e-3"]),
     ("implicit springs, disp_max 4e-3", ["run.disp_max=4e-3"]),
     ("explicit springs, disp_max 1e-3", EXP + ["run.disp_max=1e-3"]),
-    ("explicit springs, disp_max 5e-4", EXP + ["run.disp_max=5e-4"]),
     ("predictor-corrector, disp_max 2e-3", ["run.integrator=\"predictor-corrector\"", "run.disp_max=2e-3"]),
     ("xi_max 0.25", ["lubrication.max_gap=0.25"]),
     ("h_min (regularization) 1e-2", ["lubrication.regularization=1e-2"]),
@@ -56,7 +55,7 @@ RUNS = [  # name, --set overrides; the first is the reference (run for twice --s
     ("supernode_relax 3 (exact: the chaos yardstick)", ["solver.supernode_relax=3.0"]),
     ("kn 200 (the 2D default until 2026-12-20), disp_max 2e-3", ["contact.kn=200.0"]),
 ]
-REFERENCE_STRAIN_FACTOR = 2  # the reference's error bar under 5 %: 2 strain - 1 of steady state, not strain - 1
+REFERENCE_STRAIN_FACTOR = 1.5  # the reference's error bar under 5 %: 1.5 strain - 1 of steady state, not strain - 1
 
 
 def one(thicket, out, k, name, sets, strain):
