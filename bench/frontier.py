@@ -7,7 +7,7 @@ stiffness itself, block-Jacobi conjugate gradients (solver.linear = "cg", the 3D
 (supernode setting) whose difference is chaos only. For each: steady-state eta_r and chi with block error bars
 against the reference, and CPU seconds per unit strain (the process's user + system time, less sensitive than
 wall time to a shared machine). Writes OUT/frontier.csv and OUT/frontier.png.
-    /usr/bin/python3 bench/frontier.py THICKET OUT [-j 2] [--strain 3] [--runs 1,3,8]   (10 strain: ~70 CPU minutes)
+    /usr/bin/python3 bench/frontier.py THICKET OUT [-j 2] [--strain 3] [--runs 1,3,8]   (--strain 10: ~70 CPU minutes)
     /usr/bin/python3 bench/frontier.py THICKET OUT --add 13,14 (run these only; add or replace their rows)
     /usr/bin/python3 bench/frontier.py THICKET OUT --speed PACKING --strain 0.5 [--add 1,11]  (time again, one at a time:
                                                       CPU s per step there times the long run's steps per strain)
