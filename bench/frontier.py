@@ -12,7 +12,7 @@ wall time to a shared machine). Writes OUT/frontier.csv and OUT/frontier.png.
     /usr/bin/python3 bench/frontier.py THICKET OUT --speed PACKING --strain 0.5 [--add 1,11]  (time again, one at a time:
                                                       CPU s per step there times the long run's steps per strain)
     /usr/bin/python3 bench/frontier.py --plot OUT             (the chart again from frontier.csv)
-The kn = 200 frontier of the earlier sessions is in git history (bench/frontier_results.csv before 2026-12-21)."""
+The kn = 200 frontier of the earlier sessions is in git history (bench/frontier.py and frontier_results.csv at 791207d)."""
 import argparse
 import concurrent.futures
 import csv

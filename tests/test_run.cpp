@@ -208,14 +208,14 @@ TEST(StepControl, AdaptiveStepJammingCollapseLandingAndSprings) {
   LoopState L;
   L.dispMax = 1e-3;
   const StepControl control(s);
-  StepChoice c = control.choose(L, 1.0, 2.0, 0.0, 0.0, 1.0);
+  StepChoice c = control.choose(L, 1.0, 2.0, 0.0, 0.0, 1.0, 0.0);
   ASSERT_TRUE(c.ok);
   EXPECT_DOUBLE_EQ(c.dt, 5e-4);
-  c = control.choose(L, 1.0, 2.0, 0.0, 0.9998, 1.0);  // lands on the output strain 1.0
+  c = control.choose(L, 1.0, 2.0, 0.0, 0.9998, 1.0, 0.0);  // lands on the output strain 1.0
   EXPECT_NEAR(c.dt, 2e-4, 1e-15);
   int reductions = 0;
   for (; reductions < 200; ++reductions) {
-    c = control.choose(L, -1.0, 2.0, 0.0, 0.0, 1.0);
+    c = control.choose(L, -1.0, 2.0, 0.0, 0.0, 1.0, 0.0);
     if (!c.ok) break;
   }
   EXPECT_EQ(c.stop, RunStatus::kJammed);
@@ -223,17 +223,17 @@ TEST(StepControl, AdaptiveStepJammingCollapseLandingAndSprings) {
   Scene tiny = sceneFromOverrides({"run.dt_min=1e-3"});
   LoopState M;
   M.dispMax = 1e-3;
-  c = StepControl(tiny).choose(M, 1.0, 10.0, 0.0, 0.0, 1.0);
+  c = StepControl(tiny).choose(M, 1.0, 10.0, 0.0, 0.0, 1.0, 0.0);
   EXPECT_FALSE(c.ok);
   EXPECT_EQ(c.stop, RunStatus::kTimestepCollapse);
   Scene springs = sceneFromOverrides({"contact.springs=\"implicit\"", "run.dt_max=1e-2"});
   LoopState P;
   P.dispMax = 1e-3;
   const StepControl implicitControl(springs);
-  c = implicitControl.choose(P, 0.01, 0.5, 0.0, 0.0, 10.0);  // first step: linearised over nothing yet
+  c = implicitControl.choose(P, 0.01, 0.5, 0.0, 0.0, 10.0, 0.0);  // first step: linearised over nothing yet
   EXPECT_DOUBLE_EQ(c.dt, 2e-3);
   EXPECT_DOUBLE_EQ(P.springDt, 2e-3);
-  c = implicitControl.choose(P, 0.01, 0.1, 0.0, 0.0, 10.0);  // the rule allows 1e-2, the springs 2e-3
+  c = implicitControl.choose(P, 0.01, 0.1, 0.0, 0.0, 10.0, 0.0);  // the rule allows 1e-2, the springs 2e-3
   EXPECT_DOUBLE_EQ(c.dt, 2e-3);
   EXPECT_DOUBLE_EQ(P.springDt, 1e-2);
   // a flow that stops with a positive rate: speeds and rate near zero make the step huge, and implicit

@@ -41,6 +41,12 @@ def read(path):
         return [r for r in reader if r.get("status", "completed") == "completed"], reader.fieldnames
 
 
+def standard_error(values):
+    """Twice the standard deviation of delete-a-fifth subsample values: the whole study's standard error."""
+    m = sum(values) / len(values)
+    return 2 * (sum((x - m) ** 2 for x in values) / (len(values) - 1)) ** 0.5
+
+
 def mean_abs(values):
     return sum(abs(v) for v in values) / len(values)
 
@@ -78,11 +84,7 @@ def main():
                     samples[mu][0].append(da)
                     samples[mu][1].append(db)
 
-            def spread(v):
-                m = sum(v) / len(v)
-                return 2 * (sum((x - m) ** 2 for x in v) / (len(v) - 1)) ** 0.5
-
-            err = {mu: (spread(s[0]), spread(s[1])) for mu, s in samples.items()}
+            err = {mu: (standard_error(s[0]), standard_error(s[1])) for mu, s in samples.items()}
             mus = sorted(whole, key=float)
             report[q] = {mu: {"tail_points": whole[mu][2], "control_alpha": bias[mu][0], "control_beta": bias[mu][1],
                               "study_alpha": whole[mu][0], "study_beta": whole[mu][1],

@@ -26,9 +26,10 @@ class StepControl {
   explicit StepControl(const Scene& s);
   // The step from the evaluation at the current strain; lands on `target` strain at most. Updates the loop
   // state it owns: disp_max (reduced on a non-positive rate under stress control) and the springs' step.
-  // springStiffness: the normal stiffness in use (kn, F0/a), for the stopped-flow check of implicit springs.
+  // springStiffness: the normal stiffness in use (kn, F0/a), for the stopped-flow check of implicit springs
+  // (0: no check).
   StepChoice choose(LoopState& L, double shearRate, double maxSpeed, double maxSliding, double strain,
-                    double target, double springStiffness = 0) const;
+                    double target, double springStiffness) const;
 
   // Shear jamming: each non-positive rate divides disp_max by this; below kJammedDispMax the run stops.
   static constexpr double kJammingReduction = 1.1, kJammedDispMax = 1e-6;
