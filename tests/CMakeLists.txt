@@ -60,3 +60,4 @@ add_test(NAME repair COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_r
 add_test(NAME h5md_readers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_h5md_readers.py $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
 add_test(NAME short_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_short_runs.py $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
 add_test(NAME study_report COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_study_report.py ${CMAKE_SOURCE_DIR} $<TARGET_FILE:thicket>)
+add_test(NAME rigidity_onset COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_rigidity_onset.py ${CMAKE_SOURCE_DIR})
