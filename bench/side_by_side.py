@@ -7,14 +7,16 @@ dashpot); the numerics are each code's defaults. LF_DEM runs on one thread (its 
 on --threads (default 2). The scenes start from steady-state packings (bench/packings/), sigma/sigma0 = 10,
 mu = 1. Each code runs each scene twice, to the scene's strain and to twice it: the seconds per unit strain
 in steady state are the difference of the two wall times over the difference of the strains (each code's
-start-up drops out), and the ratio is LF_DEM's over thicket's. eta_r (from the longer run) is
+start-up drops out), and the ratio is LF_DEM's over thicket's. With --rounds K each scene is measured K
+times, the codes taking turns to go first, and the table gives the medians (the machine's speed drifts by
+10-20 % within minutes). eta_r (from the longer run) is
 sigma / (delta strain / delta time) over the run, with the standard error of --blocks equal strain blocks
 (each code's output is read at 4 records per block and interpolated in strain), so over a short run it is a
 check that both codes ran the same flow; the steady-state eta_r with an error bar under 5 % needs several
 realisations of many strain (docs/performance.md).
     /usr/bin/python3 bench/side_by_side.py LF_DEM_BINARY [--thicket build/engine/thicket] [--out DIR]
         [--scenes n500_2d,s2,n500_3d,s3] [--strain n500_2d=0.2,s2=0.05,n500_3d=0.01,s3=0.005] [--threads 2]
-        [--params clm_stress.txt] [--blocks 5]
+        [--params clm_stress.txt] [--blocks 5] [--rounds 1]
 Writes OUT/side_by_side.csv and prints a table (markdown) to paste into docs/performance.md."""
 import argparse
 import csv
@@ -116,12 +118,14 @@ def main():
                     help="the shorter run's strain, per scene or per dimension (2d=..., 3d=...); a scene's own wins")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--blocks", type=int, default=5, help="equal-strain blocks for eta_r's error bar")
+    ap.add_argument("--rounds", type=int, default=1,
+                    help="times each scene is measured, the codes taking turns to go first; the table gives the medians")
     a = ap.parse_args()
     for path, what in ((a.lfdem, "the LF_DEM binary"), (a.thicket, "the thicket binary"), (a.params, "the peer's parameter file")):
         if not os.path.exists(path):
             sys.exit(f"{path}: {what} is not there")
-    if a.blocks < 1:
-        sys.exit(f"--blocks {a.blocks}: needs at least 1")
+    if a.blocks < 1 or a.rounds < 1:
+        sys.exit(f"--blocks {a.blocks}, --rounds {a.rounds}: each needs at least 1")
     strains = {}
     for kv in a.strain.split(","):
         key, _, value = kv.partition("=")
@@ -143,28 +147,44 @@ def main():
             sys.exit(f"--strain: no strain for {name} (give {name}=... or {dim}d=...)")
         def work(code, factor):
             return os.path.join(a.out, f"{name}_{code}_x{factor}")
-        (lw1, ls1, _), (lw2, ls2, (le, lerr)) = (
-            run_lfdem(a.lfdem, a.params, lf_packing, f * strain, a.blocks, work("lfdem", f)) for f in (1, 2))
-        (tw1, ts1, _), (tw2, ts2, (te, terr)) = (
-            run_thicket(a.thicket, packing, f * strain, a.threads, a.blocks, work("thicket", f)) for f in (1, 2))
-        lps, tps = (lw2 - lw1) / (ls2 - ls1), (tw2 - tw1) / (ts2 - ts1)
-        rows.append({"scene": name, "what": what, "strain": strain, "lfdem_s_per_strain": lps,
-                     "thicket_s_per_strain": tps, "ratio": lps / tps, "lfdem_s_per_strain_whole": lw2 / ls2,
-                     "thicket_s_per_strain_whole": tw2 / ts2, "lfdem_eta_r": le, "lfdem_eta_r_err": lerr,
+        def lfdem():
+            return [run_lfdem(a.lfdem, a.params, lf_packing, f * strain, a.blocks, work("lfdem", f)) for f in (1, 2)]
+
+        def thicket():
+            return [run_thicket(a.thicket, packing, f * strain, a.threads, a.blocks, work("thicket", f)) for f in (1, 2)]
+
+        rounds = []
+        for k in range(a.rounds):  # the codes take turns going first, so a slow spell of the machine hits both
+            if k % 2 == 0:
+                lf, th = lfdem(), thicket()
+            else:
+                th, lf = thicket(), lfdem()
+            (lw1, ls1, _), (lw2, ls2, (le, lerr)) = lf
+            (tw1, ts1, _), (tw2, ts2, (te, terr)) = th
+            lps, tps = (lw2 - lw1) / (ls2 - ls1), (tw2 - tw1) / (ts2 - ts1)
+            rounds.append((lps, tps, lw2 / ls2, tw2 / ts2))
+            print(f"{name}, round {k + 1}: LF_DEM {lps:.1f} s/strain, thicket {tps:.1f} s/strain, ratio {lps / tps:.1f} "
+                  f"(whole runs {lw2 / ls2:.1f}, {tw2 / ts2:.1f}); eta_r {le:.0f} +- {lerr:.0f} / {te:.0f} +- {terr:.0f}",
+                  flush=True)
+        lps, tps, lwhole, twhole = (float(np.median([r[i] for r in rounds])) for i in range(4))
+        ratios = [r[0] / r[1] for r in rounds]
+        rows.append({"scene": name, "what": what, "strain": strain, "rounds": a.rounds, "lfdem_s_per_strain": lps,
+                     "thicket_s_per_strain": tps, "ratio": float(np.median(ratios)), "ratio_lowest": min(ratios),
+                     "ratio_highest": max(ratios), "lfdem_s_per_strain_whole": lwhole,
+                     "thicket_s_per_strain_whole": twhole, "lfdem_eta_r": le, "lfdem_eta_r_err": lerr,
                      "thicket_eta_r": te, "thicket_eta_r_err": terr})
-        print(f"{name}: LF_DEM {lps:.1f} s/strain, thicket {tps:.1f} s/strain, ratio {lps / tps:.1f} "
-              f"(whole runs {lw2 / ls2:.1f}, {tw2 / ts2:.1f}); eta_r {le:.0f} +- {lerr:.0f} / {te:.0f} +- {terr:.0f}",
-              flush=True)
     with open(os.path.join(a.out, "side_by_side.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
     print(f"\n{time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores, {version}, LF_DEM {a.lfdem} on 1 thread, thicket on {a.threads}:\n")
+    print(f"(medians of {a.rounds} round(s); the ratio's lowest and highest round in brackets)\n" if a.rounds > 1 else "", end="")
     print("| scene | strain, then twice it | LF_DEM s/strain | thicket s/strain | ratio | η_r LF_DEM | η_r thicket |")
     print("|---|---|---|---|---|---|---|")
     for r in rows:
+        spread = f" ({r['ratio_lowest']:.1f}–{r['ratio_highest']:.1f})" if a.rounds > 1 else ""
         print(f"| {r['what']} | {r['strain']:g} | {r['lfdem_s_per_strain']:.0f} | {r['thicket_s_per_strain']:.1f} | "
-              f"{r['ratio']:.1f}× | {r['lfdem_eta_r']:.0f} ± {r['lfdem_eta_r_err']:.0f} | "
+              f"{r['ratio']:.1f}×{spread} | {r['lfdem_eta_r']:.0f} ± {r['lfdem_eta_r_err']:.0f} | "
               f"{r['thicket_eta_r']:.0f} ± {r['thicket_eta_r_err']:.0f} |")
 
 
