@@ -227,7 +227,20 @@ def fig6(d, rows, a):
     cp = chi_p(pts, a.threshold)
     if cp is not None:
         ax.axvline(cp, color="k", ls="--", label=f"χ_p = {cp:.3f} (median S_max/N = {a.threshold:g})")
-        ax.legend(fontsize=8)
+    onset = os.path.join(d, "rigidity_onset.json")  # every snapshot, binned (tools/rigidity_onset.py)
+    if os.path.exists(onset):
+        with open(onset) as f:
+            pooled = json.load(f)["pooled"]
+        bins = pooled["bins"]
+        ax.plot([b["chi"] for b in bins], [b["median"] for b in bins], "k-", lw=1, label="all snapshots: median per bin")
+        ax.plot([b["chi"] for b in bins], [b["spanning_fraction"] for b in bins], "k:", lw=1,
+                label="all snapshots: share spanning")
+    if cp is not None or os.path.exists(onset):
+        ax.legend(fontsize=7)
+    right = max(c for c, _ in pts)
+    if os.path.exists(onset) and bins:
+        right = max(right, bins[-1]["chi"])
+    ax.set_xlim(min(c for c, _ in pts) - 0.03, right + 0.03)  # the points' range (snapshot bins reach chi = 0)
     fig.chi_p = cp
     ax.set_xlabel("χ")
     ax.set_ylabel("median S_max / N")
