@@ -37,6 +37,10 @@ try:
             with open(out, "rb") as f:
                 ok = f.read(8) == b"\x89PNG\r\n\x1a\n"
         check(ok, f"figure {n} writes a PNG ({r.stdout.strip() or r.stderr.strip()[-200:]})")
+    shutil.copy(os.path.join(root, "examples", "study-2d", "results", "rigidity_onset.json"), work)
+    r = subprocess.run(figures + ["6", work, "--out", f"{work}/fig6_onset.png"], capture_output=True, text=True)
+    check(r.returncode == 0 and os.path.getsize(f"{work}/fig6_onset.png") > 1000,
+          f"figure 6 with the binned snapshots of rigidity_onset.json {r.stderr.strip()[-200:]}")
     # 3D: the network is a slice in y; the bonds drawn are those between two particles within the slab
     scene3 = os.path.join(work, "tiny3.toml")
     with open(scene3, "w") as f:
