@@ -79,6 +79,7 @@ try:
     out = os.path.join(work, "lf_out")
     r = run("analyze", lf, "--out", out, "--set", "run.transient=0.2")
     check(r.returncode == 0, f"analyze an LF_DEM directory (rc {r.returncode}) {r.stderr.strip()[-200:]}")
+    check("two thirds of its sliding contacts" in r.stderr, "analyze of an LF_DEM output notes its sliding labels")
     blocks = blocks_of_int(os.path.join(lf, f"int_{stem}.dat"))
     data = np.loadtxt(os.path.join(lf, f"data_{stem}.dat"))
     t, g, zlf = data[:, 0], data[:, 1], data[:, 17]

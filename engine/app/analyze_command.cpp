@@ -277,6 +277,13 @@ int analyzeCommand(const AnalyzeRequest& q) {
   if (l.mu < 0 && !muGiven)  // the scene's mu stays at 1, LF_DEM's default
     std::fprintf(stderr, "warning: %s: no input_ file with mu_static; using LF_DEM's default mu = 1 (--set contact.mu=...)\n",
                  l.dataFile.c_str());
+  // Measured in docs/physics-choices.md ("Sliding contacts in LF_DEM's output"): the trajectory is right,
+  // the int_ file's sliding labels are not those its friction law acted on.
+  std::fprintf(stderr,
+               "note: LF_DEM writes its int_ contact states after a zero-length step that applies the friction law "
+               "again to springs already at the Coulomb cap, so about two thirds of its sliding contacts are written "
+               "as non-sliding: Z_L and chi come out higher than thicket's live count of the same trajectory "
+               "(docs/physics-choices.md)\n");
   const fs::path data = l.dataFile;
   const std::string out = q.outDir.empty()
                               ? (data.parent_path() / ("analysis_" + data.stem().string().substr(5))).string()
