@@ -7,7 +7,7 @@ block-Jacobi conjugate gradients (the defaults otherwise) each run two lengths, 
 of the steps (start-up and the first symbolic analysis drop out). Run it on a quiet machine. Prints a
 markdown table (the median over rounds) and writes OUT/solver_crossover.csv.
     /usr/bin/python3 bench/solver_crossover.py [--thicket build/engine/thicket] [--out DIR] [--n 2000,8000,32000]
-        [--shear 0.3] [--steps 40] [--rounds 2] [--threads 2] [--prepare]"""
+        [--shear 0.3] [--steps 40] [--rounds 2] [--threads 2] [--cg-tolerances 1e-6,1e-8] [--prepare]"""
 import argparse
 import csv
 import json
@@ -61,49 +61,65 @@ def main():
     ap.add_argument("--steps", type=int, default=40)
     ap.add_argument("--rounds", type=int, default=2)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--cg-tolerances", default="",
+                    help="conjugate-gradient tolerances to time, comma-separated (default: the engine's default only)")
     ap.add_argument("--prepare", action="store_true", help="only shear the packings (the part that needs no quiet machine)")
     a = ap.parse_args()
+    tolerances = [t.strip() for t in a.cg_tolerances.split(",") if t.strip()] or [""]
+    for t in tolerances:
+        if t:
+            try:
+                float(t)
+            except ValueError:
+                sys.exit(f"--cg-tolerances: {t!r} is not a number")
     os.makedirs(a.out, exist_ok=True)
     rows = []
     for n in (int(x) for x in a.n.split(",")):
         packing, steps_per_strain = sheared_packing(a.thicket, a.out, n, a.shear, a.threads)
         if a.prepare:
             continue
-        per = {"cholesky": [], "cg": []}
+        variants = [("cholesky", "cholesky", "")] + [
+            ("cg" if not tol else f"cg_{tol}", "cg", f"cg_tolerance = {tol}\n" if tol else "") for tol in tolerances]
+        per = {name: [] for name, _, _ in variants}
         info = {}
         for _ in range(a.rounds):
-            for linear in ("cholesky", "cg"):
+            for name, linear, extra in variants:
                 walls, steps = [], []
                 for factor in (1, 2):
-                    toml = os.path.join(a.out, f"n{n}_{linear}_x{factor}.toml")
+                    toml = os.path.join(a.out, f"n{n}_{name}_x{factor}.toml")
                     strain = a.steps * factor / steps_per_strain  # runs from the sheared state take 1-2x --steps
-                    scene(toml, packing, strain, f'[solver]\nlinear = "{linear}"\n')
-                    s, wall = run(a.thicket, toml, os.path.join(a.out, f"n{n}_{linear}_x{factor}"), a.threads)
+                    scene(toml, packing, strain, f'[solver]\nlinear = "{linear}"\n{extra}')
+                    s, wall = run(a.thicket, toml, os.path.join(a.out, f"n{n}_{name}_x{factor}"), a.threads)
                     walls.append(wall)
                     steps.append(s["steps"])
-                    info[linear] = s
+                    info[name] = s
                 if steps[1] > steps[0]:
-                    per[linear].append((walls[1] - walls[0]) / (steps[1] - steps[0]))
-        row = {"n": n, "threads": a.threads}
-        for linear in ("cholesky", "cg"):
-            row[f"{linear}_seconds_per_step"] = statistics.median(per[linear]) if per[linear] else float("nan")
-            row[f"{linear}_rounds"] = " ".join(f"{x:.4f}" for x in per[linear])
-        row["factor_nonzeros"] = info["cholesky"]["factor_nonzeros"]
-        row["cg_iterations"] = info["cg"]["pcg_iterations_mean"]
-        row["eta_r_cholesky"], row["eta_r_cg"] = info["cholesky"].get("eta_r"), info["cg"].get("eta_r")
+                    per[name].append((walls[1] - walls[0]) / (steps[1] - steps[0]))
+        row = {"n": n, "threads": a.threads, "factor_nonzeros": info["cholesky"]["factor_nonzeros"],
+               "eta_r_cholesky": info["cholesky"].get("eta_r")}
+        for name, linear, _ in variants:
+            row[f"{name}_seconds_per_step"] = statistics.median(per[name]) if per[name] else float("nan")
+            row[f"{name}_rounds"] = " ".join(f"{x:.4f}" for x in per[name])
+            if linear == "cg":
+                row[f"{name}_iterations"] = info[name]["pcg_iterations_mean"]
+                row[f"eta_r_{name}"] = info[name].get("eta_r")
         rows.append(row)
-        print(f"N = {n}: Cholesky {row['cholesky_seconds_per_step']:.4f} s/step ({row['cholesky_rounds']}), CG "
-              f"{row['cg_seconds_per_step']:.4f} ({row['cg_rounds']}, {row['cg_iterations']:.0f} iterations a solve)", flush=True)
+        print(f"N = {n}: " + ", ".join(f"{name} {row[f'{name}_seconds_per_step']:.4f} s/step ({row[f'{name}_rounds']})"
+                                       for name, _, _ in variants), flush=True)
     if a.prepare:
         return 0
     with open(os.path.join(a.out, "solver_crossover.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    print("\n| N | Cholesky s/step | CG s/step | CG/Cholesky | nnz(L) | CG iterations a solve |\n|---|---|---|---|---|---|")
+    cgs = [name for name, linear, _ in variants if linear == "cg"]
+    print("\n| N | threads | Cholesky s/step | " + " | ".join(f"{c} s/step | {c}/Cholesky | {c} iterations" for c in cgs)
+          + " | nnz(L) |\n|" + "---|" * (4 + 3 * len(cgs)))
     for r in rows:
-        print(f"| {r['n']} | {r['cholesky_seconds_per_step']:.4f} | {r['cg_seconds_per_step']:.4f} | "
-              f"{r['cg_seconds_per_step'] / r['cholesky_seconds_per_step']:.2f} | {r['factor_nonzeros']:.0f} | {r['cg_iterations']:.0f} |")
+        chol = r["cholesky_seconds_per_step"]
+        print(f"| {r['n']} | {r['threads']} | {chol:.4f} | " + " | ".join(
+            f"{r[f'{c}_seconds_per_step']:.4f} | {r[f'{c}_seconds_per_step'] / chol:.2f} | {r[f'{c}_iterations']:.0f}"
+            for c in cgs) + f" | {r['factor_nonzeros']:.0f} |")
     return 0
 
 

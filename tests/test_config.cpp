@@ -154,10 +154,18 @@ TEST(Config, EveryChoiceRoundTripsThroughItsEnum) {
 // there on and in 3D; a key the user gave stays.
 TEST(Config, AutoLinearSolverFollowsTheDimensionAndN) {
   EXPECT_EQ(sceneFromOverrides({"system.n=2000"}).solver_linear, LinearSolve::kCholesky);
-  EXPECT_EQ(sceneFromOverrides({"system.n=2999"}).solver_linear, LinearSolve::kCholesky);
-  EXPECT_EQ(sceneFromOverrides({"system.n=3000"}).solver_linear, LinearSolve::kCg);
+  EXPECT_EQ(sceneFromOverrides({"system.n=3999"}).solver_linear, LinearSolve::kCholesky);
+  EXPECT_EQ(sceneFromOverrides({"system.n=4000"}).solver_linear, LinearSolve::kCg);
   EXPECT_EQ(sceneFromOverrides({"system.n=32000", "solver.linear=\"cholesky\""}).solver_linear, LinearSolve::kCholesky);
   EXPECT_EQ(sceneFromOverrides({"system.dimension=3", "system.phi=0.5", "system.n=500"}).solver_linear, LinearSolve::kCg);
+}
+
+// The conjugate gradients' tolerance: 1e-8 in 2D, 1e-6 in 3D (docs/performance.md, the solve's tolerance); a
+// tolerance the user gave stays.
+TEST(Config, CgToleranceFollowsTheDimension) {
+  EXPECT_DOUBLE_EQ(sceneFromOverrides({"system.n=8000"}).cg_tolerance, 1e-8);
+  EXPECT_DOUBLE_EQ(sceneFromOverrides({"system.dimension=3", "system.phi=0.5", "system.n=500"}).cg_tolerance, 1e-6);
+  EXPECT_DOUBLE_EQ(sceneFromOverrides({"system.n=8000", "solver.cg_tolerance=1e-6"}).cg_tolerance, 1e-6);
 }
 
 // The step (docs/performance.md, the step): implicit springs with Euler at disp_max 2e-3 in 2D and 1e-3 in 3D

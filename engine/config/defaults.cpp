@@ -33,9 +33,10 @@ void resolveDefaults(Scene& s) {
   if (!given("solver.supernode_relax") || s.supernode_relax <= 0)
     s.supernode_relax = twoD ? kSupernodeRelax2D : kSupernodeRelax3D;
   // In 3D block-Jacobi conjugate gradients beat the factorisation at every size measured (2.1-6.2x up to
-  // N = 500, 11-13x on S3, 1 and 2 threads); in 2D Cholesky is faster up to some 10 000 particles.
+  // N = 500, 11-13x on S3, 1 and 2 threads); in 2D Cholesky is faster below kConjugateGradientsFrom2D.
   if (!given("solver.linear") || s.solver_linear == LinearSolve::kAuto)
     s.solver_linear = twoD && s.n < kConjugateGradientsFrom2D ? LinearSolve::kCholesky : LinearSolve::kCg;
+  if (!given("solver.cg_tolerance")) s.cg_tolerance = twoD ? kCgTolerance2D : kCgTolerance3D;
 }
 
 }  // namespace thicket

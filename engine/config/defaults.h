@@ -43,11 +43,18 @@ constexpr double kPairSkin2D = 0.2, kPairSkin3D = 0.1;
 // less); 3D keeps CHOLMOD's own (1).
 constexpr double kSupernodeRelax2D = 1.5, kSupernodeRelax3D = 1.0;
 
-// 2D from this many particles on, block-Jacobi conjugate gradients instead of Cholesky: on sheared packings
-// (phi = 0.78, mu = 1, sigma/sigma0 = 10, 0.3 strain at the defaults, 2 threads; bench/solver_crossover.py)
-// Cholesky is 1.46x faster at N = 2000 and conjugate gradients 1.16x, 1.63x, 1.72x faster at 4000, 8000,
-// 32 000 (79-82 iterations a solve at 1e-6); the ratio crosses 1 near 3300.
-constexpr long kConjugateGradientsFrom2D = 3000;
+// The conjugate gradients' tolerance. 3D 1e-6: on five packings at sigma/sigma0 = 100 (N = 300, mu = 1,
+// phi = 0.55) inside 1e-8's error bars at 0.65x the iterations. 2D 1e-8: at 1e-6 eta_r came out above the
+// exact (Cholesky) runs twice, +54 +- 35 over three N = 3000 packings (phi = 0.76, sigma/sigma0 = 100) and
+// +44 +- 24 on the N = 500 frontier, chi +0.004 and +0.007, so 1e-6 is not shown accurate in 2D
+// (docs/performance.md, the solve's tolerance).
+constexpr double kCgTolerance2D = 1e-8, kCgTolerance3D = 1e-6;
+// 2D from this many particles on, block-Jacobi conjugate gradients (at kCgTolerance2D) instead of Cholesky:
+// on sheared packings (phi = 0.78, mu = 1, sigma/sigma0 = 10; bench/solver_crossover.py) conjugate gradients
+// over Cholesky per step at 2 threads 1.05x at N = 4000 and 0.71x at 8000 (114 iterations a solve), the
+// ratio crossing 1 near 4300; at 1 thread the serial factorisation wins to beyond 8000 (1.60x, 1.54x). The
+// choice cannot follow the thread count (a run's bits would), so it follows the runs that use the cores.
+constexpr long kConjugateGradientsFrom2D = 4000;
 
 void resolveDefaults(Scene& s);
 

@@ -84,7 +84,7 @@ struct Scene {
   // ||b - R x|| / ||b|| of those solves. 1e-6: 3D, sigma/sigma0 = 100, five packings, eta_r and chi the same
   // as at 1e-8 (+21 +- 79, +0.003 +- 0.006) in 0.65x the iterations; 1e-4 put eta_r 160 +- 17 low
   // (docs/performance.md, the solve's tolerance)
-  double cg_tolerance = 1e-6;
+  double cg_tolerance = 1e-6;  // resolved: 1e-8 in 2D, 1e-6 in 3D (engine/config/defaults.h)
   long cg_max_iterations = 2000;       // past this, that evaluation is solved by Cholesky
   // [analysis]
   std::string jamming_table;       // Z_J(mu) table for beta = 1/Z_J(mu); "" = the built-in copy of
