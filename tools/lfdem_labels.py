@@ -106,18 +106,18 @@ def main():
         w = csv.DictWriter(f, fieldnames=columns + ["sliding_kept"], extrasaction="ignore")
         w.writeheader()
         w.writerows(out_rows)
-    moved = [float(o["chi"]) - float(r["chi"]) for o, r in zip(out_rows, rows)
-             if o.get("sliding_kept") is not None and r["chi"] not in ("", "nan")]
+    shifts = [float(o["chi"]) - float(r["chi"]) for o, r in zip(out_rows, rows)
+              if o.get("sliding_kept") is not None and r["chi"] not in ("", "nan")]
     result = {"sliding_contacts": total[0], "kept_sliding": total[1], "kept_share_pooled": pooled,
               "runs_measured": len(shares), "runs": len(rows),
-              "chi_shift_mean": float(np.mean(moved)) if moved else None,
-              "chi_shift_max": float(np.max(moved)) if moved else None}
+              "chi_shift_mean": float(np.mean(shifts)) if shifts else None,
+              "chi_shift_max": float(np.max(shifts)) if shifts else None}
     with open(os.path.join(out, "lfdem_labels.json"), "w") as f:
         json.dump(result, f, indent=1)
     print(f"{total[0]} sliding contacts in the snapshots of {len(shares)} runs; {total[1]} keep the label "
           f"under a second application of the law (share {pooled:.3f})")
-    if moved:
-        print(f"chi under LF_DEM's counting: +{np.mean(moved):.4f} on average, at most +{np.max(moved):.4f}")
+    if shifts:
+        print(f"chi under LF_DEM's counting: +{np.mean(shifts):.4f} on average, at most +{np.max(shifts):.4f}")
     print(f"wrote {out}/summary.csv; next: thicket fit {out}/summary.csv; tools/study_report.py {out}")
 
 

@@ -23,6 +23,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from figures import chi_p  # noqa: E402  (the first crossing of a level, linear between points)
+
 
 def snapshots(run_dir, min_strain):
     """(chi, S_max/N) of each rigidity snapshot at or past min_strain; and how many had no chi at their step."""
@@ -42,17 +45,6 @@ def snapshots(run_dir, min_strain):
     return out, unmatched
 
 
-def crossing(centres, values, level):
-    """The first centre at which values reach level, linear from the bin before; None if they never do."""
-    for k, v in enumerate(values):
-        if v >= level:
-            if k == 0:
-                return centres[0]
-            c0, v0 = centres[k - 1], values[k - 1]
-            return c0 + (level - v0) * (centres[k] - c0) / (v - v0)
-    return None
-
-
 def onset(points, width, threshold):
     """Bins of chi: per bin its centre, snapshots, median S_max/N and spanning fraction; chi_p from them."""
     if not points:
@@ -69,9 +61,9 @@ def onset(points, width, threshold):
                          "median": float(np.median(s[inside])), "spanning_fraction": float(np.mean(s[inside] >= threshold))})
     above = chi[s >= threshold]
     return {"snapshots": len(points), "bins": bins,
-            "chi_p": crossing([b["chi"] for b in bins], [b["spanning_fraction"] for b in bins], 0.5),
+            "chi_p": chi_p([(b["chi"], b["spanning_fraction"]) for b in bins], 0.5),
             "lowest_chi_spanning": float(above.min()) if above.size else None,
-            "largest_s_max_fraction": float(s.max()), "largest_s_max_fraction_below_0.98": float(s[chi < 0.98].max()) if (chi < 0.98).any() else None}
+            "largest_s_max_fraction": float(s.max())}
 
 
 def main():

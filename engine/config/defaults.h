@@ -15,8 +15,8 @@ namespace thicket {
 // study's slope of log eta_r against log(1 - chi) is the paper's (-2.00 +- 0.03 against -1.49 at 200), chi at
 // eta_r = 100 stays 0.71 and eta_r follows the paper's curve up to chi = 0.95, for 2-4x the steps of 200.
 // 3D: 200; at 800 (16 points near eta_r = 100) chi at eta_r = 100 falls by 0.010 +- 0.007 at twice the
-// steps, and the whole 3D study at 800 is still to run (docs/study-3d.md). The lfdem preset: LF_DEM's 1000 in its stress units, 1000/(6 pi) =
-// 53.05, the stiffness of the peer's parameter file.
+// steps, and the whole 3D study at 800 is still to run (docs/study-3d.md). The lfdem preset: LF_DEM's 1000
+// in its stress units, 1000/(6 pi) = 53.05, the stiffness of the peer's parameter file.
 constexpr double kStressKnDefault2D = 800.0, kStressKnDefault3D = 200.0;
 constexpr double kStressKnLfdem = 1000.0 / (6 * M_PI);
 // Stiffness under rate control (no stress scale to follow), F0/a.
