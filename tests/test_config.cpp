@@ -46,12 +46,12 @@ TEST(Config, DefaultsAndPresets) {
   EXPECT_EQ(lfdem.rotational_stresslet, RotationalStresslet::kYM);
   const Scene mixed = loadScene(sceneFile("[model]\npreset = \"lfdem\"\neinstein = true\n"), {});
   EXPECT_TRUE(mixed.einstein);  // an explicit key wins over the preset
-  // the stiffness per unit stress follows the preset and the dimension: 800 in 2D, 200 in 3D (paper),
-  // LF_DEM's 1000/(6 pi) (lfdem); a given kn wins
+  // the stiffness per unit stress follows the preset: 800 in 2D and 3D (paper), LF_DEM's 1000/(6 pi)
+  // (lfdem); a given kn wins
   EXPECT_EQ(paper.kn_scaling, KnScaling::kStress);
   EXPECT_EQ(paper.dimension, 2);
   EXPECT_DOUBLE_EQ(paper.kn, 800.0);
-  EXPECT_DOUBLE_EQ(loadScene(sceneFile("[system]\ndimension = 3\nphi = 0.5\n"), {}).kn, 200.0);
+  EXPECT_DOUBLE_EQ(loadScene(sceneFile("[system]\ndimension = 3\nphi = 0.5\n"), {}).kn, 800.0);
   EXPECT_NEAR(lfdem.kn, 53.051647697298, 1e-9);
   EXPECT_DOUBLE_EQ(loadScene(sceneFile("[model]\npreset = \"lfdem\"\n[contact]\nkn = 80\n"), {}).kn, 80.0);
   EXPECT_DOUBLE_EQ(loadScene(sceneFile("[flow]\ncontrol = \"rate\"\nrate = 1.0\n"), {}).kn, 2000.0);
@@ -181,8 +181,8 @@ TEST(Config, DefaultStepFollowsTheSpringsTheDimensionAndTheStiffness) {
   EXPECT_DOUBLE_EQ(sceneFromOverrides({"contact.kn=3200"}).disp_max, 5e-4);
   const Scene threeD = sceneFromOverrides({"system.dimension=3", "system.phi=0.5"});
   EXPECT_EQ(threeD.springs, Springs::kImplicit);
-  EXPECT_DOUBLE_EQ(threeD.disp_max, 1e-3);
-  EXPECT_DOUBLE_EQ(sceneFromOverrides({"system.dimension=3", "system.phi=0.5", "contact.kn=800"}).disp_max, 5e-4);
+  EXPECT_DOUBLE_EQ(threeD.disp_max, 5e-4);  // the default stiffness, 800
+  EXPECT_DOUBLE_EQ(sceneFromOverrides({"system.dimension=3", "system.phi=0.5", "contact.kn=200"}).disp_max, 1e-3);
   // no stress scale: the stiffness is in F0/a, and the step is the dimension's own
   EXPECT_DOUBLE_EQ(sceneFromOverrides({"flow.control=\"rate\"", "flow.rate=1.0"}).disp_max, 2e-3);
   EXPECT_DOUBLE_EQ(sceneFromOverrides({"contact.springs=\"explicit\""}).disp_max, 1e-3);

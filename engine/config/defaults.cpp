@@ -20,8 +20,7 @@ void resolveDefaults(Scene& s) {
   if (!given("contact.kn"))
     s.kn = s.kn_scaling != KnScaling::kStress ? kRateKnDefault
            : lfdem                           ? kStressKnLfdem
-           : twoD                            ? kStressKnDefault2D
-                                             : kStressKnDefault3D;
+                                             : kStressKnDefault;
   // the spring scheme and the step (docs/performance.md, the frontier)
   if (!given("contact.springs"))
     s.springs = s.integrator == Integrator::kEuler ? Springs::kImplicit : Springs::kExplicit;

@@ -9,15 +9,16 @@
 
 namespace thicket {
 
-// Stiffness under stress control, F0/a per unit sigma/sigma0 (docs/physics-choices.md, contact stiffness).
-// Near jamming eta_r still rises with the stiffness (2D, mu = 0.1, phi = 0.83, sigma/sigma0 = 0.3: 594,
-// 850, 1057 at 200, 800, 1600), so no affordable stiffness is the rigid limit. 2D: 800, where the whole
-// study's slope of log eta_r against log(1 - chi) is the paper's (-2.00 +- 0.03 against -1.49 at 200), chi at
-// eta_r = 100 stays 0.71 and eta_r follows the paper's curve up to chi = 0.95, for 2-4x the steps of 200.
-// 3D: 200; at 800 (16 points near eta_r = 100) chi at eta_r = 100 falls by 0.010 +- 0.007 at twice the
-// steps, and the whole 3D study at 800 is still to run (docs/study-3d.md). The lfdem preset: LF_DEM's 1000
-// in its stress units, 1000/(6 pi) = 53.05, the stiffness of the peer's parameter file.
-constexpr double kStressKnDefault2D = 800.0, kStressKnDefault3D = 200.0;
+// Stiffness under stress control, F0/a per unit sigma/sigma0 (docs/physics-choices.md, contact stiffness),
+// 800 in both dimensions. Near jamming eta_r still rises with the stiffness (2D, mu = 0.1, phi = 0.83,
+// sigma/sigma0 = 0.3: 594, 850, 1057 at 200, 800, 1600), so no affordable stiffness is the rigid limit. 2D:
+// at 800 the whole study's slope of log eta_r against log(1 - chi) is the paper's (-2.00 +- 0.03 against
+// -1.49 at 200), chi at eta_r = 100 stays 0.71 and eta_r follows the paper's curve up to chi = 0.95. 3D: at
+// 800 the fitted alpha, beta of all three mu come within 0.008 of 1/6 and 1/Z_J(mu) (at 200: up to 0.013 and
+// 0.029 off) and chi at eta_r = 100 falls from 0.723 to 0.712 (docs/study-3d.md). 2-4x the steps of 200. The
+// lfdem preset: LF_DEM's 1000 in its stress units, 1000/(6 pi) = 53.05, the stiffness of the peer's
+// parameter file.
+constexpr double kStressKnDefault = 800.0;
 constexpr double kStressKnLfdem = 1000.0 / (6 * M_PI);
 // Stiffness under rate control (no stress scale to follow), F0/a.
 constexpr double kRateKnDefault = 2000.0;
