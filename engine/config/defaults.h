@@ -32,7 +32,9 @@ constexpr double kDispMaxImplicit2D = 2e-3;
 constexpr double kDispMaxImplicit3D = 1e-3;
 // Stiffer contacts than kStepKnReference per unit stress take the step times sqrt(reference / kn): at 800
 // (2D, mu = 0.1, phi = 0.82, sigma/sigma0 = 3, four packings) 2e-3 left chi 0.007 +- 0.004 and eta_r 133 +- 75
-// below 5e-4, 1e-3 is inside (chi -0.001 +- 0.005, eta_r -21 +- 89).
+// below 5e-4, 1e-3 is inside (chi -0.001 +- 0.005, eta_r -21 +- 89). 3D at 800 (mu = 1, phi = 0.55, three
+// packings): the rule's 5e-4 against 1e-3, which falls below it at sigma/sigma0 = 10 and 100 (eta_r -36 +- 26,
+// -70 +- 91) for 1.2-1.3x fewer steps.
 constexpr double kStepKnReference = 200.0;
 double implicitStep(int dimension, KnScaling scaling, double kn);
 // Explicit springs (the predictor-corrector): the step of LF_DEM's parameter files.
@@ -45,7 +47,7 @@ constexpr double kPairSkin2D = 0.2, kPairSkin3D = 0.1;
 constexpr double kSupernodeRelax2D = 1.5, kSupernodeRelax3D = 1.0;
 
 // The conjugate gradients' tolerance. 3D 1e-6: on five packings at sigma/sigma0 = 100 (N = 300, mu = 1,
-// phi = 0.55) inside 1e-8's error bars at 0.65x the iterations. 2D 1e-8: at 1e-6 eta_r came out above the
+// phi = 0.55) inside 1e-8's error bars at 0.65x the iterations (kn 200), and on three at kn 800 (0.71x). 2D 1e-8: at 1e-6 eta_r came out above the
 // exact (Cholesky) runs twice, +54 +- 35 over three N = 3000 packings (phi = 0.76, sigma/sigma0 = 100) and
 // +44 +- 24 on the N = 500 frontier, chi +0.004 and +0.007, so 1e-6 is not shown accurate in 2D
 // (docs/performance.md, the solve's tolerance).
