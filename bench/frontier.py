@@ -57,6 +57,42 @@ RUNS = [  # name, --set overrides; the first is the reference (run for 1.5 times
 ]
 REFERENCE_STRAIN_FACTOR = 1.5  # the reference's error bar under 5 %: 1.5 strain - 1 of steady state, not strain - 1
 
+# 3D: the scene of the 3D step and tolerance checks (bench/scenes/step_check_3d.toml) at sigma/sigma0 = 10, at the 3D
+# defaults (kn = 800, implicit springs at disp_max 5e-4 by the stiffness rule, conjugate gradients to 1e-6)
+SCENE_3D = """[system]
+dimension = 3
+n = 300
+size_ratio = 1.4
+phi = 0.55
+seed = 1
+[flow]
+stress = 10.0
+[contact]
+mu = 1.0
+kn = 800.0
+[run]
+strain_end = 3.0
+transient = 1.0
+[output]
+progress_seconds = 0
+snapshot_interval = 0
+[analysis]
+rigidity_interval = 0
+"""
+RUNS_3D = [
+    ("reference (implicit springs, disp_max 2.5e-4)", ["run.disp_max=2.5e-4"]),
+    ("implicit springs, disp_max 5e-4 (the default)", []),
+    ("implicit springs, disp_max 1e-3", ["run.disp_max=1e-3"]),
+    ("implicit springs, disp_max 2e-3", ["run.disp_max=2e-3"]),
+    ("explicit springs, disp_max 5e-4", EXP + ["run.disp_max=5e-4"]),
+    ("cg tolerance 1e-8", ["solver.cg_tolerance=1e-8"]),
+    ("cg tolerance 1e-5", ["solver.cg_tolerance=1e-5"]),
+    ("xi_max 0.25", ["lubrication.max_gap=0.25"]),
+    ("the default on another packing (seed 2: the chaos yardstick)", ["system.seed=2"]),
+    ("kn 200 (the 3D default until 2026-12-21), disp_max 1e-3", ["contact.kn=200.0", "run.disp_max=1e-3"]),
+]
+REFERENCE_STRAIN_FACTOR_3D = 2.0  # 3D N = 300 fluctuates more than 2D N = 500: 2 strain - 1 of steady state
+
 
 def one(thicket, out, k, name, sets, strain):
     d = os.path.join(out, f"r{k:02d}")
@@ -134,6 +170,8 @@ def main():
     ap.add_argument("thicket", nargs="?")
     ap.add_argument("out")
     ap.add_argument("-j", type=int, default=2)
+    ap.add_argument("--dimension", type=int, choices=(2, 3), default=2,
+                    help="2: the 2D N = 500 scene (default); 3: the 3D N = 300 scene of the 3D step checks")
     ap.add_argument("--plot", action="store_true")
     ap.add_argument("--title", help="the chart's title (default: the scene and the reference)")
     ap.add_argument("--strain", type=float, default=3.0, help="strain per run (the first 1 is discarded)")
@@ -145,6 +183,9 @@ def main():
                     "their rows in OUT/frontier.csv, keeping the reference and the other rows")
     ap.add_argument("--runs", default="", help="comma-separated indices into RUNS (default all; 0, the reference, is always run)")
     a = ap.parse_args()
+    global SCENE, RUNS, REFERENCE_STRAIN_FACTOR
+    if a.dimension == 3:
+        SCENE, RUNS, REFERENCE_STRAIN_FACTOR = SCENE_3D, RUNS_3D, REFERENCE_STRAIN_FACTOR_3D
     path = os.path.join(a.out, "frontier.csv")
     if a.plot:
         rows = list(csv.DictReader(open(path)))
