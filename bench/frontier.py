@@ -79,17 +79,14 @@ snapshot_interval = 0
 [analysis]
 rigidity_interval = 0
 """
-RUNS_3D = [
+RUNS_3D = [  # explicit springs, xi_max 0.25 and the softer kn 200 lost on the 2D frontier and are left out here
     ("reference (implicit springs, disp_max 2.5e-4)", ["run.disp_max=2.5e-4"]),
     ("implicit springs, disp_max 5e-4 (the default)", []),
     ("implicit springs, disp_max 1e-3", ["run.disp_max=1e-3"]),
     ("implicit springs, disp_max 2e-3", ["run.disp_max=2e-3"]),
-    ("explicit springs, disp_max 5e-4", EXP + ["run.disp_max=5e-4"]),
     ("cg tolerance 1e-8", ["solver.cg_tolerance=1e-8"]),
     ("cg tolerance 1e-5", ["solver.cg_tolerance=1e-5"]),
-    ("xi_max 0.25", ["lubrication.max_gap=0.25"]),
     ("the default on another packing (seed 2: the chaos yardstick)", ["system.seed=2"]),
-    ("kn 200 (the 3D default until 2026-12-21), disp_max 1e-3", ["contact.kn=200.0", "run.disp_max=1e-3"]),
 ]
 REFERENCE_STRAIN_FACTOR_3D = 2.0  # 3D N = 300 fluctuates more than 2D N = 500: 2 strain - 1 of steady state
 
