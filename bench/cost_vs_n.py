@@ -76,8 +76,7 @@ def run(thicket, out, d, n, linear, threads, steps_wanted):
 
 def run_lfdem(binary, params, thicket, out, d, n, steps_wanted):
     """LF_DEM on the generated packing of (d, n), one thread, two run lengths: seconds per step of the steps alone."""
-    import re
-    from side_by_side import write_lfdem_packing
+    from side_by_side import LFDEM_ENV, write_lfdem_packing, write_lfdem_params
     packing = generated_packing(thicket, out, d, n)
     lf_packing = os.path.join(out, f"packing_d{d}_n{n}_lfdem.dat")
     write_lfdem_packing(packing, lf_packing)
@@ -85,16 +84,11 @@ def run_lfdem(binary, params, thicket, out, d, n, steps_wanted):
     res = []
     for factor in (1, 2):
         work = os.path.join(out, f"d{d}_n{n}_lfdem_x{factor}")
-        os.makedirs(work, exist_ok=True)
-        with open(params) as f:
-            text = re.sub(r"time_end\s*=\s*[^;]*;", f"time_end = {strain * factor}h;", f.read())
-        text = re.sub(r"time_interval_output_data\s*=\s*[^;]*;", f"time_interval_output_data = {strain}h;", text)
-        with open(os.path.join(work, "params.txt"), "w") as f:
-            f.write(text)
-        env = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", OMP_THREAD_LIMIT="1")
+        write_lfdem_params(params, work, strain * factor, strain)
         t0 = time.monotonic()
         r = subprocess.run(["/usr/bin/time", "-f", "%M", "-o", os.path.join(work, "peak_kb"), binary, "-f", "-s", "10cl",
-                            os.path.abspath(lf_packing), "params.txt"], cwd=work, env=env, capture_output=True, text=True)
+                            os.path.abspath(lf_packing), "params.txt"], cwd=work, env=LFDEM_ENV, capture_output=True,
+                           text=True)
         wall = time.monotonic() - t0
         tfile = [f for f in os.listdir(work) if f.startswith("t_")]
         if r.returncode != 0 or not tfile:

@@ -59,26 +59,8 @@ REFERENCE_STRAIN_FACTOR = 1.5  # the reference's error bar under 5 %: 1.5 strain
 
 # 3D: the scene of the 3D step and tolerance checks (bench/scenes/step_check_3d.toml) at sigma/sigma0 = 10, at the 3D
 # defaults (kn = 800, implicit springs at disp_max 5e-4 by the stiffness rule, conjugate gradients to 1e-6)
-SCENE_3D = """[system]
-dimension = 3
-n = 300
-size_ratio = 1.4
-phi = 0.55
-seed = 1
-[flow]
-stress = 10.0
-[contact]
-mu = 1.0
-kn = 800.0
-[run]
-strain_end = 3.0
-transient = 1.0
-[output]
-progress_seconds = 0
-snapshot_interval = 0
-[analysis]
-rigidity_interval = 0
-"""
+SCENE_3D = SCENE.replace("dimension = 2\nn = 500\nphi = 0.76\nseed = 7",
+                         "dimension = 3\nn = 300\nsize_ratio = 1.4\nphi = 0.55\nseed = 1") + "[analysis]\nrigidity_interval = 0\n"
 RUNS_3D = [  # explicit springs, xi_max 0.25 and the softer kn 200 lost on the 2D frontier and are left out here
     ("reference (implicit springs, disp_max 2.5e-4)", ["run.disp_max=2.5e-4"]),
     ("implicit springs, disp_max 5e-4 (the default)", []),

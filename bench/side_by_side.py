@@ -76,17 +76,24 @@ def eta_r(strain, t, blocks):
     return STRESS * (t[-1] - t[0]) / (strain[-1] - strain[0]), err
 
 
-def run_lfdem(binary, params, packing, strain, blocks, work):
+LFDEM_ENV = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", OMP_THREAD_LIMIT="1")  # one thread
+
+
+def write_lfdem_params(params, work, strain, interval):
+    """WORK/params.txt: the peer's parameter file with time_end = STRAIN and the data interval INTERVAL (strain)."""
     os.makedirs(work, exist_ok=True)
     with open(params) as f:
         text = re.sub(r"time_end\s*=\s*[^;]*;", f"time_end = {strain}h;", f.read())
-    text = re.sub(r"time_interval_output_data\s*=\s*[^;]*;", f"time_interval_output_data = {strain / (4 * blocks)}h;", text)
+    text = re.sub(r"time_interval_output_data\s*=\s*[^;]*;", f"time_interval_output_data = {interval}h;", text)
     with open(os.path.join(work, "params.txt"), "w") as f:
         f.write(text)
-    env = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", OMP_THREAD_LIMIT="1")
+
+
+def run_lfdem(binary, params, packing, strain, blocks, work):
+    write_lfdem_params(params, work, strain, strain / (4 * blocks))
     t0 = time.monotonic()
     r = subprocess.run([binary, "-f", "-s", f"{STRESS:g}cl", os.path.abspath(packing), "params.txt"], cwd=work,
-                       env=env, capture_output=True, text=True)
+                       env=LFDEM_ENV, capture_output=True, text=True)
     wall = time.monotonic() - t0
     data = glob.glob(os.path.join(work, "data_*.dat"))
     if r.returncode != 0 or not data:
