@@ -70,7 +70,12 @@ class SweepRunner {
     const int cores = q.threads > 0 ? q.threads : availableCores();
     jobs_ = std::max(1, q.jobs);
     perPoint_ = std::max(1, cores / jobs_);
-    if (jobs_ > cores)
+    if (jobs_ > cores && q.threads > 0)  // --threads is the sweep's whole budget, easy to read as per point
+      std::fprintf(stderr,
+                   "warning: -j %d with --threads %d: the %d points at a time share %d core%s (--threads counts the "
+                   "cores of the whole sweep, not of each point)\n",
+                   jobs_, cores, jobs_, cores, cores > 1 ? "s" : "");
+    else if (jobs_ > cores)
       std::fprintf(stderr, "warning: -j %d on %d cores: the points share cores (1 thread each)\n", jobs_, cores);
   }
 
