@@ -47,7 +47,9 @@ constexpr double kPairSkin2D = 0.2, kPairSkin3D = 0.1;
 constexpr double kSupernodeRelax2D = 1.5, kSupernodeRelax3D = 1.0;
 
 // The conjugate gradients' tolerance. 3D 1e-6: on five packings at sigma/sigma0 = 100 (N = 300, mu = 1,
-// phi = 0.55) inside 1e-8's error bars at 0.65x the iterations (kn 200), and on three at kn 800 (0.71x). 2D 1e-8: at 1e-6 eta_r came out above the
+// phi = 0.55) inside 1e-8's error bars at 0.65x the iterations (kn 200), and on three at kn 800 (0.71x);
+// 1e-5, inside on the 3D frontier, is biased at sigma/sigma0 = 1 (chi +0.009 on each of three packings) and
+// let one of three collapse at 100 (kn 800). 2D 1e-8: at 1e-6 eta_r came out above the
 // exact (Cholesky) runs twice, +54 +- 35 over three N = 3000 packings (phi = 0.76, sigma/sigma0 = 100) and
 // +44 +- 24 on the N = 500 frontier, chi +0.004 and +0.007, so 1e-6 is not shown accurate in 2D
 // (docs/performance.md, the solve's tolerance).
