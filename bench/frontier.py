@@ -158,22 +158,21 @@ def main():
                     help="time the runs in OUT/frontier.csv again, one at a time, for --strain from PACKING (a steady "
                          "state: tools/packing_from_run.py OUT/r00 FILE, or bench/packings/n500_steady.dat), and put "
                          "their CPU s per step, times each long run's steps per strain, on the chart")
-    ap.add_argument("--add", default="", help="comma-separated indices into RUNS: run only these and add (or replace) "
+    ap.add_argument("--add", default="", help="comma-separated indices into RUNS (RUNS_3D with --dimension 3): run only these and add (or replace) "
                     "their rows in OUT/frontier.csv, keeping the reference and the other rows")
-    ap.add_argument("--runs", default="", help="comma-separated indices into RUNS (default all; 0, the reference, is always run)")
+    ap.add_argument("--runs", default="", help="comma-separated indices into RUNS or RUNS_3D (default all; 0, the reference, is always run)")
     a = ap.parse_args()
-    global SCENE, RUNS, REFERENCE_STRAIN_FACTOR
-    if a.dimension == 3:
-        SCENE, RUNS, REFERENCE_STRAIN_FACTOR = SCENE_3D, RUNS_3D, REFERENCE_STRAIN_FACTOR_3D
+    scene, runs, ref_factor = ((SCENE_3D, RUNS_3D, REFERENCE_STRAIN_FACTOR_3D) if a.dimension == 3
+                               else (SCENE, RUNS, REFERENCE_STRAIN_FACTOR))
     path = os.path.join(a.out, "frontier.csv")
     if a.plot:
         rows = list(csv.DictReader(open(path)))
     elif a.speed:  # the accuracy columns stay; the speed is measured again on an otherwise quiet machine
         rows = list(csv.DictReader(open(path)))
         with open(os.path.join(a.out, "speed.toml"), "w") as f:
-            f.write(from_packing(SCENE, a.speed).replace("transient = 1.0", "transient = 0.0"))
-        names = [r[0] for r in RUNS]
-        only = {RUNS[int(k)][0] for k in a.add.split(",") if k}  # --add with --speed: time only these rows
+            f.write(from_packing(scene, a.speed).replace("transient = 1.0", "transient = 0.0"))
+        names = [r[0] for r in runs]
+        only = {runs[int(k)][0] for k in a.add.split(",") if k}  # --add with --speed: time only these rows
         for r in rows:
             if only and r["name"] not in only:
                 continue
@@ -181,7 +180,7 @@ def main():
             d = os.path.join(a.out, f"speed{k:02d}")
             args = ["/usr/bin/time", "-f", "%U %S", "-o", f"{d}.time", a.thicket, "run", os.path.join(a.out, "speed.toml"),
                     "--out", d, "--overwrite", "--threads", "1", "--set", f"run.strain_end={a.strain}"]
-            for x in RUNS[k][1]:
+            for x in runs[k][1]:
                 if not x.startswith("run.strain_end"):
                     args += ["--set", x]
             subprocess.run(args, capture_output=True, text=True)
@@ -199,7 +198,7 @@ def main():
     else:
         os.makedirs(a.out, exist_ok=True)
         with open(os.path.join(a.out, "scene.toml"), "w") as f:
-            f.write(SCENE)
+            f.write(scene)
         old = list(csv.DictReader(open(path))) if a.add and os.path.exists(path) else []
         if a.add and not old:
             raise SystemExit(f"--add: {path} does not exist (run the whole frontier first)")
@@ -207,9 +206,9 @@ def main():
             if a.add:
                 picked = sorted({int(k) for k in a.add.split(",") if k})
             else:
-                picked = sorted({0} | {int(k) for k in a.runs.split(",") if k}) if a.runs else range(len(RUNS))
-            rows = list(pool.map(lambda k: one(a.thicket, a.out, k, *RUNS[k],
-                                               a.strain * (REFERENCE_STRAIN_FACTOR if k == 0 else 1)), picked))
+                picked = sorted({0} | {int(k) for k in a.runs.split(",") if k}) if a.runs else range(len(runs))
+            rows = list(pool.map(lambda k: one(a.thicket, a.out, k, *runs[k],
+                                               a.strain * (ref_factor if k == 0 else 1)), picked))
         if a.add:
             new = {r["name"]: r for r in rows}
             rows = [new.pop(r["name"], r) for r in old] + list(new.values())

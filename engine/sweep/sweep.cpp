@@ -70,13 +70,9 @@ class SweepRunner {
     const int cores = q.threads > 0 ? q.threads : availableCores();
     jobs_ = std::max(1, q.jobs);
     perPoint_ = std::max(1, cores / jobs_);
-    if (jobs_ > cores && q.threads > 0)  // --threads is the sweep's whole budget, easy to read as per point
-      std::fprintf(stderr,
-                   "warning: -j %d with --threads %d: the %d points at a time share %d core%s (--threads counts the "
-                   "cores of the whole sweep, not of each point)\n",
-                   jobs_, cores, jobs_, cores, cores > 1 ? "s" : "");
-    else if (jobs_ > cores)
-      std::fprintf(stderr, "warning: -j %d on %d cores: the points share cores (1 thread each)\n", jobs_, cores);
+    if (jobs_ > cores)  // --threads is the whole sweep's budget, easy to read as each point's
+      std::fprintf(stderr, "warning: -j %d on %d cores: the points share cores (1 thread each)%s\n", jobs_, cores,
+                   q.threads > 0 ? "; --threads counts the cores of the whole sweep, not of each point" : "");
   }
 
   // Runs the points not yet final; returns 0 when every point has a final status, 130 when stopped.
