@@ -66,8 +66,13 @@ TEST(OpenmpInline, FactorIsBitIdenticalToLibgomps) {
   for (std::size_t k = 0; k < inlined.size(); ++k) ASSERT_EQ(inlined[k], viaLibgomp[k]) << "entry " << k;
 }
 
-// The supernodal matrix handed to CHOLMOD already permuted, as the lower triangle, solves R x = b as Eigen's
-// dense Cholesky does, in 2D and 3D, with CHOLMOD's default ordering and with nested dissection (the 2D run
+// CHOLMOD's clock, read only for its statistics, is the program's own constant one (solver_cholmod.cpp): this
+// fails if a change in the link lets libsuitesparseconfig's clock back in.
+extern "C" double SuiteSparse_time(void);
+TEST(CholmodDoorway, StatisticsClockIsSkipped) { EXPECT_EQ(SuiteSparse_time(), 0.0); }
+
+// The supernodal matrix handed to CHOLMOD already permuted, as the lower triangle, solves R x = b (with the
+// doorway's own supernodal solve for one or two columns) as Eigen's dense Cholesky does, in 2D and 3D, with CHOLMOD's default ordering and with nested dissection (the 2D run
 // default), over a few steps with pattern changes. (Bit for bit against CHOLMOD's own path: the regression
 // scene, tests/test_regression_s2.py, runs the supernodal and the simplicial method to 1e-12.)
 TEST(CholmodDoorway, PermutedLowerTriangleSolvesAsTheDenseReference) {
@@ -79,19 +84,21 @@ TEST(CholmodDoorway, PermutedLowerTriangleSolvesAsTheDenseReference) {
         const Evaluation e = dyn.evaluate(FlowControl{true, 1.0 / (6 * M_PI), 0});
         ASSERT_TRUE(e.ok);
         const SparsePattern& p = dyn.layout().pattern;
-        std::vector<double> rhs(2 * p.n), viaCholmod, viaDense(2 * p.n);
-        for (int k = 0; k < 2 * p.n; ++k) rhs[k] = std::sin(0.37 * k + step);
-        dyn.solve(rhs, viaCholmod, 2);
         std::unique_ptr<LinearSolver> dense = makeDenseSolver();
         dense->analyze(p);
         ASSERT_TRUE(dense->factorize(dyn.matrixValues()));
-        dense->solve(rhs.data(), viaDense.data(), 2);
-        double worst = 0, scale = 0;
-        for (int k = 0; k < 2 * p.n; ++k) {
-          worst = std::max(worst, std::abs(viaCholmod[k] - viaDense[k]));
-          scale = std::max(scale, std::abs(viaDense[k]));
+        for (int ncols : {1, 2, 3}) {  // 1 and 2: the doorway's own supernodal solve; 3: CHOLMOD's
+          std::vector<double> rhs(ncols * p.n), viaCholmod, viaDense(ncols * p.n);
+          for (int k = 0; k < ncols * p.n; ++k) rhs[k] = std::sin(0.37 * k + step);
+          dyn.solve(rhs, viaCholmod, ncols);
+          dense->solve(rhs.data(), viaDense.data(), ncols);
+          double worst = 0, scale = 0;
+          for (int k = 0; k < ncols * p.n; ++k) {
+            worst = std::max(worst, std::abs(viaCholmod[k] - viaDense[k]));
+            scale = std::max(scale, std::abs(viaDense[k]));
+          }
+          EXPECT_LT(worst, 1e-10 * scale) << dim << "D, " << ordering << ", step " << step << ", " << ncols << " columns";
         }
-        EXPECT_LT(worst, 1e-10 * scale) << dim << "D, " << ordering << ", step " << step;
         dyn.advance(2e-2, e.shearRate);
       }
       EXPECT_GT(dyn.analyses(), 1) << "the pattern changed";

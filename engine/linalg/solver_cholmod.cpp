@@ -2,6 +2,8 @@
 // all right-hand sides solved together on one factor (docs/physics.md §4.3).
 #include <cholmod.h>
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
@@ -47,6 +49,59 @@ PermutedLower permutedLower(const SparsePattern& p, const std::vector<int>& perm
     }
   }
   return m;
+}
+
+// L L^T x = b on a supernodal factor, NC right-hand sides, in place (b[c n + k]). Each supernode's rows of b
+// are gathered into a dense block, solved there column by column and scattered back: the blocks of a 2D or
+// small 3D system are a few columns wide, where CHOLMOD's BLAS call per block costs more than its flops. The
+// same sums as CHOLMOD's solve in another order (round-off only; tests/test_solver.cpp against the dense
+// reference).
+template <int NC>
+void supernodalSolve(const cholmod_factor& f, double* b, std::vector<double>& block) {
+  const int* super = static_cast<const int*>(f.super);
+  const int* pi = static_cast<const int*>(f.pi);
+  const int* px = static_cast<const int*>(f.px);
+  const int* rows = static_cast<const int*>(f.s);
+  const double* lx = static_cast<const double*>(f.x);
+  const int n = static_cast<int>(f.n), nsuper = static_cast<int>(f.nsuper);
+  int tallest = 0;
+  for (int s = 0; s < nsuper; ++s) tallest = std::max(tallest, pi[s + 1] - pi[s]);
+  block.resize(static_cast<std::size_t>(NC) * tallest);
+  for (int s = 0; s < nsuper; ++s) {  // forward, L y = b
+    const int k1 = super[s], nscol = super[s + 1] - k1, nsrow = pi[s + 1] - pi[s];
+    const int* r = rows + pi[s];
+    const double* l = lx + px[s];
+    double* w[NC];
+    for (int c = 0; c < NC; ++c) {
+      w[c] = block.data() + static_cast<std::size_t>(c) * nsrow;
+      for (int i = 0; i < nsrow; ++i) w[c][i] = b[c * n + r[i]];
+    }
+    for (int j = 0; j < nscol; ++j, l += nsrow) {
+      double y[NC];
+      for (int c = 0; c < NC; ++c) y[c] = w[c][j] /= l[j];
+      for (int i = j + 1; i < nsrow; ++i)
+        for (int c = 0; c < NC; ++c) w[c][i] -= l[i] * y[c];
+    }
+    for (int c = 0; c < NC; ++c)
+      for (int i = 0; i < nsrow; ++i) b[c * n + r[i]] = w[c][i];
+  }
+  for (int s = nsuper - 1; s >= 0; --s) {  // backward, L^T x = y
+    const int k1 = super[s], nscol = super[s + 1] - k1, nsrow = pi[s + 1] - pi[s];
+    const int* r = rows + pi[s];
+    double* w[NC];
+    for (int c = 0; c < NC; ++c) {
+      w[c] = block.data() + static_cast<std::size_t>(c) * nsrow;
+      for (int i = 0; i < nsrow; ++i) w[c][i] = b[c * n + r[i]];
+    }
+    for (int j = nscol - 1; j >= 0; --j) {
+      const double* l = lx + px[s] + static_cast<std::size_t>(j) * nsrow;
+      const Eigen::Map<const Eigen::VectorXd> below(l + j + 1, nsrow - j - 1);
+      for (int c = 0; c < NC; ++c)
+        w[c][j] = (w[c][j] - below.dot(Eigen::Map<const Eigen::VectorXd>(w[c] + j + 1, nsrow - j - 1))) / l[j];
+    }
+    for (int c = 0; c < NC; ++c)
+      for (int j = 0; j < nscol; ++j) b[c * n + k1 + j] = w[c][j];
+  }
 }
 
 class CholmodSolver final : public LinearSolver {
@@ -111,6 +166,8 @@ class CholmodSolver final : public LinearSolver {
     c_.method[0].ordering = ordering;
     c_.postorder = postorder;
     if (!l_) throw std::runtime_error("CHOLMOD symbolic analysis failed");
+    const int* natural = static_cast<const int*>(l_->Perm);
+    ownSolve_ = l_->is_super && std::all_of(natural, natural + n, [&](const int& k) { return k == &k - natural; });
   }
 
   bool factorize(const std::vector<double>& values) override {
@@ -128,6 +185,15 @@ class CholmodSolver final : public LinearSolver {
 
   void solve(const double* rhs, double* x, int ncols) override {
     const int n = static_cast<int>(l_->n);
+    if (ownSolve_ && (ncols == 1 || ncols == 2)) {  // C y = b(p) with C = A(p,p) = L L^T; x(p) = y
+      work_.resize(static_cast<std::size_t>(n) * ncols);
+      for (int c = 0; c < ncols; ++c)
+        for (int k = 0; k < n; ++k) work_[c * n + k] = rhs[c * n + perm_[k]];
+      ncols == 1 ? supernodalSolve<1>(*l_, work_.data(), block_) : supernodalSolve<2>(*l_, work_.data(), block_);
+      for (int c = 0; c < ncols; ++c)
+        for (int k = 0; k < n; ++k) x[c * n + perm_[k]] = work_[c * n + k];
+      return;
+    }
     if (!b_ || static_cast<int>(b_->ncol) != ncols) {
       if (b_) cholmod_free_dense(&b_, &c_);
       b_ = cholmod_allocate_dense(n, ncols, n, CHOLMOD_REAL, &c_);
@@ -167,6 +233,7 @@ class CholmodSolver final : public LinearSolver {
     if (lower_) cholmod_free_sparse(&lower_, &c_);
     perm_.clear();
     slot_.clear();
+    ownSolve_ = false;
     if (b_) cholmod_free_dense(&b_, &c_);
     if (x_) cholmod_free_dense(&x_, &c_);
     if (y_) cholmod_free_dense(&y_, &c_);
@@ -178,6 +245,8 @@ class CholmodSolver final : public LinearSolver {
   cholmod_sparse* a_ = nullptr;      // upper triangle: CHOLMOD's own path (simplicial)
   cholmod_sparse* lower_ = nullptr;  // supernodal: A(p,p), lower triangle (analyze)
   std::vector<int> perm_, slot_;     // CHOLMOD's ordering p; position of each upper entry in lower_
+  std::vector<double> work_, block_;  // supernodalSolve's right-hand sides and a supernode's rows of them
+  bool ownSolve_ = false;            // lower_'s factor is supernodal in the natural order: supernodalSolve
   cholmod_factor* l_ = nullptr;
   cholmod_dense *b_ = nullptr, *x_ = nullptr, *y_ = nullptr, *e_ = nullptr;
 };
@@ -193,3 +262,10 @@ std::string cholmodVersion() {
 }
 
 }  // namespace thicket
+
+// CHOLMOD (Debian's build, without NTIMER) reads the clock twice around every BLAS call of a supernodal
+// factorisation, for its statistics alone (Common->CHOLMOD_CPU_*_TIME, which thicket never reads): about
+// 1 100 clock reads a step at 2D N = 500, 7 % of the factorisation on this paravirtualised clock
+// (docs/performance.md). This definition in the program comes before libsuitesparseconfig's in the
+// dynamic lookup, so those statistics read 0; nothing else in CHOLMOD uses the clock.
+extern "C" double SuiteSparse_time(void) { return 0.0; }
