@@ -69,9 +69,10 @@ TEST(Dynamics, StressControlIdentityLfdemSwitches) {
   stressControlRoundTrip<3>(squeezedPacking(2, 100, 0.75, 0.985), m);
 }
 
-// Between records the stress controller asks for the x z entries alone (evaluate(flow, false)): the same
-// shear rate and x z stress, bit for bit, as the whole tensor gives, with lubrication, dashpots, friction,
-// implicit springs and LF_DEM's switches; the other entries are left zero.
+// Between records the stress controller asks for the x z entries alone (evaluate(flow, false)), from the
+// linear functional of the solution built before the solve, from which the shear rate always comes: the
+// same shear rate, and the same x z stress to round-off as the whole tensor gives, with lubrication, dashpots, friction, implicit springs and LF_DEM's switches;
+// the other entries are left zero.
 template <int D>
 void shearOnlyMatchesFull(const Packing& p, const Model& m, double springDt) {
   Dynamics<D> full(p, m, makeCholmodSolver(), 0.3), shear(p, m, makeCholmodSolver(), 0.3);
@@ -82,12 +83,20 @@ void shearOnlyMatchesFull(const Packing& p, const Model& m, double springDt) {
   const FlowControl flow{true, 10.0 / (6 * M_PI), 0};
   const Evaluation a = full.evaluate(flow), b = shear.evaluate(flow, false);
   ASSERT_TRUE(a.ok && b.ok);
-  EXPECT_EQ(a.shearRate, b.shearRate);
-  EXPECT_EQ(a.stress(0, 2), b.stress(0, 2));
-  EXPECT_EQ(a.split.S0(0, 2), b.split.S0(0, 2));
-  EXPECT_EQ(a.split.S1(0, 2), b.split.S1(0, 2));
-  EXPECT_EQ(a.parts.contact.S0(0, 2), b.parts.contact.S0(0, 2));
+  auto near = [](double x, double y, double scale) { EXPECT_NEAR(x, y, 1e-12 * std::abs(scale)); };
+  EXPECT_EQ(a.shearRate, b.shearRate);  // from the functional at every evaluation
+  near(a.stress(0, 2), b.stress(0, 2), a.stress(0, 2));
+  const double s0 = std::abs(a.parts.hydro.S0(0, 2)) + std::abs(a.parts.contact.S0(0, 2));
+  const double s1 = std::abs(a.parts.hydro.S1(0, 2)) + std::abs(a.parts.contact.S1(0, 2));
+  near(a.split.S0(0, 2), b.split.S0(0, 2), s0);
+  near(a.split.S1(0, 2), b.split.S1(0, 2), s1);
+  for (auto part : {&StressParts::hydro, &StressParts::contact}) {
+    near((a.parts.*part).S0(0, 2), (b.parts.*part).S0(0, 2), s0);
+    near((a.parts.*part).S1(0, 2), (b.parts.*part).S1(0, 2), s1);
+  }
+  near(a.parts.solvent1(0, 2), b.parts.solvent1(0, 2), a.parts.solvent1(0, 2));
   EXPECT_NE(a.parts.contact.S0(0, 2), 0.0);  // the packing is squeezed: contacts carry stress
+  EXPECT_NE(a.parts.hydro.S0(0, 2), 0.0);
   EXPECT_NE(a.stress(0, 0), 0.0);
   EXPECT_EQ(b.stress(0, 0), 0.0);
   EXPECT_EQ(b.split.S0(1, 1), 0.0);

@@ -52,11 +52,17 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow, bool fullStress) {
   const int n = packing_.size(), m = D * n;
   assemble();
   auto rightHandSides = [&] {
-    Timers::Scope t(timers_, Region::kContacts);  // contact and lubrication forces, gathered per particle
-    pairWrenches(pairs_, packing_.box, packing_.position, packing_.radius, model_, contactCol_, rateCol_);
-    rhs_.resize(2 * m);
-    gatherRightHandSide<D>(pairs_, contactCol_, n, rhs_.data());
-    gatherRightHandSide<D>(pairs_, rateCol_, n, rhs_.data() + m);
+    {
+      Timers::Scope t(timers_, Region::kContacts);  // contact and lubrication forces, gathered per particle
+      pairWrenches(pairs_, packing_.box, packing_.position, packing_.radius, model_, contactCol_, rateCol_);
+      rhs_.resize(2 * m);
+      gatherRightHandSide<D>(pairs_, contactCol_, n, rhs_.data());
+      gatherRightHandSide<D>(pairs_, rateCol_, n, rhs_.data() + m);
+    }
+    {  // the x z stress as a function of the solution, before there is one
+      Timers::Scope t(timers_, Region::kStress);
+      buildShearFunctional<D>(pairs_, packing_.box, packing_.position, packing_.radius, model_, shear_);
+    }
   };
   // A new factor at every evaluation (the 2D default): the right-hand sides do not depend on it, so they
   // are computed beside the serial factorisation (the same bits; docs/performance.md), which
@@ -97,9 +103,15 @@ Evaluation Dynamics<D>::evaluate(const FlowControl& flow, bool fullStress) {
       Dofs<D>::get(sol_.data() + m + D * i, columns_.uR[i], columns_.wR[i]);
     }
   });
-  ev.split = stressSplit(pairs_, packing_.box, packing_.position, packing_.radius, model_, columns_,
-                         packing_.fraction(), &ev.parts, !fullStress);
-  ev.shearRate = flow.stressControlled ? (flow.stress - ev.split.S0(0, 2)) / ev.split.S1(0, 2) : flow.rate;
+  // The shear rate from the x z functional at every evaluation, records or not, so that the trajectory does
+  // not depend on when records fall (a resumed run repeats the uninterrupted one bit for bit); the records'
+  // whole tensors agree with it to round-off (tests/test_dynamics.cpp).
+  const StressSplit shear = shearStress(shear_, sol_.data(), sol_.data() + m, m, packing_.box, model_,
+                                        packing_.fraction(), fullStress ? nullptr : &ev.parts);
+  ev.split = fullStress ? stressSplit(pairs_, packing_.box, packing_.position, packing_.radius, model_, columns_,
+                                      packing_.fraction(), &ev.parts)
+                        : shear;
+  ev.shearRate = flow.stressControlled ? (flow.stress - shear.S0(0, 2)) / shear.S1(0, 2) : flow.rate;
   ev.stress = ev.split.at(ev.shearRate);
   const Vec3 w = unitShearVorticity();
   const double rate = ev.shearRate;

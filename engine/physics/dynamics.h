@@ -109,6 +109,7 @@ class Dynamics {
   std::vector<double> values_, rhs_, sol_;
   WrenchBuffer contactCol_, rateCol_;
   ColumnVelocities columns_;
+  ShearFunctional shear_;  // the x z stress between records, built beside the factorisation
   std::vector<Vec3> u_, U_, W_;
   struct StepStart {  // the state at X_n kept by the predictor
     std::vector<Vec3> x, U, W, u;

@@ -5,6 +5,7 @@
 
 #include "engine/physics/forces.h"
 #include "engine/physics/hydro.h"
+#include "engine/core/dofs.h"
 #include "engine/core/parallel.h"
 #include "kernels/stresslet.h"
 
@@ -80,23 +81,10 @@ std::pair<PairStress<typename O::T>, PairStress<typename O::T>> sumByOrigin(
   });
 }
 
-}  // namespace
-
-StressSplit stressSplit(const PairSet& p, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a,
-                        const Model& m, const ColumnVelocities& v, double fraction, StressParts* parts, bool shearOnly) {
+// Per unit volume, with the solvent, the parts by origin and their total.
+StressSplit totalStress(StressSplit hydro, StressSplit con, const Box& box, const Model& m, double fraction,
+                        StressParts* parts) {
   const Mat3 E = unitShearStrain();
-  StressSplit hydro, con;
-  if (shearOnly) {  // one pass, the x z entries alone: all that the stress controller reads
-    const auto [h, c] = sumByOrigin<stresslet::ShearEntry>(p, box, x, a, m, v);
-    hydro.S0(0, 2) = hydro.S0(2, 0) = h.S0;
-    hydro.S1(0, 2) = hydro.S1(2, 0) = h.S1;
-    con.S0(0, 2) = con.S0(2, 0) = c.S0;
-    con.S1(0, 2) = con.S1(2, 0) = c.S1;
-  } else {  // one pass: each pair's stresslets go straight into its chunk's sums, in pair order
-    const auto [h, c] = sumByOrigin<stresslet::Whole>(p, box, x, a, m, v);
-    hydro = {h.S0, h.S1};
-    con = {c.S0, c.S1};
-  }
   const double V = box.volume();
   for (StressSplit* s : {&hydro, &con}) {
     s->S0 /= V;
@@ -109,6 +97,146 @@ StressSplit stressSplit(const PairSet& p, const Box& box, const std::vector<Vec3
   total.S0 = hydro.S0 + con.S0;
   total.S1 = hydro.S1 + con.S1 + solvent;
   return total;
+}
+
+}  // namespace
+
+StressSplit stressSplit(const PairSet& p, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a,
+                        const Model& m, const ColumnVelocities& v, double fraction, StressParts* parts) {
+  // one pass: each pair's stresslets go straight into its chunk's sums, in pair order
+  const auto [h, c] = sumByOrigin<stresslet::Whole>(p, box, x, a, m, v);
+  return totalStress({h.S0, h.S1}, {c.S0, c.S1}, box, m, fraction, parts);
+}
+
+namespace {
+
+// The coefficients of one pair's x z stresslet on (u_i, w_i, u_j, w_j), as a wrench (Fi, Ti, Fj, Tj): the
+// same formulas as pairStress<ShearEntry>, differentiated. sym(s, v)_xz = v . sigma(s), sigma(s) = (s_z, 0, s_x)/2.
+Vec3 shearDual(const Vec3& s) { return 0.5 * Vec3(s.z(), 0.0, s.x()); }
+
+struct PairConstants {
+  double hydro1 = 0, contact0 = 0, contact1 = 0;
+};
+
+PairConstants pairShearCoefficients(const PairSet& p, int k, const Box& box, const std::vector<Vec3>& x,
+                                    const std::vector<double>& a, const Model& m, lub::PairWrench& g) {
+  const int i = p.list.first[k], j = p.list.second[k];
+  const Vec3& n = p.normal[k];
+  PairConstants c;
+  g = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  if (p.kind[k] == PairKind::kLubrication) {  // stresslet::velocityStresslet
+    const auto& s = p.scalars[k];
+    const auto f = p.factors[k];
+    const bool tan = m.tangential();
+    const double P = n.x() * n.z();
+    const Vec3 sn = shearDual(n);
+    g.Fi = -f.fX * (s.XG[0] + s.XG[2]) * P * n;
+    g.Fj = -f.fX * (s.XG[1] + s.XG[3]) * P * n;
+    if (tan) {
+      const double* K = m.rotationalYH ? s.YH : s.YM;
+      const Vec3 along = sn - P * n, turn = n.cross(sn);
+      g.Fi -= 2 * f.fY * (s.YG[0] + s.YG[2]) * along;
+      g.Fj -= 2 * f.fY * (s.YG[1] + s.YG[3]) * along;
+      g.Ti = -2 * f.fY * (K[0] + K[2]) * turn;
+      g.Tj = -2 * f.fY * (K[1] + K[3]) * turn;
+    }
+    c.hydro1 = stresslet::strainStresslet<stresslet::ShearEntry>(s, f, n, unitShearStrain(), tan);
+  } else if (p.kind[k] == PairKind::kContact) {  // contact::dashpotForceOnI, its springs at mid-step
+    const lub::ResistanceScalars d = pairResistance(p, k, a, m, 0.5);
+    const Vec3 sr = shearDual(p.rij[k]);
+    const double sn = sr.dot(n);
+    const Vec3 across = sr - sn * n, turn = sr.cross(n);
+    g.Fi = -(d.XA[0] * sn * n + d.YA[0] * across);
+    g.Fj = -(d.XA[1] * sn * n + d.YA[1] * across);
+    g.Ti = -d.YB[0] * turn;
+    g.Tj = -d.YB[2] * turn;
+    const double abar = 0.5 * (a[i] + a[j]);
+    const Vec3 spring = -contact::normalSpringForce(m.kn, abar, p.gap[k]) * n + p.tangential[k];
+    const Vec3 w = unitShearVorticity();
+    const Vec3 uj = unitAffineVelocity(x[j]) + Vec3(p.zOffset[k] * box.lz, 0, 0);
+    c.contact0 = stresslet::contactStress<stresslet::ShearEntry>(p.rij[k], spring);
+    c.contact1 = stresslet::contactStress<stresslet::ShearEntry>(
+        p.rij[k], contact::dashpotForceOnI(d, n, unitAffineVelocity(x[i]), w, uj, w));
+  }
+  return c;
+}
+
+}  // namespace
+
+template <int D>
+void buildShearFunctional(const PairSet& p, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a,
+                          const Model& m, ShearFunctional& f) {
+  f.pairs.resize(p.size());
+  const PairConstants c = orderedReduce(p.size(), kStressChunk, PairConstants{}, [&](int lo, int hi) {
+    PairConstants s;
+    for (int k = lo; k < hi; ++k) {
+      const PairConstants ck = pairShearCoefficients(p, k, box, x, a, m, f.pairs.pair[k]);
+      s.hydro1 += ck.hydro1;
+      s.contact0 += ck.contact0;
+      s.contact1 += ck.contact1;
+    }
+    return s;
+  }, [](PairConstants u, const PairConstants& w) {
+    u.hydro1 += w.hydro1;
+    u.contact0 += w.contact0;
+    u.contact1 += w.contact1;
+    return u;
+  });
+  f.hydro1 = c.hydro1;
+  f.contact0 = c.contact0;
+  f.contact1 = c.contact1;
+  const int n = static_cast<int>(x.size());
+  f.hydro.resize(D * n);
+  f.contact.resize(D * n);
+  parallelFor(0, n, 512, [&](const IndexRange& r) {  // per particle, in its touch list's order, by origin
+    for (int i = r.begin(); i != r.end(); ++i) {
+      Vec3 gu[2] = {Vec3::Zero(), Vec3::Zero()}, gw[2] = {Vec3::Zero(), Vec3::Zero()};
+      for (int t = p.list.touchStart[i]; t < p.list.touchStart[i + 1]; ++t) {
+        const int k = p.list.touch[t];
+        const int o = p.kind[k] == PairKind::kContact;
+        const lub::PairWrench& g = f.pairs.pair[k];
+        const bool first = p.list.first[k] == i;
+        gu[o] += first ? g.Fi : g.Fj;
+        gw[o] += first ? g.Ti : g.Tj;
+      }
+      Dofs<D>::put(f.hydro.data() + D * i, gu[0], gw[0]);
+      Dofs<D>::put(f.contact.data() + D * i, gu[1], gw[1]);
+    }
+  });
+}
+
+template void buildShearFunctional<3>(const PairSet&, const Box&, const std::vector<Vec3>&, const std::vector<double>&,
+                                      const Model&, ShearFunctional&);
+template void buildShearFunctional<6>(const PairSet&, const Box&, const std::vector<Vec3>&, const std::vector<double>&,
+                                      const Model&, ShearFunctional&);
+
+StressSplit shearStress(const ShearFunctional& f, const double* xC, const double* xR, int unknowns, const Box& box,
+                        const Model& m, double fraction, StressParts* parts) {
+  struct Dots {
+    double hC = 0, hR = 0, cC = 0, cR = 0;
+  };
+  const Dots d = orderedReduce(unknowns, kStressChunk * 4, Dots{}, [&](int lo, int hi) {
+    Dots s;
+    for (int q = lo; q < hi; ++q) {
+      s.hC += f.hydro[q] * xC[q];
+      s.hR += f.hydro[q] * xR[q];
+      s.cC += f.contact[q] * xC[q];
+      s.cR += f.contact[q] * xR[q];
+    }
+    return s;
+  }, [](Dots u, const Dots& w) {
+    u.hC += w.hC;
+    u.hR += w.hR;
+    u.cC += w.cC;
+    u.cR += w.cR;
+    return u;
+  });
+  StressSplit hydro, con;
+  hydro.S0(0, 2) = hydro.S0(2, 0) = d.hC;
+  hydro.S1(0, 2) = hydro.S1(2, 0) = f.hydro1 + d.hR;
+  con.S0(0, 2) = con.S0(2, 0) = f.contact0 + d.cC;
+  con.S1(0, 2) = con.S1(2, 0) = f.contact1 + d.cR;
+  return totalStress(hydro, con, box, m, fraction, parts);
 }
 
 }  // namespace thicket

@@ -4,6 +4,7 @@
 #pragma once
 #include <vector>
 
+#include "engine/physics/forces.h"
 #include "engine/physics/pairs.h"
 
 namespace thicket {
@@ -28,10 +29,26 @@ struct ColumnVelocities {
 };
 
 // Per-pair contributions summed over fixed chunks of pairs in parallel, the chunks joined in chunk order
-// (the same bits at any thread count). shearOnly: the x z entries alone (the others zero), which is all the
-// stress controller reads between records (docs/performance.md).
+// (the same bits at any thread count).
 StressSplit stressSplit(const PairSet& pairs, const Box& box, const std::vector<Vec3>& x,
                         const std::vector<double>& a, const Model& m, const ColumnVelocities& v, double fraction,
-                        StressParts* parts = nullptr, bool shearOnly = false);
+                        StressParts* parts = nullptr);
+
+// The x z entries alone, all that the stress controller reads between records. Every pair's stresslet is
+// linear in its particles' velocities, so S0_xz = c0 + g . x_C and S1_xz = c1 + g . x_R, with x_C, x_R the
+// solver's two solution columns and one coefficient vector g (D per particle) per origin; g and the
+// constants need no velocity, so they are built before the solve, beside the factorisation
+// (engine/physics/dynamics.cpp), and the stress after it is four dot products (docs/performance.md).
+struct ShearFunctional {
+  std::vector<double> hydro, contact;               // g by origin, in the solver's unknowns
+  double hydro1 = 0, contact0 = 0, contact1 = 0;    // the constants, summed over pairs (hydro0 is 0)
+  WrenchBuffer pairs;                               // each pair's coefficients, before the gather
+};
+template <int D>
+void buildShearFunctional(const PairSet& pairs, const Box& box, const std::vector<Vec3>& x,
+                          const std::vector<double>& a, const Model& m, ShearFunctional& f);
+// S0 and S1 with their x z entries from f and the columns, the others zero.
+StressSplit shearStress(const ShearFunctional& f, const double* xC, const double* xR, int unknowns, const Box& box,
+                        const Model& m, double fraction, StressParts* parts = nullptr);
 
 }  // namespace thicket
