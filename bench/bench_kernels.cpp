@@ -58,6 +58,32 @@ void StressSum(benchmark::State& st) {
   st.counters["pairs"] = s.size();
 }
 
+// The x z stress functional between records (engine/physics/stress.h): built from the scene's pairs (beside the
+// factorisation in a run), then dotted with two made-up solution columns (after the solve).
+template <int D>
+void ShearFunctionalOf(benchmark::State& st, bool build) {
+  const Packing& p = bench::scenePacking(static_cast<int>(st.range(0)));
+  PairSet s;
+  installPairList(s, buildPairList(p.box, p.position, p.radius, criterion()), p.radius);
+  Model m;
+  updatePairs(s, p.box, p.position, p.radius, m);
+  ShearFunctional f;
+  buildShearFunctional<D>(s, p.box, p.position, p.radius, m, f);
+  std::vector<double> x(2 * D * p.size());
+  for (std::size_t q = 0; q < x.size(); ++q) x[q] = 1e-3 * static_cast<double>(q % 13);
+  for (auto _ : st) {
+    if (build) {
+      buildShearFunctional<D>(s, p.box, p.position, p.radius, m, f);
+      benchmark::DoNotOptimize(f.hydro.data());
+    } else {
+      benchmark::DoNotOptimize(shearStress(f, x.data(), x.data() + D * p.size(), D * p.size(), p.box, m, p.fraction()));
+    }
+  }
+  st.counters["pairs"] = s.size();
+}
+void ShearFunctionalBuild(benchmark::State& st) { st.range(0) == 2 ? ShearFunctionalOf<3>(st, true) : ShearFunctionalOf<6>(st, true); }
+void ShearFunctionalDot(benchmark::State& st) { st.range(0) == 2 ? ShearFunctionalOf<3>(st, false) : ShearFunctionalOf<6>(st, false); }
+
 // Block-Jacobi conjugate gradients (solver.linear = "cg", at the run default tolerance) on the scene's own two
 // right-hand sides.
 template <int D>
@@ -146,6 +172,8 @@ BENCHMARK(PairListBuild) SCENES;
 BENCHMARK(PairUpdate) SCENES;
 BENCHMARK(Assembly) SCENES;
 BENCHMARK(StressSum) SCENES;
+BENCHMARK(ShearFunctionalBuild) SCENES;
+BENCHMARK(ShearFunctionalDot) SCENES;
 BENCHMARK(CholmodAnalyse) SCENES;
 BENCHMARK(CholmodFactorise) SCENES;
 BENCHMARK(CholmodSolve) SCENES;

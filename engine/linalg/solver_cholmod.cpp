@@ -263,9 +263,14 @@ std::string cholmodVersion() {
 
 }  // namespace thicket
 
-// CHOLMOD (Debian's build, without NTIMER) reads the clock twice around every BLAS call of a supernodal
-// factorisation, for its statistics alone (Common->CHOLMOD_CPU_*_TIME, which thicket never reads): about
-// 1 100 clock reads a step at 2D N = 500, 7 % of the factorisation on this paravirtualised clock
-// (docs/performance.md). This definition in the program comes before libsuitesparseconfig's in the
-// dynamic lookup, so those statistics read 0; nothing else in CHOLMOD uses the clock.
+// This program's SuiteSparse_time, which takes the place of libsuitesparseconfig's for libcholmod.
+// - Replaces: SuiteSparse_time, CHOLMOD's clock. The definition in the program wins over the library's at
+//   symbol resolution, as GOMP_parallel does (engine/linalg/openmp_inline.h).
+// - Why: Debian's CHOLMOD is built without NTIMER, so its supernodal factorisation reads the clock twice
+//   around every BLAS call, for statistics alone (Common->CHOLMOD_CPU_*_TIME, which thicket never reads):
+//   about 1 100 reads a step at 2D N = 500, 4 900 an S2 factorisation, 30 ns each on this paravirtualised
+//   clock. Nothing else in CHOLMOD reads it (the GPU path, not built, times itself the same way).
+// - What it does: returns 0, so those statistics read 0.
+// - Gain: the 2D N = 500 factorisation 7 % faster, the whole run 4-5 % (docs/performance.md), the same bits.
+// - If a library update breaks it: CholmodDoorway.StatisticsClockIsSkipped (tests/test_solver.cpp) fails.
 extern "C" double SuiteSparse_time(void) { return 0.0; }

@@ -193,6 +193,7 @@ void buildShearFunctional(const PairSet& p, const Box& box, const std::vector<Ve
       Vec3 gu[2] = {Vec3::Zero(), Vec3::Zero()}, gw[2] = {Vec3::Zero(), Vec3::Zero()};
       for (int t = p.list.touchStart[i]; t < p.list.touchStart[i + 1]; ++t) {
         const int k = p.list.touch[t];
+        if (p.kind[k] == PairKind::kIdle) continue;  // no stresslet: its coefficients are zero
         const int o = p.kind[k] == PairKind::kContact;
         const lub::PairWrench& g = f.pairs.pair[k];
         const bool first = p.list.first[k] == i;
