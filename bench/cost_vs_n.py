@@ -24,7 +24,7 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-AUTO_CG_FROM_2D = 4000  # solver.linear = "auto" in 2D: kConjugateGradientsFrom2D, engine/config/defaults.h
+AUTO_CG_FROM_2D = 7000  # solver.linear = "auto" in 2D: kConjugateGradientsFrom2D, engine/config/defaults.h
 
 
 def auto_rows(rows):

@@ -61,7 +61,7 @@ REFERENCE_STRAIN_FACTOR = 1.5  # the reference's error bar under 5 %: 1.5 strain
 # defaults (kn = 800, implicit springs at disp_max 5e-4 by the stiffness rule, conjugate gradients to 1e-6)
 SCENE_3D = SCENE.replace("dimension = 2\nn = 500\nphi = 0.76\nseed = 7",
                          "dimension = 3\nn = 300\nsize_ratio = 1.4\nphi = 0.55\nseed = 1") + "[analysis]\nrigidity_interval = 0\n"
-RUNS_3D = [  # explicit springs, xi_max 0.25 and the softer kn 200 lost on the 2D frontier and are left out here
+RUNS_3D = [  # the h_min regularisation and the softer kn 200, which lost on the 2D frontier, are left out here
     ("reference (implicit springs, disp_max 2.5e-4)", ["run.disp_max=2.5e-4"]),
     ("implicit springs, disp_max 5e-4 (the default)", []),
     ("implicit springs, disp_max 1e-3", ["run.disp_max=1e-3"]),
@@ -69,6 +69,9 @@ RUNS_3D = [  # explicit springs, xi_max 0.25 and the softer kn 200 lost on the 2
     ("cg tolerance 1e-8", ["solver.cg_tolerance=1e-8"]),
     ("cg tolerance 1e-5", ["solver.cg_tolerance=1e-5"]),
     ("the default on another packing (seed 2: the chaos yardstick)", ["system.seed=2"]),
+    ("explicit springs, disp_max 5e-4", EXP + ["run.disp_max=5e-4"]),
+    ("predictor-corrector, disp_max 1e-3", ["run.integrator=\"predictor-corrector\"", "run.disp_max=1e-3"]),
+    ("xi_max 0.25", ["lubrication.max_gap=0.25"]),
 ]
 REFERENCE_STRAIN_FACTOR_3D = 2.0  # 3D N = 300 fluctuates more than 2D N = 500: 2 strain - 1 of steady state
 

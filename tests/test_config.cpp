@@ -154,8 +154,8 @@ TEST(Config, EveryChoiceRoundTripsThroughItsEnum) {
 // there on and in 3D; a key the user gave stays.
 TEST(Config, AutoLinearSolverFollowsTheDimensionAndN) {
   EXPECT_EQ(sceneFromOverrides({"system.n=2000"}).solver_linear, LinearSolve::kCholesky);
-  EXPECT_EQ(sceneFromOverrides({"system.n=3999"}).solver_linear, LinearSolve::kCholesky);
-  EXPECT_EQ(sceneFromOverrides({"system.n=4000"}).solver_linear, LinearSolve::kCg);
+  EXPECT_EQ(sceneFromOverrides({"system.n=6999"}).solver_linear, LinearSolve::kCholesky);
+  EXPECT_EQ(sceneFromOverrides({"system.n=7000"}).solver_linear, LinearSolve::kCg);
   EXPECT_EQ(sceneFromOverrides({"system.n=32000", "solver.linear=\"cholesky\""}).solver_linear, LinearSolve::kCholesky);
   EXPECT_EQ(sceneFromOverrides({"system.dimension=3", "system.phi=0.5", "system.n=500"}).solver_linear, LinearSolve::kCg);
 }

@@ -55,11 +55,12 @@ constexpr double kSupernodeRelax2D = 1.5, kSupernodeRelax3D = 1.0;
 // (docs/performance.md, the solve's tolerance).
 constexpr double kCgTolerance2D = 1e-8, kCgTolerance3D = 1e-6;
 // 2D from this many particles on, block-Jacobi conjugate gradients (at kCgTolerance2D) instead of Cholesky:
-// on sheared packings (phi = 0.78, mu = 1, sigma/sigma0 = 10; bench/solver_crossover.py) conjugate gradients
-// over Cholesky per step at 2 threads 1.05x at N = 4000 and 0.71x at 8000 (114 iterations a solve), the
-// ratio crossing 1 near 4300; at 1 thread the serial factorisation wins to beyond 8000 (1.60x, 1.54x). The
-// choice cannot follow the thread count (a run's bits would), so it follows the runs that use the cores.
-constexpr long kConjugateGradientsFrom2D = 4000;
+// on sheared packings (phi = 0.78, mu = 1, sigma/sigma0 = 10; bench/solver_crossover.py, quiet machine,
+// thicket 7023e93) conjugate gradients over Cholesky per step at 2 threads 1.41x at N = 4000, 1.10x at 6000
+// and 0.89x at 8000 (114 iterations a solve), the ratio crossing 1 near 6800; at 1 thread the serial
+// factorisation wins to beyond 8000 (1.54x there, 16b0cc3). The choice cannot follow the thread count (a
+// run's bits would), so it follows the runs that use the cores.
+constexpr long kConjugateGradientsFrom2D = 7000;
 
 void resolveDefaults(Scene& s);
 
