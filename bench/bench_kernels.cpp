@@ -39,14 +39,20 @@ void PairUpdate(benchmark::State& st) {
   st.counters["pairs"] = s.size();
 }
 
+// The scene's pairs, listed and updated at the default model.
+PairSet updatedPairs(const Packing& p, const Model& m) {
+  PairSet s;
+  installPairList(s, buildPairList(p.box, p.position, p.radius, criterion()), p.radius);
+  updatePairs(s, p.box, p.position, p.radius, m);
+  return s;
+}
+
 // The stress split (engine/physics/stress.cpp) over the scene's pairs, with made-up column velocities (the cost
 // does not depend on their values).
 void StressSum(benchmark::State& st) {
   const Packing& p = bench::scenePacking(static_cast<int>(st.range(0)));
-  PairSet s;
-  installPairList(s, buildPairList(p.box, p.position, p.radius, criterion()), p.radius);
-  Model m;
-  updatePairs(s, p.box, p.position, p.radius, m);
+  const Model m;
+  const PairSet s = updatedPairs(p, m);
   ColumnVelocities v;
   v.resize(p.size());
   for (int i = 0; i < p.size(); ++i) {
@@ -63,10 +69,8 @@ void StressSum(benchmark::State& st) {
 template <int D>
 void ShearFunctionalOf(benchmark::State& st, bool build) {
   const Packing& p = bench::scenePacking(static_cast<int>(st.range(0)));
-  PairSet s;
-  installPairList(s, buildPairList(p.box, p.position, p.radius, criterion()), p.radius);
-  Model m;
-  updatePairs(s, p.box, p.position, p.radius, m);
+  const Model m;
+  const PairSet s = updatedPairs(p, m);
   ShearFunctional f;
   buildShearFunctional<D>(s, p.box, p.position, p.radius, m, f);
   std::vector<double> x(2 * D * p.size());
