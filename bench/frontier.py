@@ -102,7 +102,7 @@ def pareto(points):
     return front
 
 
-def plot(out, rows, title=None):
+def plot(out, rows, title=None, scene="2D N = 500, φ = 0.76"):
     """Signed deviation from the reference against cost, one panel each for eta_r and chi: every run a
     numbered marker (the legend beside the panels names it), its bar its error combined with the
     reference's, the reference's own error bar a grey band, and the frontier (the runs that no other beats
@@ -140,7 +140,7 @@ def plot(out, rows, title=None):
     fig.legend([Patch(color="0.88"), Line2D([], [], color="black", lw=1.3)] + [handles[k] for k in sorted(handles)],
                ["reference error bar", "frontier"] + [f"{k}: {rows[k]['name']}" for k in sorted(handles)],
                loc="center right", fontsize=8, frameon=False)
-    fig.suptitle(title or f"2D N = 500, φ = 0.76, μ = 1, σ/σ0 = 10: reference "
+    fig.suptitle(title or f"{scene}, μ = 1, σ/σ0 = 10, kn = 800: reference "
                  f"({float(ref['cpu_per_strain']):.0f} CPU s/strain) η_r = {float(ref['eta_r']):.1f} ± "
                  f"{float(ref['eta_r_err']):.1f}, χ = {float(ref['chi']):.4f} ± {float(ref['chi_err']):.4f}")
     fig.tight_layout(rect=(0, 0, 0.72, 1))
@@ -225,7 +225,7 @@ def main():
     for r in rows:
         print(f"{r['name']:<46} {r['status']:<10} eta_r {float(r['eta_r']):8.2f} +- {float(r['eta_r_err']):6.2f}  chi "
               f"{float(r['chi']):.4f} +- {float(r['chi_err']):.4f}  cpu/strain {float(r['cpu_per_strain']):7.1f} s  steps {r['steps']}")
-    plot(a.out, rows, a.title)
+    plot(a.out, rows, a.title, "3D N = 300, φ = 0.55" if a.dimension == 3 else "2D N = 500, φ = 0.76")
     print(f"wrote {path} and {a.out}/frontier.png")
 
 
