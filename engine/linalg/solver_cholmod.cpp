@@ -166,8 +166,9 @@ class CholmodSolver final : public LinearSolver {
     c_.method[0].ordering = ordering;
     c_.postorder = postorder;
     if (!l_) throw std::runtime_error("CHOLMOD symbolic analysis failed");
-    const int* natural = static_cast<const int*>(l_->Perm);
-    ownSolve_ = l_->is_super && std::all_of(natural, natural + n, [&](const int& k) { return k == &k - natural; });
+    const int* order = static_cast<const int*>(l_->Perm);
+    ownSolve_ = l_->is_super;  // and the order natural, as asked
+    for (int k = 0; k < n; ++k) ownSolve_ = ownSolve_ && order[k] == k;
   }
 
   bool factorize(const std::vector<double>& values) override {
@@ -271,6 +272,6 @@ std::string cholmodVersion() {
 //   about 1 100 reads a step at 2D N = 500, 4 900 an S2 factorisation, 30 ns each on this paravirtualised
 //   clock. Nothing else in CHOLMOD reads it (the GPU path, not built, times itself the same way).
 // - What it does: returns 0, so those statistics read 0.
-// - Gain: the 2D N = 500 factorisation 7 % faster, the whole run 4-5 % (docs/performance.md), the same bits.
+// - Gain: the 2D N = 500 factorisation 6-7 % faster, the whole run 3.7 % (docs/performance.md), the same bits.
 // - If a library update breaks it: CholmodDoorway.StatisticsClockIsSkipped (tests/test_solver.cpp) fails.
 extern "C" double SuiteSparse_time(void) { return 0.0; }

@@ -17,21 +17,15 @@ constexpr int kStressChunk = 1024;
 
 namespace {
 
-// The stresslets of listed pair k: S0 from the contact column (and the springs), S1 per unit rate.
-// O = stresslet::Whole: the whole tensors; stresslet::ShearEntry: their x z entries alone (the same formulas).
-template <class T>
-struct PairStress {
-  T S0, S1;
-};
-
-template <class O>
-PairStress<typename O::T> pairStress(const PairSet& p, int k, const Box& box, const std::vector<Vec3>& x,
-                                     const std::vector<double>& a, const Model& m, const ColumnVelocities& v) {
+// The stresslets of listed pair k, whole tensors: S0 from the contact column (and the springs), S1 per unit rate.
+StressSplit pairStress(const PairSet& p, int k, const Box& box, const std::vector<Vec3>& x,
+                       const std::vector<double>& a, const Model& m, const ColumnVelocities& v) {
+  using O = stresslet::Whole;
   const Mat3 E = unitShearStrain();
   const Vec3 w = unitShearVorticity();
   const int i = p.list.first[k], j = p.list.second[k];
   const Vec3& n = p.normal[k];
-  PairStress<typename O::T> s{O::zero(), O::zero()};
+  StressSplit s;
   if (p.kind[k] == PairKind::kLubrication) {
     const auto& g = p.scalars[k];
     const auto f = p.factors[k];
@@ -56,18 +50,14 @@ PairStress<typename O::T> pairStress(const PairSet& p, int k, const Box& box, co
 }
 
 // Sums over fixed chunks of pairs in chunk order (the same bits at any thread count), by origin.
-template <class O>
-std::pair<PairStress<typename O::T>, PairStress<typename O::T>> sumByOrigin(
-    const PairSet& p, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a, const Model& m,
-    const ColumnVelocities& v) {
-  using S = PairStress<typename O::T>;
-  using Sums = std::pair<S, S>;  // hydrodynamic, contact
-  const Sums none{{O::zero(), O::zero()}, {O::zero(), O::zero()}};
-  return orderedReduce(p.size(), kStressChunk, none, [&](int lo, int hi) {
-    Sums c = none;
+std::pair<StressSplit, StressSplit> sumByOrigin(const PairSet& p, const Box& box, const std::vector<Vec3>& x,
+                                                const std::vector<double>& a, const Model& m, const ColumnVelocities& v) {
+  using Sums = std::pair<StressSplit, StressSplit>;  // hydrodynamic, contact
+  return orderedReduce(p.size(), kStressChunk, Sums{}, [&](int lo, int hi) {
+    Sums c;
     for (int k = lo; k < hi; ++k) {
-      const S s = pairStress<O>(p, k, box, x, a, m, v);
-      S& into = p.kind[k] == PairKind::kContact ? c.second : c.first;
+      const StressSplit s = pairStress(p, k, box, x, a, m, v);
+      StressSplit& into = p.kind[k] == PairKind::kContact ? c.second : c.first;
       into.S0 += s.S0;
       into.S1 += s.S1;
     }
@@ -104,14 +94,14 @@ StressSplit totalStress(StressSplit hydro, StressSplit con, const Box& box, cons
 StressSplit stressSplit(const PairSet& p, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a,
                         const Model& m, const ColumnVelocities& v, double fraction, StressParts* parts) {
   // one pass: each pair's stresslets go straight into its chunk's sums, in pair order
-  const auto [h, c] = sumByOrigin<stresslet::Whole>(p, box, x, a, m, v);
-  return totalStress({h.S0, h.S1}, {c.S0, c.S1}, box, m, fraction, parts);
+  const auto [h, c] = sumByOrigin(p, box, x, a, m, v);
+  return totalStress(h, c, box, m, fraction, parts);
 }
 
 namespace {
 
 // The coefficients of one pair's x z stresslet on (u_i, w_i, u_j, w_j), as a wrench (Fi, Ti, Fj, Tj): the
-// same formulas as pairStress<ShearEntry>, differentiated. sym(s, v)_xz = v . sigma(s), sigma(s) = (s_z, 0, s_x)/2.
+// x z entries of pairStress's formulas, differentiated. sym(s, v)_xz = v . sigma(s), sigma(s) = (s_z, 0, s_x)/2.
 Vec3 shearDual(const Vec3& s) { return 0.5 * Vec3(s.z(), 0.0, s.x()); }
 
 struct PairConstants {
