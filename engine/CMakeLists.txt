@@ -16,7 +16,7 @@ set(linalg_SOURCES linalg/allocator.cpp linalg/block_jacobi.cpp linalg/openmp_in
   linalg/solver_cholmod.cpp linalg/solver_dense.cpp)
 set(physics_SOURCES physics/pair_list_keeper.cpp physics/velocity_solver.cpp physics/dynamics.cpp physics/forces.cpp physics/hydro.cpp physics/neighbors.cpp
   physics/packing_generator.cpp physics/pairs.cpp physics/spatial_order.cpp physics/stress.cpp)
-set(analysis_SOURCES analysis/analyzer.cpp analysis/collapse_fit.cpp analysis/pebble_game.cpp
+set(analysis_SOURCES analysis/analyzer.cpp analysis/collapse_fit.cpp analysis/flow_watch.cpp analysis/pebble_game.cpp
   analysis/steady_state.cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/jamming_table.cpp)
 set(io_SOURCES io/atomic_file.cpp io/h5_repair.cpp io/run_lock.cpp io/checkpoint.cpp io/contact_list_io.cpp io/h5_reader.cpp io/h5_writer.cpp io/lfdem_output.cpp
   io/packing_io.cpp)

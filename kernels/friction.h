@@ -50,6 +50,16 @@ inline TangentialResult frictionLaw(const Parameters& p, Vec3 stretch, const Vec
   return {stretch, ft, contact::kLocked};
 }
 
+// The label a sliding contact gets when the law is applied once more to its capped spring force ft, as
+// LF_DEM does in the zero-length step before it writes its output files (docs/physics-choices.md): sliding
+// when |ft|^2 exceeds the squared cap, locked otherwise; which one is decided by round-off.
+inline int reappliedState(const Parameters& p, const Vec3& ft, double fn) {
+  if (p.law == Law::kCriticalLoad && fn < p.f0) return contact::kFrictionless;
+  const double load = p.law == Law::kCriticalLoad && p.cap == Cap::kMuFnMinusF0 ? fn - p.f0 : fn;
+  const double cap = p.mu * (load > 0 ? load : 0.0);
+  return ft.squaredNorm() > cap * cap ? contact::kSliding : contact::kLocked;
+}
+
 // Torques on i and j from a tangential force ft on i at the contact point: T_i = a_i n x ft, T_j = a_j n x ft
 // (same sign for both; docs/physics.md §3.5).
 inline void contactTorques(const Vec3& n, double ai, double aj, const Vec3& ft, Vec3& Ti, Vec3& Tj) {

@@ -196,59 +196,107 @@ TEST(Run, RegressionAgainstStoredNumbers) {
   EXPECT_GE(checked, 3);
 }
 
-// The step rule (docs/physics.md §4.7): disp_max over the largest speed, strain per step at most disp_max,
+// The step rule (docs/physics.md §4.7, §7): disp_max over the largest speed, strain per step at most disp_max,
 // run.dt_max, the landing on the next output strain; under stress control a non-positive rate divides
-// disp_max by 1.1 and stops the run as jammed below 1e-6; a step below run.dt_min stops it; with implicit
-// springs the step never exceeds the one the springs were linearised over.
-TEST(StepControl, AdaptiveStepJammingCollapseLandingAndSprings) {
+// disp_max by 1.1 down to 1e-3 of the scene's and a positive one restores it, without ever stopping the run;
+// a step below run.dt_min stops it; with implicit springs the step never exceeds the one the springs were
+// linearised over, nor (run.step_cap) disp_max over the mean rate or 1e4 contact times.
+TEST(StepControl, AdaptiveStepNegativeRatesCollapseLandingAndSprings) {
   EXPECT_DOUBLE_EQ(adaptiveStep(1e-3, 2.0, 0.5, 0.1), 5e-4);     // the speed sets it
   EXPECT_DOUBLE_EQ(adaptiveStep(1e-3, 0.1, 0.0, 10.0), 1e-4);    // strain per step at most disp_max
   EXPECT_DOUBLE_EQ(adaptiveStep(1e-3, 0.0, 0.0, 0.0), 1e-3);     // nothing moves
-  Scene s = sceneFromOverrides({});
+  Scene s = sceneFromOverrides({"contact.springs=\"explicit\""});
   LoopState L;
-  L.dispMax = 1e-3;
+  L.dispMax = L.sceneDispMax = 1e-3;
   const StepControl control(s);
-  StepChoice c = control.choose(L, 1.0, 2.0, 0.0, 0.0, 1.0, 0.0);
+  StepChoice c = control.choose(L, {1.0, 2.0, 0.0, 0.0, 0.0, 1.0, 1e3});
   ASSERT_TRUE(c.ok);
   EXPECT_DOUBLE_EQ(c.dt, 5e-4);
-  c = control.choose(L, 1.0, 2.0, 0.0, 0.9998, 1.0, 0.0);  // lands on the output strain 1.0
+  c = control.choose(L, {1.0, 2.0, 0.0, 0.0, 0.9998, 1.0, 1e3});  // lands on the output strain 1.0
   EXPECT_NEAR(c.dt, 2e-4, 1e-15);
-  int reductions = 0;
-  for (; reductions < 200; ++reductions) {
-    c = control.choose(L, -1.0, 2.0, 0.0, 0.0, 1.0, 0.0);
-    if (!c.ok) break;
+  // 200 negative evaluations in a row at the same time: disp_max falls to its floor, the run goes on
+  double negativeTime = 0;
+  for (int k = 0; k < 200; ++k) {
+    c = control.choose(L, {-1.0, 2.0, 0.0, 0.0, 0.0, 1.0, 1e3});
+    ASSERT_TRUE(c.ok) << k << ": " << c.reason;
+    negativeTime += std::max(1e-3 * std::pow(1.1, -(k + 1)), 1e-6) / 2;
   }
-  EXPECT_EQ(c.stop, RunStatus::kJammed);
-  EXPECT_EQ(reductions + 1, static_cast<int>(std::ceil(std::log(1e-3 / 1e-6) / std::log(1.1))));
+  EXPECT_DOUBLE_EQ(L.dispMax, 1e-6);
+  EXPECT_EQ(L.watch.negativeEvaluations, 200);
+  EXPECT_NEAR(L.watch.negativeTime, negativeTime, 1e-15);
+  c = control.choose(L, {1.0, 2.0, 0.0, 0.0, 0.0, 1.0, 1e3});  // positive again: the scene's step is back
+  EXPECT_DOUBLE_EQ(L.dispMax, 1e-3);
+  EXPECT_DOUBLE_EQ(c.dt, 5e-4);
   Scene tiny = sceneFromOverrides({"run.dt_min=1e-3"});
   LoopState M;
-  M.dispMax = 1e-3;
-  c = StepControl(tiny).choose(M, 1.0, 10.0, 0.0, 0.0, 1.0, 0.0);
+  M.dispMax = M.sceneDispMax = 1e-3;
+  c = StepControl(tiny).choose(M, {1.0, 10.0, 0.0, 0.0, 0.0, 1.0, 1e3});
   EXPECT_FALSE(c.ok);
   EXPECT_EQ(c.stop, RunStatus::kTimestepCollapse);
   Scene springs = sceneFromOverrides({"contact.springs=\"implicit\"", "run.dt_max=1e-2"});
   LoopState P;
-  P.dispMax = 1e-3;
+  P.dispMax = P.sceneDispMax = 1e-3;
   const StepControl implicitControl(springs);
-  c = implicitControl.choose(P, 0.01, 0.5, 0.0, 0.0, 10.0, 0.0);  // first step: linearised over nothing yet
+  c = implicitControl.choose(P, {0.01, 0.5, 0.0, 0.0, 0.0, 10.0, 1e3});  // first step: linearised over nothing yet
   EXPECT_DOUBLE_EQ(c.dt, 2e-3);
   EXPECT_DOUBLE_EQ(P.springDt, 2e-3);
-  c = implicitControl.choose(P, 0.01, 0.1, 0.0, 0.0, 10.0, 0.0);  // the rule allows 1e-2, the springs 2e-3
+  c = implicitControl.choose(P, {0.01, 0.1, 0.0, 0.0, 0.0, 10.0, 1e3});  // the rule allows 1e-2, the springs 2e-3
   EXPECT_DOUBLE_EQ(c.dt, 2e-3);
   EXPECT_DOUBLE_EQ(P.springDt, 1e-2);
-  // a flow that stops with a positive rate: speeds and rate near zero make the step huge, and implicit
-  // springs linearised over it would swamp the matrix, so the run stops as jammed
-  Scene stopping = sceneFromOverrides({"contact.springs=\"implicit\""});
+  // a slow spell: speeds and rate near zero would make the step huge; the cap holds it at disp_max over the
+  // mean rate (strain 1 over time 10: 1e-2), then at 1e4 contact times (kn = 1e7: 1e-3)
+  Scene slow = sceneFromOverrides({"contact.springs=\"implicit\""});
   LoopState S;
-  S.dispMax = 1e-3;
-  const StepControl stoppingControl(stopping);
-  c = stoppingControl.choose(S, 1e-12, 1e-15, 0.0, 0.0, 10.0, 8e4);
-  EXPECT_FALSE(c.ok);
-  EXPECT_EQ(c.stop, RunStatus::kJammed);
-  EXPECT_NE(c.reason.find("the flow stopped"), std::string::npos) << c.reason;
-  c = stoppingControl.choose(S, 0.1, 5.0, 0.0, 0.0, 10.0, 8e4);  // a flowing step at that stiffness: kn dt 16
-  EXPECT_TRUE(c.ok);
-  EXPECT_DOUBLE_EQ(c.dt, 2e-4);
+  S.dispMax = S.sceneDispMax = 1e-3;
+  const StepControl slowControl(slow);
+  ASSERT_TRUE(slowControl.choose(S, {0.1, 1.0, 0.0, 0.0, 0.0, 10.0, 1e3}).ok);
+  c = slowControl.choose(S, {1e-12, 1e-15, 0.0, 10.0, 1.0, 10.0, 1e3});
+  ASSERT_TRUE(c.ok) << c.reason;
+  EXPECT_DOUBLE_EQ(S.springDt, 1e-2);
+  c = slowControl.choose(S, {1e-12, 1e-15, 0.0, 10.0, 1.0, 10.0, 1e7});
+  EXPECT_DOUBLE_EQ(S.springDt, 1e-3);
+  Scene uncapped = sceneFromOverrides({"contact.springs=\"implicit\"", "run.step_cap=false"});
+  LoopState U = S;
+  c = StepControl(uncapped).choose(U, {1e-12, 1e-15, 0.0, 10.0, 1.0, 10.0, 1e7});
+  EXPECT_DOUBLE_EQ(U.springDt, 1e-3 / 1e-12);  // the adaptive rule alone
+}
+
+// The stopped-flow rule (docs/physics.md §7) on synthetic strain histories: a steady flow, one with
+// negative-rate excursions and a slow spell all pass; a flow whose strain stops advancing is stopped within
+// twice the time it had flowed; a flow that never advanced stops after two shortest windows.
+TEST(StoppedFlowRule, PassesExcursionsAndSlowSpellsAndStopsAStoppedFlow) {
+  const StoppedFlowRule rule(1.0);
+  auto runUntilStopped = [&](auto strainOf, double tEnd, double dt) {
+    FlowWatch w;
+    for (double t = 0; t <= tEnd; t += dt) {
+      rule.add(w, t, strainOf(t));
+      if (rule.verdict(w).stopped) return t;
+    }
+    return -1.0;
+  };
+  EXPECT_LT(runUntilStopped([](double t) { return 0.02 * t; }, 1000, 0.05), 0);  // steady
+  // a rate of 0.02 with excursions to -0.005 a fifth of the time, spells shorter than the shortest window
+  EXPECT_LT(runUntilStopped([](double t) { return 0.02 * t + 0.008 * std::sin(M_PI * t); }, 1000, 0.01), 0);
+  // a slow spell at a tenth of the rate over 40 time units (0.8 strain at the mean rate)
+  EXPECT_LT(runUntilStopped([](double t) { return t < 100 ? 0.02 * t : t < 140 ? 2 + 0.002 * (t - 100) : 2.08 + 0.02 * (t - 140); },
+                            1000, 0.05),
+            0);
+  // a flow that creeps to strain 0.03 with time constant 1: stopped once the second half of its time
+  // advanced 1 % of the first, exp(-t/2) = 0.01 at t = 9.2
+  const double stop = runUntilStopped([](double t) { return 0.03 * (1 - std::exp(-t)); }, 100, 0.01);
+  EXPECT_NEAR(stop, 2 * std::log(100.0), 0.05);
+  // a long flow that stops at strain 50 (time 2500): stopped within the time the mean flow takes for one strain
+  const double late = runUntilStopped([](double t) { return 0.02 * std::min(t, 2500.0); }, 1e4, 0.05);
+  EXPECT_GT(late, 2500.0);
+  EXPECT_LT(late, 2500.0 + 1.0 / 0.02 + 1);
+  // never advanced (creeps backward): stopped after two shortest windows
+  const double never = runUntilStopped([](double t) { return -1e-4 * t; }, 10, 0.01);
+  EXPECT_NEAR(never, 2.0, 0.011);
+  // the memory stays small
+  FlowWatch w;
+  for (double t = 0; t < 1e4; t += 0.01) rule.add(w, t, 0.02 * t);
+  EXPECT_LT(w.time.size(), 3u * StoppedFlowRule::kSamples);
+  EXPECT_DOUBLE_EQ(w.time.front(), 0.0);
 }
 
 // A run puts back the SIGINT and SIGTERM handlers the process had before it.

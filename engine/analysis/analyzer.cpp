@@ -106,6 +106,20 @@ ZAverage zAverageOf(const std::string& name) {
   throw InputError("analysis.z_average: '" + name + "' is not one of \"all\", \"contacting\", \"non_rattler\"");
 }
 
+ContactLabels contactLabelsOf(const std::string& name) {
+  if (name == "law") return ContactLabels::kLaw;
+  if (name == "lfdem_output") return ContactLabels::kLfdemOutput;
+  throw InputError("analysis.labels: '" + name + "' is not one of \"law\", \"lfdem_output\"");
+}
+
+std::vector<int> lfdemOutputStates(const std::vector<int>& state, const std::vector<double>& fn,
+                                   const std::vector<Vec3>& ft, const friction::Parameters& law) {
+  std::vector<int> out = state;
+  for (std::size_t k = 0; k < out.size(); ++k)
+    if (out[k] == contact::kSliding) out[k] = friction::reappliedState(law, ft[k], fn[k]);
+  return out;
+}
+
 ZCounts deriveCounts(int particles, int frictionless, int locked, int sliding, const CensusOptions& o) {
   ZCounts c;
   c.particles = particles;

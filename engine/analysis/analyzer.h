@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "engine/physics/pairs.h"
+#include "kernels/friction.h"
 
 namespace thicket {
 
@@ -43,6 +44,18 @@ enum class ZAverage { kAll = 0, kContacting = 1, kNonRattler = 2 };
 constexpr int kZAverages = 3;
 const char* zAverageName(ZAverage a);        // "all", "contacting", "non_rattler"
 ZAverage zAverageOf(const std::string& name);  // throws InputError
+
+// Which contact labels the census and the pebble game read (analysis.labels, docs/analysis.md §1):
+//   law:          the state the friction law gave each contact at that step (the default);
+//   lfdem_output: LF_DEM's output files' labels: each sliding contact relabelled by applying the law once
+//                 more to its capped spring force (friction::reappliedState).
+enum class ContactLabels { kLaw = 0, kLfdemOutput = 1 };
+ContactLabels contactLabelsOf(const std::string& name);  // throws InputError
+
+// The states with every sliding contact (state 3) relabelled as LF_DEM's output writes it; fn[k] the normal
+// spring force, ft[k] the tangential spring force of contact k.
+std::vector<int> lfdemOutputStates(const std::vector<int>& state, const std::vector<double>& fn,
+                                   const std::vector<Vec3>& ft, const friction::Parameters& law);
 
 struct CensusOptions {
   ChiWeights weights;

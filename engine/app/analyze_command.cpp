@@ -164,6 +164,21 @@ int analyzeRun(FinishedRun r, const Scene& s, const std::string& outDir, const s
   const CensusOptions options{chiWeightsOf(s), s.sliding_is_locked, zAverageOf(choiceText(s, "analysis.z_average")),
                               static_cast<int>(s.rattler_contacts)};
   std::vector<ContactCensus> census;
+  if (contactLabelsOf(choiceText(s, "analysis.labels")) == ContactLabels::kLfdemOutput) {
+    if (r.code == "LF_DEM") {
+      std::fprintf(stderr, "note: analysis.labels = \"lfdem_output\": an LF_DEM run's int_ files already carry those labels\n");
+    } else {
+      if (r.networks.empty() || r.networks.front().normalForce.empty())
+        throw InputError(r.source + ": analysis.labels = \"lfdem_output\" needs the contact snapshots of traj.h5 "
+                         "(output.snapshot_interval), with their forces");
+      const friction::Parameters law = modelOf(s).frictionLaw;
+      for (ContactNetwork& n : r.networks) n.state = lfdemOutputStates(n.state, n.normalForce, n.tangentialForce, law);
+      r.counts.clear();  // the streamed counts were taken with the law's labels: count the snapshots
+      r.step.clear();
+      r.time.clear();
+      r.strain.clear();
+    }
+  }
   if (!r.counts.empty()) {
     for (const auto& c : r.counts) {
       ZCounts by[kZAverages];

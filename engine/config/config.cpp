@@ -21,7 +21,7 @@ using Member = std::variant<long Scene::*, double Scene::*, bool Scene::*, std::
                             Control Scene::*, FrictionLawChoice Scene::*, FrictionCap Scene::*, KnScaling Scene::*,
                             Springs Scene::*, LubricationChoice Scene::*, Preset Scene::*, RotationalStresslet Scene::*,
                             Integrator Scene::*, ParticleOrder Scene::*, SolverMethod Scene::*, SolverOrdering Scene::*,
-                            LinearSolve Scene::*, ZAverageChoice Scene::*, ScheduleKind Scene::*>;
+                            LinearSolve Scene::*, ZAverageChoice Scene::*, LabelsChoice Scene::*, ScheduleKind Scene::*>;
 
 // The range a numeric key must lie in whatever the other keys say (the checks that depend on other keys are
 // validateScene's). Open bounds exclude the value; a missing bound is NaN.
@@ -82,6 +82,7 @@ const std::vector<KeyInfo>& keyTable() {
       {"run.disp_max", &Scene::disp_max, {}, between(0, 1, true, true)},
       {"run.dt_max", &Scene::dt_max, {}},
       {"run.dt_min", &Scene::dt_min, {}},
+      {"run.step_cap", &Scene::step_cap, {}},
       {"run.overlap_limit", &Scene::overlap_limit, {}, between(0, 2, true, true)},
       {"run.pair_skin", &Scene::pair_skin, {}, atMost(5, "negative: the default for the dimension")},
       {"run.particle_order", &Scene::particle_order, {"spatial", "input"}},
@@ -96,6 +97,7 @@ const std::vector<KeyInfo>& keyTable() {
       {"analysis.beta", &Scene::beta, {}},
       {"analysis.sliding_is_locked", &Scene::sliding_is_locked, {}},
       {"analysis.z_average", &Scene::z_average, {"all", "contacting", "non_rattler"}},
+      {"analysis.labels", &Scene::labels, {"law", "lfdem_output"}},
       {"analysis.rattler_contacts", &Scene::rattler_contacts, {}, between(1, 12, false, false, "a particle with fewer contacts is a rattler; 2 by default")},
       {"analysis.rigidity_interval", &Scene::rigidity_interval, {}, atLeast(0, "0: off")},
       {"output.schedule", &Scene::schedule, {"strain", "steps", "log"}},

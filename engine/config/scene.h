@@ -24,6 +24,7 @@ enum class SolverMethod { kSupernodal, kSimplicial, kAuto };
 enum class SolverOrdering { kAuto, kDefault, kAmd, kMetis, kNesdis };
 enum class LinearSolve { kAuto, kCholesky, kCg };
 enum class ZAverageChoice { kAll, kContacting, kNonRattler };
+enum class LabelsChoice { kLaw, kLfdemOutput };
 enum class ScheduleKind { kStrain, kSteps, kLog };
 
 struct Scene {
@@ -71,6 +72,7 @@ struct Scene {
   double disp_max = 1e-3;
   double dt_max = -1.0;            // <= 0: off
   double dt_min = 1e-12;           // a smaller step stops the run (timestep_collapse); <= 0: off
+  bool step_cap = true;            // implicit springs: the step bounded by the mean rate and the contact time
   double overlap_limit = 0.2;      // an overlap beyond this (units of abar) stops the run (status 2)
   double pair_skin = -1.0;         // pair-list skin (units of a); < 0: 0.2 in 2D, 0.1 in 3D (docs/performance.md)
   ParticleOrder particle_order = ParticleOrder::kSpatial;  // renumbered along a Morton curve at the start, or input
@@ -92,6 +94,7 @@ struct Scene {
   double alpha = -1.0;             // > 0: fixed alpha; else 1/(2d)
   double beta = -1.0;              // > 0: fixed beta; else 1/Z_J(mu) from the table
   bool sliding_is_locked = false;  // count sliding contacts (state 3) as locked (the paper's Fig. S1B)
+  LabelsChoice labels = LabelsChoice::kLaw;  // contact labels of the census: "law" or "lfdem_output" (docs/analysis.md §1)
   ZAverageChoice z_average = ZAverageChoice::kNonRattler;  // particles Z is averaged over: "all", "contacting", "non_rattler"
                                    // (docs/physics-choices.md); every average is streamed to rheo.h5
   long rattler_contacts = 2;       // non_rattler: fewer contacts than this (any class) make a rattler

@@ -56,6 +56,10 @@ void fields(Io& io, C& c) {
   io.real("loop", "scene_disp_max", L.sceneDispMax);
   io.real("loop", "spring_dt", L.springDt);
   for (const auto& [name, series] : kHistory) io.reals("loop", name, L.hist.*series);
+  io.reals("loop", "watch_time", L.watch.time);
+  io.reals("loop", "watch_strain", L.watch.strain);
+  io.integer("loop", "negative_evaluations", L.watch.negativeEvaluations);
+  io.real("loop", "negative_time", L.watch.negativeTime);
   auto& D = c.dyn;
   io.integer("dynamics", "dimension", D.packing.dimension);
   io.box("dynamics", "box", D.packing.box);
@@ -256,6 +260,7 @@ void checkConsistent(const Checkpoint& c, const std::string& path) {
                      p.tangential.size() == np && p.gap.size() == np && p.zOffset.size() == np &&
                      p.state.size() == np && p.kind.size() == np && p.factors.size() == np &&
                      p.resistance.size() == np && c.loop.hist.time.size() == c.loop.hist.strain.size() &&
+                     c.loop.watch.time.size() == c.loop.watch.strain.size() &&
                      D.lookahead.steps >= 0 && (D.solution.empty() || (n > 0 && D.solution.size() % (2 * n) == 0)) &&
                      (D.lookahead.steps == 0 || (D.lookahead.x.size() == n && D.lookahead.drift.size() == n));
   bool indices = true;

@@ -6,11 +6,12 @@
 #include <vector>
 
 #include "engine/physics/dynamics_state.h"
+#include "engine/analysis/flow_watch.h"
 #include "engine/analysis/steady_state.h"
 
 namespace thicket {
 
-constexpr int kCheckpointVersion = 9;  // the only version read; another is refused with a message
+constexpr int kCheckpointVersion = 10;  // the only version read; another is refused with a message
 
 struct LoopState {
   long step = 0;
@@ -21,6 +22,7 @@ struct LoopState {
   long records = 0, snapshots = 0, rigidityRecords = 0;
   double nextRigidity = -1;  // < 0: at the first record
   History hist;
+  FlowWatch watch;           // stress control: the stopped-flow criterion's samples and the negative-rate count
 };
 
 struct Checkpoint {

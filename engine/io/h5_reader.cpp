@@ -127,6 +127,13 @@ std::vector<ContactNetwork> readContactNetworks(const std::string& path, int* pa
       c.i = readAll<int>(g, "i", H5T_NATIVE_INT, path);
       c.j = readAll<int>(g, "j", H5T_NATIVE_INT, path);
       c.state = readAll<int>(g, "state", H5T_NATIVE_INT, path);
+      if (H5Lexists(g, "normal_force", H5P_DEFAULT) > 0 && H5Lexists(g, "tangential_force", H5P_DEFAULT) > 0) {
+        c.normalForce = readAll<double>(g, "normal_force", H5T_NATIVE_DOUBLE, path);
+        const std::vector<double> ft = readAll<double>(g, "tangential_force", H5T_NATIVE_DOUBLE, path);
+        if (c.normalForce.size() != c.state.size() || ft.size() != 3 * c.state.size())
+          throw InputError(path + ": " + name + ": the contact forces differ in length from the states");
+        for (std::size_t p = 0; p < c.state.size(); ++p) c.tangentialForce.emplace_back(ft[3 * p], ft[3 * p + 1], ft[3 * p + 2]);
+      }
     } catch (const InputError&) {  // a snapshot a killed run left half written ends the list
       break;
     }

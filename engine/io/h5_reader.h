@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "engine/io/contact_list_io.h"
+#include "kernels/vec.h"
 
 namespace thicket {
 
@@ -35,6 +36,8 @@ struct ContactNetwork {
   long step = 0;
   double time = 0, strain = 0;
   std::vector<int> i, j, state;
+  std::vector<double> normalForce;  // the spring forces of a thicket snapshot (empty from LF_DEM's int_ files)
+  std::vector<Vec3> tangentialForce;
 };
 std::vector<ContactNetwork> readContactNetworks(const std::string& path, int* particles);
 

@@ -158,13 +158,26 @@ class RunLoop {
          ev.failure + where);
   }
 
+  // The contact labels the census and the pebble game read (analysis.labels): the law's own, or LF_DEM's
+  // output relabelling of the sliding contacts.
+  std::vector<int> censusStates() const {
+    const PairSet& p = dyn_.pairs();
+    if (labels_ == ContactLabels::kLaw) return p.state;
+    const std::vector<double>& a = dyn_.packing().radius;
+    std::vector<double> fn(p.size(), 0.0);
+    for (int k = 0; k < p.size(); ++k)
+      if (p.state[k] == contact::kSliding)
+        fn[k] = contact::normalSpringForce(dyn_.model().kn, 0.5 * (a[p.list.first[k]] + a[p.list.second[k]]), p.gap[k]);
+    return lfdemOutputStates(p.state, fn, p.tangential, dyn_.model().frictionLaw);
+  }
+
   // The (3,3) pebble game on the live frictional contacts (docs/analysis.md §5), on its own strain schedule.
-  void recordRigidity(double strain) {
+  void recordRigidity(double strain, const std::vector<int>& state) {
     std::vector<RigidContact> contacts;
     const PairSet& p = dyn_.pairs();
     for (int k = 0; k < p.size(); ++k)
-      if (p.kind[k] == PairKind::kContact && bondsOfState(p.state[k]) > 0)
-        contacts.push_back({p.list.first[k], p.list.second[k], bondsOfState(p.state[k])});
+      if (p.kind[k] == PairKind::kContact && bondsOfState(state[k]) > 0)
+        contacts.push_back({p.list.first[k], p.list.second[k], bondsOfState(state[k])});
     const int n = dyn_.packing().size();
     const RigidityResult r = playPebbleGame(n, contacts);
     const std::vector<double> values = rigidityValues(strain, r, n);
@@ -182,8 +195,9 @@ class RunLoop {
     {
       Timers::Scope t(&timers_, Region::kAnalyzer);
       const PairSet& p = dyn_.pairs();
-      c = contactCensus(p.list.first, p.list.second, p.state, dyn_.packing().size(), census_);
-      if (outputs_->rigidity() && (L_.nextRigidity < 0 || strain >= L_.nextRigidity - eps_)) recordRigidity(strain);
+      const std::vector<int> state = censusStates();
+      c = contactCensus(p.list.first, p.list.second, state, dyn_.packing().size(), census_);
+      if (outputs_->rigidity() && (L_.nextRigidity < 0 || strain >= L_.nextRigidity - eps_)) recordRigidity(strain, state);
     }
     Timers::Scope t(&timers_, Region::kOutput);
     const std::vector<double> values =
@@ -226,7 +240,8 @@ class RunLoop {
   // One time step from the evaluation at X_n; false when the physics stops the run.
   bool step(const Evaluation& ev, double strain) {
     const double target = std::min(records_.landing(L_.nextOut), strainEnd_);
-    const StepChoice c = steps_.choose(L_, ev.shearRate, ev.maxSpeed, ev.maxSliding, strain, target, dyn_.model().kn);
+    const StepChoice c =
+        steps_.choose(L_, {ev.shearRate, ev.maxSpeed, ev.maxSliding, dyn_.time(), strain, target, dyn_.model().kn});
     if (!c.ok) {
       stop(c.stop, c.reason);
       return false;
@@ -336,6 +351,7 @@ class RunLoop {
     r.strain0 = L_.strain0;
     r.eps = eps_;
     r.weights = weights_;
+    r.watch = L_.watch;
     const SolverCounts& sc = dyn_.solverCounts();  // this process's share (a resumed run counts from the resume)
     r.work = SolverWork{dyn_.rebuilds(), dyn_.analyses(), dyn_.listsBuiltAhead(), sc.factorisations,
                         sc.iterativeSolves, sc.iterations, sc.fallbacks, dyn_.factorNonzeros(), dyn_.model().kn};
@@ -345,6 +361,7 @@ class RunLoop {
   const Scene& s_;
   const bool implicitSprings_ = s_.springs == Springs::kImplicit;  // contact.springs, read once
   ChiWeights weights_;
+  const ContactLabels labels_ = contactLabelsOf(choiceText(s_, "analysis.labels"));
   CensusOptions census_{weights_, s_.sliding_is_locked, zAverageOf(choiceText(s_, "analysis.z_average")), static_cast<int>(s_.rattler_contacts)};
   RunOptions o_;
   Clock::time_point t0_;
@@ -373,7 +390,7 @@ std::string checkpointSceneKey(const Scene& s) {
   while (std::getline(in, line))  // keys a continued run may change
     if (line.rfind("strain_end =", 0) != 0 && line.rfind("progress_seconds =", 0) != 0 &&
         line.rfind("checkpoint_", 0) != 0 && line.rfind("disp_max =", 0) != 0 && line.rfind("dt_max =", 0) != 0 &&
-        line.rfind("dt_min =", 0) != 0 && line.rfind("overlap_limit =", 0) != 0)
+        line.rfind("dt_min =", 0) != 0 && line.rfind("overlap_limit =", 0) != 0 && line.rfind("step_cap =", 0) != 0)
       out += line + "\n";
   return out;
 }

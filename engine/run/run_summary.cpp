@@ -16,6 +16,12 @@ void writeRunSummary(const std::string& path, const Scene& s, const History& h, 
   if (r.checkpointStep >= 0) j.integer("checkpoint_step", r.checkpointStep).number("checkpoint_strain", r.checkpointStrain);
   j.number("strain", r.strain).integer("steps", r.steps).number("wall_seconds", r.wallSeconds);
   putViscosity(j, eta);
+  if (s.control == Control::kStress) {
+    const FlowWatch& w = r.watch;
+    const double elapsed = w.time.size() > 1 ? w.time.back() - w.time.front() : 0;
+    j.integer("negative_rate_evaluations", w.negativeEvaluations)
+        .number("negative_rate_time_fraction", elapsed > 0 ? w.negativeTime / elapsed : 0.0);
+  }
   putCensusAverages(j, h, transientEnd);
   putSMaxMedian(j, h.rigidityStrain, h.sMaxFraction, transientEnd, r.eps);
   j.number("alpha", r.weights.alpha).number("beta", r.weights.beta).string("z_average", choiceText(s, "analysis.z_average"));

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "engine/analysis/analyzer.h"
+#include "engine/analysis/flow_watch.h"
 #include "engine/analysis/steady_state.h"
 #include "engine/config/scene.h"
 #include "engine/run/run_status.h"
@@ -26,6 +27,7 @@ struct RunSummary {
   double wallSeconds = 0;
   double strain0 = 0, eps = 0;  // where the run's strain starts; the strain tolerance of the schedules
   ChiWeights weights;
+  FlowWatch watch;  // the negative-rate count and time, the samples of the run's start
   SolverWork work;
 };
 

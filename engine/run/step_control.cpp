@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace thicket {
 
@@ -13,33 +14,41 @@ double adaptiveStep(double dispMax, double maxSpeed, double maxSliding, double r
 }
 
 StepControl::StepControl(const Scene& s)
-    : stressControlled_(s.control == Control::kStress), implicitSprings_(s.springs == Springs::kImplicit), dtMax_(s.dt_max),
-      dtMin_(s.dt_min) {}
+    : stressControlled_(s.control == Control::kStress), implicitSprings_(s.springs == Springs::kImplicit),
+      stepCap_(s.step_cap), dtMax_(s.dt_max), dtMin_(s.dt_min) {}
 
-StepChoice StepControl::choose(LoopState& L, double shearRate, double maxSpeed, double maxSliding, double strain,
-                               double target, double springStiffness) const {
+StepChoice StepControl::choose(LoopState& L, const StepInputs& in) const {
   StepChoice c;
-  if (stressControlled_ && shearRate <= 0) {  // LF_DEM's shear-jamming handler
-    L.dispMax /= kJammingReduction;
-    if (L.dispMax < kJammedDispMax) {
+  const bool negative = stressControlled_ && in.shearRate <= 0;
+  if (stressControlled_) {
+    L.dispMax = negative ? std::max(L.dispMax / kNegativeReduction, kNegativeFloor * L.sceneDispMax) : L.sceneDispMax;
+    const StoppedFlowRule rule(kWindowContactTimes / in.kn);
+    rule.add(L.watch, in.time, in.strain);
+    const FlowVerdict v = rule.verdict(L.watch);
+    if (v.stopped) {
+      char b[256];
+      std::snprintf(b, sizeof b,
+                    "the flow stopped under stress control: strain %.3g over the last %.4g time units, where "
+                    "the mean rate before them gives %.3g",
+                    v.advance, v.window, v.expected);
       c.ok = false;
       c.stop = RunStatus::kJammed;
-      c.reason = "the shear rate stayed non-positive under stress control (disp_max fell below 1e-6)";
+      c.reason = b;
       return c;
     }
   }
-  double dt = adaptiveStep(L.dispMax, maxSpeed, maxSliding, shearRate);
+  double dt = adaptiveStep(L.dispMax, in.maxSpeed, in.maxSliding, in.shearRate);
   if (dtMax_ > 0) dt = std::min(dt, dtMax_);
-  if (stressControlled_ && implicitSprings_ && springStiffness * dt > kStoppedSpringDashpot) {
-    c.ok = false;
-    c.stop = RunStatus::kJammed;
-    c.reason = "the flow stopped under stress control (the step grew to " + std::to_string(dt) +
-               ", the implicit springs' kn dt past 1e10)";
-    return c;
-  }
   if (implicitSprings_) {
+    if (stepCap_) {
+      // a slow spell is integrated at the step of the flow it belongs to: the strain per step at the mean
+      // rate at most disp_max, the step at most kCapContactTimes contact times
+      const double mean = StoppedFlowRule::meanRate(L.watch);
+      if (mean > 0) dt = std::min(dt, L.dispMax / mean);
+      dt = std::min(dt, kCapContactTimes / in.kn);
+    }
     // The springs of this evaluation were linearised over L.springDt (0 at the start: explicit). Never
-    // step further than that; the next evaluation linearises over this one's adaptive step.
+    // step further than that; the next evaluation linearises over this one's step.
     const double rule = dt;
     if (L.springDt > 0) dt = std::min(dt, L.springDt);
     L.springDt = rule;
@@ -50,7 +59,11 @@ StepChoice StepControl::choose(LoopState& L, double shearRate, double maxSpeed, 
     c.reason = "the time step " + std::to_string(dt) + " fell below run.dt_min";
     return c;
   }
-  if (shearRate > 0 && strain + shearRate * dt > target) dt = (target - strain) / shearRate;
+  if (in.shearRate > 0 && in.strain + in.shearRate * dt > in.target) dt = (in.target - in.strain) / in.shearRate;
+  if (negative) {
+    ++L.watch.negativeEvaluations;
+    L.watch.negativeTime += dt;
+  }
   c.dt = dt;
   return c;
 }

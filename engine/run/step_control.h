@@ -1,11 +1,13 @@
-// The size of the next step (docs/physics.md §4.7, §7): the adaptive rule, the shear-jamming reduction of
-// disp_max under stress control, run.dt_max and run.dt_min, the implicit springs' linearisation step, and the
-// landing on the next output strain. It decides; the loop moves.
+// The size of the next step (docs/physics.md §4.7, §7): the adaptive rule, the reduction of disp_max while
+// the rate is negative under stress control, the stopped-flow verdict, run.dt_max and run.dt_min, the
+// implicit springs' step cap and linearisation step, and the landing on the next output strain. It decides;
+// the loop moves.
 #pragma once
 #include <string>
 
 #include "engine/config/scene.h"
 #include "engine/io/checkpoint.h"
+#include "engine/analysis/flow_watch.h"
 #include "engine/run/run_status.h"
 
 namespace thicket {
@@ -13,6 +15,14 @@ namespace thicket {
 // The adaptive step before output shortening: disp_max over the largest non-affine speed or contact
 // sliding speed, and strain per step at most disp_max.
 double adaptiveStep(double dispMax, double maxSpeed, double maxSliding, double shearRate);
+
+// What the step is chosen from: the evaluation at the current state and where the run stands.
+struct StepInputs {
+  double shearRate = 0, maxSpeed = 0, maxSliding = 0;
+  double time = 0, strain = 0;
+  double target = 0;  // the strain to land on at most
+  double kn = 0;      // the normal stiffness in use (F0/a): the contact time 1/kn
+};
 
 struct StepChoice {
   bool ok = true;
@@ -24,23 +34,22 @@ struct StepChoice {
 class StepControl {
  public:
   explicit StepControl(const Scene& s);
-  // The step from the evaluation at the current strain; lands on `target` strain at most. Updates the loop
-  // state it owns: disp_max (reduced on a non-positive rate under stress control) and the springs' step.
-  // springStiffness: the normal stiffness in use (kn, F0/a), for the stopped-flow check of implicit springs
-  // (0: no check).
-  StepChoice choose(LoopState& L, double shearRate, double maxSpeed, double maxSliding, double strain,
-                    double target, double springStiffness) const;
+  // The step from the evaluation at the current state. Updates the loop state it owns: disp_max (reduced
+  // while the rate is non-positive under stress control, restored once it is positive), the flow watch and
+  // the springs' step.
+  StepChoice choose(LoopState& L, const StepInputs& in) const;
 
-  // Shear jamming: each non-positive rate divides disp_max by this; below kJammedDispMax the run stops.
-  static constexpr double kJammingReduction = 1.1, kJammedDispMax = 1e-6;
-  // A flow that stops without its rate turning negative: speeds and shear rate go to zero together, the
-  // adaptive step grows without bound, and implicit springs linearised over it (a dashpot kn dt) swamp the
-  // resistance (kn dt reached 1e17 where a 2D run's factor failed). The run stops as jammed once kn dt would
-  // pass this, some 10^8 times what a flowing run takes (kn dt is 10-1000 there).
-  static constexpr double kStoppedSpringDashpot = 1e10;
+  // While the rate is non-positive each evaluation divides disp_max by this, down to kNegativeFloor times
+  // the scene's; a positive rate restores it.
+  static constexpr double kNegativeReduction = 1.1, kNegativeFloor = 1e-3;
+  // The stopped-flow rule's shortest window, in contact times 1/kn.
+  static constexpr double kWindowContactTimes = 1e4;
+  // The implicit springs' largest step, in contact times 1/kn (run.step_cap): a dashpot kn dt far beyond
+  // any flowing run's, and far below where a factor loses its precision.
+  static constexpr double kCapContactTimes = 1e4;
 
  private:
-  bool stressControlled_, implicitSprings_;
+  bool stressControlled_, implicitSprings_, stepCap_;
   double dtMax_, dtMin_;
 };
 
