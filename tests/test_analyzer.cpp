@@ -172,3 +172,31 @@ TEST(Analyzer, ThreeDimensionalWeightsAndCensus) {
   EXPECT_DOUBLE_EQ(c.chi, 3.0 / 4.15);
   EXPECT_DOUBLE_EQ(c.activation, 1.0);
 }
+
+// LF_DEM's output labels (analysis.labels = "lfdem_output"): a sliding contact is relabelled by applying the
+// law once more to its capped spring force, |f_t|^2 > cap^2 staying sliding; locked and frictionless
+// contacts keep their labels; the critical-load cap mu (F_n - F0) and the Coulomb cap mu F_n both.
+TEST(Analyzer, LfdemOutputLabelsReapplyTheLawToTheCappedForce) {
+  friction::Parameters clm;
+  clm.cap = friction::Cap::kMuFnMinusF0;
+  clm.mu = 0.5;
+  const double fn = 3.0, cap = 0.5 * (fn - 1.0);
+  const Vec3 dir(0.6, 0.0, 0.8);
+  // exactly at the cap, just above, just below, and a locked and a frictionless contact
+  const std::vector<int> state = {3, 3, 3, 2, 1};
+  const std::vector<double> force = {fn, fn, fn, fn, 0.5};
+  const std::vector<Vec3> ft = {cap * dir, cap * (1 + 1e-15) * dir, cap * (1 - 1e-15) * dir, 0.1 * dir, Vec3::Zero()};
+  const std::vector<int> out = lfdemOutputStates(state, force, ft, clm);
+  EXPECT_EQ(out[0], (ft[0].squaredNorm() > cap * cap ? 3 : 2));  // round-off decides
+  EXPECT_EQ(out[1], 3);
+  EXPECT_EQ(out[2], 2);
+  EXPECT_EQ(out[3], 2);
+  EXPECT_EQ(out[4], 1);
+  friction::Parameters coulomb = clm;
+  coulomb.law = friction::Law::kCoulomb;
+  EXPECT_EQ(friction::reappliedState(coulomb, 0.5 * fn * (1 - 1e-12) * dir, fn), 2);  // cap mu F_n: under it
+  EXPECT_EQ(friction::reappliedState(clm, Vec3::Zero(), 0.9), 1);                     // below F0: frictionless
+  EXPECT_EQ(contactLabelsOf("law"), ContactLabels::kLaw);
+  EXPECT_EQ(contactLabelsOf("lfdem_output"), ContactLabels::kLfdemOutput);
+  EXPECT_THROW(contactLabelsOf("lfdem"), InputError);
+}

@@ -198,7 +198,7 @@ TEST(Run, RegressionAgainstStoredNumbers) {
 
 // The step rule (docs/physics.md §4.7, §7): disp_max over the largest speed, strain per step at most disp_max,
 // run.dt_max, the landing on the next output strain; under stress control a non-positive rate divides
-// disp_max by 1.1 down to 1e-3 of the scene's and a positive one restores it, without ever stopping the run;
+// disp_max by 1.1 down to a tenth of the scene's and a positive one restores it, without ever stopping the run;
 // a step below run.dt_min stops it; with implicit springs the step never exceeds the one the springs were
 // linearised over, nor (run.step_cap) disp_max over the mean rate or 1e4 contact times.
 TEST(StepControl, AdaptiveStepNegativeRatesCollapseLandingAndSprings) {
@@ -219,9 +219,9 @@ TEST(StepControl, AdaptiveStepNegativeRatesCollapseLandingAndSprings) {
   for (int k = 0; k < 200; ++k) {
     c = control.choose(L, {-1.0, 2.0, 0.0, 0.0, 0.0, 1.0, 1e3});
     ASSERT_TRUE(c.ok) << k << ": " << c.reason;
-    negativeTime += std::max(1e-3 * std::pow(1.1, -(k + 1)), 1e-6) / 2;
+    negativeTime += std::max(1e-3 * std::pow(1.1, -(k + 1)), 1e-4) / 2;
   }
-  EXPECT_DOUBLE_EQ(L.dispMax, 1e-6);
+  EXPECT_DOUBLE_EQ(L.dispMax, 1e-4);
   EXPECT_EQ(L.watch.negativeEvaluations, 200);
   EXPECT_NEAR(L.watch.negativeTime, negativeTime, 1e-15);
   c = control.choose(L, {1.0, 2.0, 0.0, 0.0, 0.0, 1.0, 1e3});  // positive again: the scene's step is back

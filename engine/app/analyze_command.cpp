@@ -168,7 +168,9 @@ int analyzeRun(FinishedRun r, const Scene& s, const std::string& outDir, const s
     if (r.code == "LF_DEM") {
       std::fprintf(stderr, "note: analysis.labels = \"lfdem_output\": an LF_DEM run's int_ files already carry those labels\n");
     } else {
-      if (r.networks.empty() || r.networks.front().normalForce.empty())
+      const bool forces = std::all_of(r.networks.begin(), r.networks.end(),
+                                      [](const ContactNetwork& n) { return n.state.empty() || !n.normalForce.empty(); });
+      if (r.networks.empty() || !forces)
         throw InputError(r.source + ": analysis.labels = \"lfdem_output\" needs the contact snapshots of traj.h5 "
                          "(output.snapshot_interval), with their forces");
       const friction::Parameters law = modelOf(s).frictionLaw;

@@ -41,7 +41,7 @@ class StepControl {
 
   // While the rate is non-positive each evaluation divides disp_max by this, down to kNegativeFloor times
   // the scene's; a positive rate restores it.
-  static constexpr double kNegativeReduction = 1.1, kNegativeFloor = 1e-3;
+  static constexpr double kNegativeReduction = 1.1, kNegativeFloor = 0.1;
   // The stopped-flow rule's shortest window, in contact times 1/kn.
   static constexpr double kWindowContactTimes = 1e4;
   // The implicit springs' largest step, in contact times 1/kn (run.step_cap): a dashpot kn dt far beyond
