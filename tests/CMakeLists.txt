@@ -30,7 +30,14 @@ set_tests_properties(validate_flow_curve_2d PROPERTIES LABELS validate TIMEOUT 3
 # The Slurm plan on a real single-node Slurm (root, slurm-wlm and munge; skipped without them).
 add_test(NAME validate_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/validate_slurm.sh $<TARGET_FILE:thicket>)
 set_tests_properties(validate_slurm PROPERTIES LABELS validate TIMEOUT 600 SKIP_RETURN_CODE 77)
+# sigma/sigma0 = 100 at LF_DEM's physics to strain 4 (about 3 minutes): completes, eta_r beside LF_DEM's.
+add_test(NAME validate_stopped_flow COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_stopped_flow.py
+  $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR} --validate)
+set_tests_properties(validate_stopped_flow PROPERTIES LABELS validate TIMEOUT 1800)
 
+add_test(NAME stopped_flow COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_stopped_flow.py
+  $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
+add_test(NAME contact_labels COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_contact_labels.py $<TARGET_FILE:thicket>)
 add_test(NAME restart COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_restart.py $<TARGET_FILE:thicket>)
 add_test(NAME determinism COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_determinism.py $<TARGET_FILE:thicket>)
 add_test(NAME sweep COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep.py $<TARGET_FILE:thicket>)

@@ -129,6 +129,10 @@ int appMain(int argc, char** argv) {
   rigidity->add_option("--snapshot", rq.snapshot, "traj.h5: the snapshot (negative counts from the end; default -1, the last)");
   rigidity->add_option("--particles", rq.particles, "number of disks (default: the largest index + 1)");
   rigidity->add_flag("--members", rq.members, "also list the disks of each cluster");
+  rigidity->add_option("--labels", rq.labels, "traj.h5: the contact labels, law or lfdem_output (the friction law from the "
+                                              "scene.resolved.toml beside it)")
+      ->check(CLI::IsMember({"law", "lfdem_output"}));
+  rigidity->add_flag("--contacts", rq.contacts, "also list the frictional contacts played: i, j, state");
 
   auto* sweep = app.add_subcommand("sweep", "run a grid of state points, several at once; writes summary.csv");
   SweepRequest sq;

@@ -14,6 +14,8 @@ struct RigidityRequest {
   long snapshot = -1;    // traj.h5: which snapshot (-1 the last)
   int particles = 0;     // > 0: the number of disks (text formats count up to the largest index)
   bool members = false;  // also list each cluster's disks
+  std::string labels = "law";  // traj.h5: "law" or "lfdem_output" (analysis.labels, with the run's friction law)
+  bool contacts = false;       // also list the contacts the game played: i, j, state (2 locked, 3 sliding)
 };
 int rigidityCommand(const RigidityRequest& r);
 

@@ -1,10 +1,14 @@
 // thicket rigidity FILE: the (3,3) pebble game on a contact list, printed as JSON (docs/outputs.md,
 // docs/commands.md).
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 
+#include "engine/analysis/analyzer.h"
 #include "engine/app/commands.h"
+#include "engine/config/config.h"
+#include "engine/run/run.h"
 #include "engine/io/h5_reader.h"
 #include "engine/io/json.h"
 #include "engine/core/errors.h"
@@ -23,6 +27,23 @@ std::string detectFormat(const std::string& path) {
   throw InputError(path + ": empty file");
 }
 
+// The bonds of one traj.h5 snapshot under LF_DEM's output labels: the run's friction law (its
+// scene.resolved.toml) applied once more to each sliding contact's stored forces.
+std::vector<RigidContact> lfdemOutputBonds(const std::string& path, long snapshot) {
+  const std::string scene = (std::filesystem::path(path).parent_path() / "scene.resolved.toml").string();
+  if (!std::filesystem::exists(scene))
+    throw InputError(path + ": --labels lfdem_output needs the run's scene.resolved.toml beside it (" + scene + ")");
+  const friction::Parameters law = modelOf(loadScene(scene, {})).frictionLaw;
+  std::vector<ContactNetwork> networks = readContactNetworks(path, nullptr);
+  ContactNetwork& n = networks.at(static_cast<std::size_t>(snapshot));
+  if (!n.state.empty() && n.normalForce.empty())
+    throw InputError(path + ": snapshot " + std::to_string(snapshot) + " holds no contact forces to relabel from");
+  const std::vector<int> state = lfdemOutputStates(n.state, n.normalForce, n.tangentialForce, law);
+  std::vector<RigidContact> bonds;
+  for (std::size_t k = 0; k < state.size(); ++k) bonds.push_back({n.i[k], n.j[k], bondsOfState(state[k])});
+  return bonds;
+}
+
 }  // namespace
 
 int rigidityCommand(const RigidityRequest& q) {
@@ -36,6 +57,8 @@ int rigidityCommand(const RigidityRequest& q) {
       throw InputError(q.path + ": a 3D run; the (3,3) pebble game is for 2D disks, and no deterministic pebble "
                        "game exists for 3D frictional spheres, so thicket does not run one");
     list = t.list;
+    if (q.labels == "lfdem_output") list.contacts = lfdemOutputBonds(q.path, t.snapshot);
+    j.string("labels", q.labels);
     j.integer("snapshot", t.snapshot).integer("snapshots", t.snapshots).number("strain", t.strain);
   } else {
     list = readContactList(q.path, format);
@@ -51,6 +74,12 @@ int rigidityCommand(const RigidityRequest& q) {
   j.integer("redundant_bonds", r.redundantBonds).integer("free_pebbles", r.freePebbles);
   j.integer("s_max", r.sMax()).number("s_max_fraction", r.particles ? double(r.sMax()) / r.particles : 0.0);
   j.numbers("clusters", r.clusterSizes);
+  if (q.contacts) {
+    std::vector<int> flat;  // i, j, state of each frictional contact (bonds 2: locked, 1: sliding)
+    for (const RigidContact& c : list.contacts)
+      if (c.bonds > 0) flat.insert(flat.end(), {c.i, c.j, c.bonds == 2 ? 2 : 3});
+    j.numbers("contact_list", flat);
+  }
   if (q.members) {
     JsonObject m;
     for (size_t c = 0; c < r.clusterSizes.size(); ++c) {
