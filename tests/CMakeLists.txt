@@ -68,4 +68,4 @@ add_test(NAME h5md_readers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/
 add_test(NAME short_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_short_runs.py $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
 add_test(NAME study_report COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_study_report.py ${CMAKE_SOURCE_DIR} $<TARGET_FILE:thicket>)
 add_test(NAME rigidity_onset COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_rigidity_onset.py ${CMAKE_SOURCE_DIR})
-add_test(NAME lfdem_labels COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_lfdem_labels.py ${CMAKE_SOURCE_DIR})
+add_test(NAME lfdem_labels COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_lfdem_labels.py $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})

@@ -1,71 +1,76 @@
 #!/usr/bin/python3
-"""tools/lfdem_labels.py on a hand-made sweep of two runs: the second application of the friction law keeps a
-sliding contact only where |f_t|^2 > cap^2 (cap mu F_n, or mu (F_n - 1) for the lfdem cap); run a keeps 1 of 4
-sliding contacts past strain 0.5 (a fifth, before it, is left out), run b has no sliding contact and takes
-the pooled share; Z_L, Z_NL, chi and the sliding fraction move by the formula of the tool's docstring.
-    /usr/bin/python3 tests/test_lfdem_labels.py ROOT"""
+"""tools/lfdem_labels.py on a small frictional sweep: every run with contact snapshots is analysed again
+under LF_DEM's output labels (thicket analyze, analysis.labels = "lfdem_output"); the new summary.csv takes
+Z_L, Z_NL, chi and the sliding fraction from those analyses (sliding contacts only move to locked: Z_L up,
+the sliding fraction down, chi up), keeps eta_r, and points run_dir at the analysis; a run without
+snapshots keeps its values and is listed; thicket fit reads the result.
+    /usr/bin/python3 tests/test_lfdem_labels.py THICKET ROOT"""
 import csv
+import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
 
 import h5py
-import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from checks import check, finish  # noqa: E402
 
-root = sys.argv[1]
+thicket, root = sys.argv[1], sys.argv[2]
 tool = os.path.join(root, "tools", "lfdem_labels.py")
+SWEEP = """
+[scene.system]
+n = 80
+phi = 0.78
+[scene.contact]
+mu = 1.0
+[scene.run]
+strain_end = 0.3
+transient = 0.1
+[scene.output]
+progress_seconds = 0
+snapshot_interval = 0.05
+[scene.analysis]
+rigidity_interval = 0.05
+[grid]
+"flow.stress" = [10.0, 30.0]
+"""
 
+work = tempfile.mkdtemp(prefix=f"thicket_lfdem_labels_{os.getpid()}_")
+try:
+    sweep = os.path.join(work, "s.toml")
+    with open(sweep, "w") as f:
+        f.write(SWEEP)
+    out = os.path.join(work, "s")
+    r = subprocess.run([thicket, "sweep", sweep, "-j", "2", "--out", out], capture_output=True, text=True)
+    check(r.returncode == 0, f"the sweep runs (exit {r.returncode})")
+    law = list(csv.DictReader(open(os.path.join(out, "summary.csv"))))
+    os.remove(os.path.join(out, law[1]["run_dir"], "traj.h5"))  # the second point kept no snapshots
+    r = subprocess.run(["/usr/bin/python3", tool, out, "--thicket", thicket], capture_output=True, text=True)
+    check(r.returncode == 0 and "1 of 2 runs" in r.stdout and "no traj.h5" in r.stdout,
+          f"one run analysed, the other listed: {r.stdout.strip()[:200]} {r.stderr[-200:]}")
+    lf = list(csv.DictReader(open(os.path.join(out, "lfdem_labels", "summary.csv"))))
+    a, b = lf[0], lf[1]
+    analysis = json.load(open(os.path.join(out, a["run_dir"], "summary.json")))
+    check(a["run_dir"] == os.path.join("lfdem_labels", law[0]["run_dir"]) and abs(float(a["chi"]) - analysis["chi"]) < 1e-12,
+          f"the first row is its analysis: chi {a['chi']} ({a['run_dir']})")
+    check(float(a["Z_L"]) > float(law[0]["Z_L"]) and float(a["sliding_fraction"]) < float(law[0]["sliding_fraction"])
+          and a["eta_r"] == law[0]["eta_r"],
+          f"sliding contacts counted as locked: Z_L {law[0]['Z_L']} -> {a['Z_L']}, sliding fraction "
+          f"{law[0]['sliding_fraction']} -> {a['sliding_fraction']}; eta_r kept")
+    with h5py.File(os.path.join(out, law[0]["run_dir"], "rheo.h5"), "r") as h, \
+            h5py.File(os.path.join(out, a["run_dir"], "rheo.h5"), "r") as g:
+        live = dict(zip(h["observables/chi/step"][:].tolist(), h["observables/chi/value"][:].tolist()))
+        pairs = [(live[k], v) for k, v in zip(g["observables/chi/step"][:].tolist(), g["observables/chi/value"][:].tolist())]
+    check(len(pairs) >= 6 and all(v >= c for c, v in pairs) and any(v > c for c, v in pairs),
+          f"chi at each of the {len(pairs)} snapshots at least the law's, higher at some")
+    check(b == law[1], "the run without snapshots keeps its row")
+    r = subprocess.run([thicket, "fit", os.path.join(out, "lfdem_labels", "summary.csv"), "--grid", "11"],
+                       capture_output=True, text=True)
+    check(r.returncode == 0, f"thicket fit reads it (exit {r.returncode}) {r.stderr[-200:]}")
+finally:
+    shutil.rmtree(work, ignore_errors=True)
 
-def run_dir(path, cap_rule, snapshots):
-    """snapshots: (strain, [(state, F_n, |f_t| / cap)])."""
-    os.makedirs(path)
-    with open(os.path.join(path, "scene.resolved.toml"), "w") as f:
-        f.write(f'[contact]\nmu = 0.5\nfriction_cap = "{cap_rule}"\n')
-    with h5py.File(os.path.join(path, "traj.h5"), "w") as h:
-        for k, (strain, contacts) in enumerate(snapshots):
-            g = h.create_group(f"contacts/{k:06d}")
-            g.attrs["strain"] = strain
-            state = np.array([c[0] for c in contacts])
-            fn = np.array([c[1] for c in contacts], dtype=float)
-            cap = 0.5 * (fn if cap_rule == "mu_fn" else fn - 1.0)
-            ft = np.zeros((len(contacts), 3))
-            ft[:, 0] = cap * np.array([c[2] for c in contacts]) * 0.6
-            ft[:, 2] = cap * np.array([c[2] for c in contacts]) * 0.8
-            g["state"], g["normal_force"], g["tangential_force"] = state, fn, ft
-
-
-with tempfile.TemporaryDirectory() as tmp:
-    run_dir(os.path.join(tmp, "a"), "mu_fn_minus_f0",
-            [(0.2, [(3, 4.0, 1.01)]), (0.6, [(3, 3.0, 1.0001), (3, 5.0, 0.9999), (2, 2.0, 0.5)]),
-             (1.0, [(3, 2.0, 0.9999), (3, 6.0, 0.99), (1, 0.5, 0.0)])])
-    run_dir(os.path.join(tmp, "b"), "mu_fn", [(1.0, [(2, 2.0, 0.3)])])
-    rows = [{"d": 2, "mu": 0.5, "phi": 0.78, "stress": 10, "Z_L": 2.0, "Z_NL": 1.0, "chi": 0.25 * 1.0 + 0.3 * 2.0,
-             "sliding_fraction": 0.2, "alpha": 0.25, "beta": 0.3, "status": "completed", "run_dir": "a"},
-            {"d": 2, "mu": 0.5, "phi": 0.78, "stress": 30, "Z_L": 2.5, "Z_NL": 0.5, "chi": 0.25 * 0.5 + 0.3 * 2.5,
-             "sliding_fraction": 0.1, "alpha": 0.25, "beta": 0.3, "status": "completed", "run_dir": "b"}]
-    with open(os.path.join(tmp, "summary.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
-    r = subprocess.run(["/usr/bin/python3", tool, tmp], capture_output=True, text=True)
-    check(r.returncode == 0, f"lfdem_labels runs {r.stderr[-300:]}")
-    check("4 sliding contacts" in r.stdout and "1 keep the label" in r.stdout, f"1 of 4 kept: {r.stdout.splitlines()[0]}")
-    with open(os.path.join(tmp, "lfdem_labels", "summary.csv"), newline="") as f:
-        out = list(csv.DictReader(f))
-    keep = 0.25
-    moved = (1 - keep) * 0.2 * 3.0
-    a = out[0]
-    check(abs(float(a["Z_L"]) - (2.0 + moved)) < 1e-12 and abs(float(a["Z_NL"]) - (1.0 - moved)) < 1e-12,
-          f"run a: Z_L, Z_NL move by (1 - r) Z_sliding = {moved:.3f}")
-    check(abs(float(a["chi"]) - (0.25 * (1.0 - moved) + 0.3 * (2.0 + moved))) < 1e-12, "run a: chi from the moved counts")
-    check(abs(float(a["sliding_fraction"]) - keep * 0.2) < 1e-12, "run a: the sliding fraction times r")
-    b = out[1]
-    check(abs(float(b["sliding_kept"]) - keep) < 1e-12, "run b, no sliding contact: the pooled share")
-    check(abs(float(b["Z_L"]) - (2.5 + (1 - keep) * 0.1 * 3.0)) < 1e-12, "run b: moved with the pooled share")
-    r = subprocess.run(["/usr/bin/python3", tool, os.path.join(tmp, "none")], capture_output=True, text=True)
-    check(r.returncode == 1 and "no summary.csv" in r.stderr, "a directory without summary.csv: exit 1")
 finish("lfdem_labels")

@@ -1,65 +1,41 @@
 #!/usr/bin/python3
-"""A sweep's Z_L, Z_NL and chi as LF_DEM's output files would count them. LF_DEM ends every stretch of time
-between outputs with a step of length zero (System::timeEvolution, "last time step, compute the stress"),
-which applies the friction law once more to tangential springs already scaled to the Coulomb cap, so
-whether such a contact is written as sliding (3) or non-sliding (2) to its int_ file is decided by
-round-off; the trajectory is not changed (docs/physics-choices.md, "Sliding contacts in LF_DEM's output").
-This replays that second application on the contact snapshots of each run (traj.h5: the stored capped
-spring forces, |f_t|^2 > cap^2 keeps a contact sliding), measures per run the share r of sliding contacts
-that keep their label, and writes SWEEP_DIR/lfdem_labels/summary.csv with
-  Z_L' = Z_L + (1 - r) Z_sliding, Z_NL' = Z_NL - (1 - r) Z_sliding, chi' = alpha Z_NL' + beta Z_L',
-Z_sliding = sliding_fraction (Z_L + Z_NL), over the particles of the summary's own Z average, and
-sliding_fraction' = r sliding_fraction. Runs without a snapshot holding sliding contacts take the sweep's
-pooled r. Then `thicket fit` and tools/study_report.py on that directory give the numbers under LF_DEM's
-counting.
-    /usr/bin/python3 tools/lfdem_labels.py SWEEP_DIR [--min-strain 0.5]"""
+"""A sweep counted with LF_DEM's output labels (analysis.labels = "lfdem_output", docs/analysis.md §1).
+
+For every run of SWEEP_DIR/summary.csv that kept contact snapshots (traj.h5), `thicket analyze RUN --set
+analysis.labels="lfdem_output"` relabels each sliding contact as LF_DEM's output files would and counts the
+snapshots again: the census, χ and, in 2D, the pebble game (into SWEEP_DIR/lfdem_labels/RUN_DIR/). This
+writes SWEEP_DIR/lfdem_labels/summary.csv: the sweep's rows with Z_L, Z_NL, χ, the activation, the sliding
+fraction and the median S_max/N (with their error bars) from those analyses, η_r and the rest as the run
+gave them (the trajectory is the same under either labels), and run_dir pointing at the analysis, so that
+`thicket fit`, tools/study_report.py and tools/rigidity_onset.py read it as a sweep. Runs without snapshots
+keep their law-label values and are listed.
+    /usr/bin/python3 tools/lfdem_labels.py SWEEP_DIR [--thicket build/engine/thicket] [-j 2]"""
 import argparse
+import concurrent.futures
 import csv
 import json
 import os
+import subprocess
 import sys
-import tomllib
 
-import h5py
-import numpy as np
-
-
-def cap_rule(run_dir):
-    with open(os.path.join(run_dir, "scene.resolved.toml"), "rb") as f:
-        contact = tomllib.load(f).get("contact", {})
-    mu = float(contact.get("mu", 0.0))
-    minus_f0 = contact.get("friction_cap", "mu_fn") != "mu_fn"
-    return mu, minus_f0
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+FROM_ANALYSIS = ("Z_L", "Z_NL", "chi", "activation", "sliding_fraction")
 
 
-def replay(run_dir, min_strain):
-    """(sliding contacts, those still sliding after a second application of the law) over the snapshots."""
-    mu, minus_f0 = cap_rule(run_dir)
-    sliding = kept = 0
-    with h5py.File(os.path.join(run_dir, "traj.h5"), "r") as h:
-        if "contacts" not in h:
-            return 0, 0
-        for name in sorted(h["contacts"].keys()):
-            c = h["contacts"][name]
-            if float(c.attrs.get("strain", 0.0)) < min_strain:
-                continue
-            state = c["state"][:]
-            m = state == 3
-            if not m.any():
-                continue
-            fn = c["normal_force"][:][m]
-            ft = c["tangential_force"][:][m]
-            cap = mu * (fn - 1.0 if minus_f0 else fn)
-            sliding += int(m.sum())
-            kept += int(((ft * ft).sum(axis=1) > cap * cap).sum())
-    return sliding, kept
+def analyze(thicket, run_dir, out_dir):
+    r = subprocess.run([thicket, "analyze", run_dir, "--out", out_dir, "--set", 'analysis.labels="lfdem_output"'],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        return None, r.stderr.strip()
+    with open(os.path.join(out_dir, "summary.json")) as f:
+        return json.load(f), ""
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("sweep_dir")
-    ap.add_argument("--min-strain", type=float, default=0.5,
-                    help="leave out snapshots before this strain (default 0.5)")
+    ap.add_argument("--thicket", default=os.path.join(ROOT, "build", "engine", "thicket"))
+    ap.add_argument("-j", "--jobs", type=int, default=2)
     a = ap.parse_args()
     path = os.path.join(a.sweep_dir, "summary.csv")
     if not os.path.exists(path):
@@ -67,58 +43,54 @@ def main():
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
         rows, columns = list(reader), reader.fieldnames
-    need = {"Z_L", "Z_NL", "chi", "sliding_fraction", "alpha", "beta", "run_dir"}
-    if not need <= set(columns):
-        sys.exit(f"error: {path}: missing column(s) {', '.join(sorted(need - set(columns)))}")
-    shares, total = {}, [0, 0]
-    for r in rows:
-        run_dir = os.path.join(a.sweep_dir, r["run_dir"])
-        if not os.path.exists(os.path.join(run_dir, "traj.h5")):
-            continue
-        s, k = replay(run_dir, a.min_strain)
-        total[0] += s
-        total[1] += k
-        if s:
-            shares[r["run_dir"]] = (s, k)
-    if not total[0]:
-        sys.exit(f"error: {a.sweep_dir}: no contact snapshot with a sliding contact (output.snapshot_interval = 0?)")
-    pooled = total[1] / total[0]
-    out_rows = []
-    for r in rows:
-        s, k = shares.get(r["run_dir"], (0, 0))
-        keep = k / s if s else pooled
-        row = dict(r)
-        try:
-            zl, znl, sf = float(r["Z_L"]), float(r["Z_NL"]), float(r["sliding_fraction"])
-            alpha, beta = float(r["alpha"]), float(r["beta"])
-        except ValueError:
-            out_rows.append(row)
-            continue
-        moved = (1 - keep) * sf * (zl + znl)
-        row["Z_L"], row["Z_NL"] = zl + moved, znl - moved
-        row["chi"] = alpha * (znl - moved) + beta * (zl + moved)
-        row["sliding_fraction"] = keep * sf
-        row["sliding_kept"] = keep
-        out_rows.append(row)
+    if "run_dir" not in columns:
+        sys.exit(f"error: {path}: no run_dir column")
     out = os.path.join(a.sweep_dir, "lfdem_labels")
+    jobs = {}
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
+        for r in rows:
+            run = os.path.join(a.sweep_dir, r["run_dir"])
+            if os.path.exists(os.path.join(run, "traj.h5")):
+                jobs[r["run_dir"]] = pool.submit(analyze, a.thicket, run, os.path.join(out, r["run_dir"]))
+    out_rows, missing, failed, shifts = [], [], [], []
+    for r in rows:
+        row = dict(r)
+        job = jobs.get(r["run_dir"])
+        summary, why = job.result() if job else (None, "no traj.h5")
+        if summary is None:
+            (missing if not job else failed).append(f"{r['run_dir']}: {why}")
+        else:
+            for name in FROM_ANALYSIS:
+                for key in (name, name + "_err"):
+                    if key in columns:
+                        v = summary.get(key)
+                        row[key] = "nan" if v is None else v
+            if "s_max_fraction_median" in columns and summary.get("s_max_fraction_median") is not None:
+                row["s_max_fraction_median"] = summary["s_max_fraction_median"]
+            row["run_dir"] = os.path.join("lfdem_labels", r["run_dir"])
+            try:
+                shifts.append(float(row["chi"]) - float(r["chi"]))
+            except (ValueError, TypeError):
+                pass
+        out_rows.append(row)
     os.makedirs(out, exist_ok=True)
     with open(os.path.join(out, "summary.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=columns + ["sliding_kept"], extrasaction="ignore")
+        w = csv.DictWriter(f, fieldnames=columns)
         w.writeheader()
         w.writerows(out_rows)
-    shifts = [float(o["chi"]) - float(r["chi"]) for o, r in zip(out_rows, rows)
-              if o.get("sliding_kept") is not None and r["chi"] not in ("", "nan")]
-    result = {"sliding_contacts": total[0], "kept_sliding": total[1], "kept_share_pooled": pooled,
-              "runs_measured": len(shares), "runs": len(rows),
-              "chi_shift_mean": float(np.mean(shifts)) if shifts else None,
-              "chi_shift_max": float(np.max(shifts)) if shifts else None}
+    finite = [s for s in shifts if s == s]
+    result = {"runs": len(rows), "analysed": len(rows) - len(missing) - len(failed), "without_snapshots": missing,
+              "failed": failed, "chi_shift_mean": sum(finite) / len(finite) if finite else None,
+              "chi_shift_max": max(finite) if finite else None}
     with open(os.path.join(out, "lfdem_labels.json"), "w") as f:
         json.dump(result, f, indent=1)
-    print(f"{total[0]} sliding contacts in the snapshots of {len(shares)} runs; {total[1]} keep the label "
-          f"under a second application of the law (share {pooled:.3f})")
-    if shifts:
-        print(f"chi under LF_DEM's counting: +{np.mean(shifts):.4f} on average, at most +{np.max(shifts):.4f}")
+    print(f"{result['analysed']} of {len(rows)} runs counted with LF_DEM's output labels")
+    for m in missing + failed:
+        print(f"  kept the law's labels: {m}")
+    if finite:
+        print(f"chi under LF_DEM's labels: {result['chi_shift_mean']:+.4f} on average, at most {result['chi_shift_max']:+.4f}")
     print(f"wrote {out}/summary.csv; next: thicket fit {out}/summary.csv; tools/study_report.py {out}")
+    sys.exit(1 if failed else 0)
 
 
 if __name__ == "__main__":
