@@ -3,7 +3,7 @@
 under LF_DEM's output labels (thicket analyze, analysis.labels = "lfdem_output"); the new summary.csv takes
 Z_L, Z_NL, chi and the sliding fraction from those analyses (sliding contacts only move to locked: Z_L up,
 the sliding fraction down, chi up), keeps eta_r, and points run_dir at the analysis; a run without
-snapshots keeps its values and is listed; thicket fit reads the result.
+snapshots keeps its values and is listed; thicket fit reads the result and figure 6 draws it.
     /usr/bin/python3 tests/test_lfdem_labels.py THICKET ROOT"""
 import csv
 import json
@@ -70,6 +70,10 @@ try:
     r = subprocess.run([thicket, "fit", os.path.join(out, "lfdem_labels", "summary.csv"), "--grid", "11"],
                        capture_output=True, text=True)
     check(r.returncode == 0, f"thicket fit reads it (exit {r.returncode}) {r.stderr[-200:]}")
+    png = os.path.join(work, "fig6.png")
+    r = subprocess.run(["/usr/bin/python3", os.path.join(root, "tools", "figures.py"), "6", out, "--labels", "lfdem_output",
+                        "--out", png], capture_output=True, text=True)
+    check(r.returncode == 0 and os.path.getsize(png) > 1000, f"figure 6 draws LF_DEM's labels (exit {r.returncode}) {r.stderr[-200:]}")
 finally:
     shutil.rmtree(work, ignore_errors=True)
 

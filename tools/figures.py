@@ -211,6 +211,11 @@ def chi_p(points, threshold):
 
 
 def fig6(d, rows, a):
+    if a.labels == "lfdem_output":
+        d = os.path.join(d, "lfdem_labels")
+        if not os.path.exists(os.path.join(d, "summary.csv")):
+            raise Fail(f"{d}/summary.csv: none (run tools/lfdem_labels.py SWEEP_DIR first)")
+        rows = load_summary(d)
     if any(r["d"] != 2 for r in rows):
         raise Fail("figure 6 is for 2D sweeps: no deterministic pebble game exists in 3D")
     pts = [(r["chi"], r["s_max_fraction_median"]) for r in rows
@@ -244,6 +249,7 @@ def fig6(d, rows, a):
     fig.chi_p = cp
     ax.set_xlabel("χ")
     ax.set_ylabel("median S_max / N")
+    ax.set_title("contact labels: " + ("LF_DEM's output" if a.labels == "lfdem_output" else "the friction law's"), fontsize=9)
     return fig
 
 
@@ -339,6 +345,9 @@ def main():
     ap.add_argument("--out", help="PNG path (default SWEEP_DIR/figN.png; with 'all', a directory)")
     ap.add_argument("--mu", type=float, help="figure 8: the friction coefficient (default: the largest)")
     ap.add_argument("--threshold", type=float, default=0.5, help="figure 6: median S_max/N that defines chi_p")
+    ap.add_argument("--labels", choices=["law", "lfdem_output"], default="law",
+                    help="figure 6: the contact labels: the law's (the sweep's own census) or LF_DEM's output "
+                         "(SWEEP_DIR/lfdem_labels, written by tools/lfdem_labels.py and tools/rigidity_onset.py)")
     ap.add_argument("--run", help="figure 9: a run directory (default: the point nearest eta_r = 100)")
     ap.add_argument("--frame", type=int, default=-1, help="figure 9: the snapshot (default: the last)")
     ap.add_argument("--slab", type=float, help="figure 9, 3D: half-width of the y slice (default: the largest radius)")

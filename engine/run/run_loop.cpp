@@ -158,11 +158,10 @@ class RunLoop {
          ev.failure + where);
   }
 
-  // The contact labels the census and the pebble game read (analysis.labels): the law's own, or LF_DEM's
-  // output relabelling of the sliding contacts.
-  std::vector<int> censusStates() const {
+  // The states under LF_DEM's output labels (analysis.labels = "lfdem_output"): each sliding contact
+  // relabelled by the law applied once more to its capped spring force.
+  std::vector<int> lfdemOutputLabels() const {
     const PairSet& p = dyn_.pairs();
-    if (labels_ == ContactLabels::kLaw) return p.state;
     const std::vector<double>& a = dyn_.packing().radius;
     std::vector<double> fn(p.size(), 0.0);
     for (int k = 0; k < p.size(); ++k)
@@ -195,7 +194,8 @@ class RunLoop {
     {
       Timers::Scope t(&timers_, Region::kAnalyzer);
       const PairSet& p = dyn_.pairs();
-      const std::vector<int> state = censusStates();
+      std::vector<int> relabelled;
+      const std::vector<int>& state = labels_ == ContactLabels::kLaw ? p.state : (relabelled = lfdemOutputLabels());
       c = contactCensus(p.list.first, p.list.second, state, dyn_.packing().size(), census_);
       if (outputs_->rigidity() && (L_.nextRigidity < 0 || strain >= L_.nextRigidity - eps_)) recordRigidity(strain, state);
     }
