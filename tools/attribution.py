@@ -3,12 +3,13 @@
 
 Each SOURCE is LABEL=SWEEP_DIR, optionally LABEL=SWEEP_DIR?COLUMN=VALUE to keep the rows of summary.csv whose
 column has that value (e.g. kn53=attr?contact.kn=53.05). Every completed point is re-analysed with
-`thicket analyze` under each Z average (and, for the first source, under the jamming table shifted by its
-stated uncertainty), each variant is fitted with `thicket fit`, and the numbers the paper quotes are measured:
+`thicket analyze` under each Z average and each contact labelling of --labels (analysis.labels: "law", and
+"lfdem_output" from the contact snapshots of traj.h5; and, for the first source, under the jamming table
+shifted by its stated uncertainty), each variant is fitted with `thicket fit`, and the numbers the paper quotes are measured:
 chi at eta_r = 100 (a line chi = a + b log10 eta_r through the points within a factor 2, its standard error),
 the slope of log eta_r against log(1 - chi), the fitted alpha0, beta0 and second-layer alpha, beta per mu,
 and chi_p where the median S_max/N reaches 0.5. Writes OUT/attribution.json and OUT/attribution.md.
-    /usr/bin/python3 tools/attribution.py --thicket build/engine/thicket --out attribution SOURCE..."""
+    /usr/bin/python3 tools/attribution.py --thicket build/engine/thicket --out attribution [--labels law,lfdem_output] SOURCE..."""
 import argparse
 import csv
 import json
@@ -147,7 +148,11 @@ def main():
     ap.add_argument("--table", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data",
                                                     "jamming_contact_numbers.csv"))
     ap.add_argument("-j", "--jobs", type=int, default=2)
+    ap.add_argument("--labels", default="law", help="comma-separated analysis.labels values (law, lfdem_output)")
     a = ap.parse_args()
+    labellings = a.labels.split(",")
+    if not labellings or not set(labellings) <= {"law", "lfdem_output"}:
+        sys.exit(f"error: --labels {a.labels}: expected law and/or lfdem_output")
     thicket = os.path.abspath(a.thicket)
     os.makedirs(a.out, exist_ok=True)
     tables = {"Z_J - err": shifted_table(a.table, -1, os.path.join(a.out, "zj_minus.csv")),
@@ -156,7 +161,8 @@ def main():
     for k, src in enumerate(a.sources):
         label, path, cond = parse_source(src)
         rows = [r for r in rows_of(path, cond) if r["status"] in ("completed", "jammed")]
-        variants = [(f"{label}, {avg}", [f'analysis.z_average="{avg}"']) for avg in AVERAGES]
+        variants = [(f"{label}, {avg}" + ("" if lab == "law" else f", {lab} labels"),
+                     [f'analysis.z_average="{avg}"', f'analysis.labels="{lab}"']) for lab in labellings for avg in AVERAGES]
         if k == 0:
             variants += [(f"{label}, non_rattler, {t}", ['analysis.z_average="non_rattler"',
                                                          f'analysis.jamming_table="{os.path.abspath(p)}"'])
