@@ -19,7 +19,7 @@ from checks import check, finish  # noqa: E402
 
 thicket, root = sys.argv[1], os.path.abspath(sys.argv[2])
 validate = "--validate" in sys.argv[3:]
-LFDEM_ETA_R = 2906.0  # LF_DEM 00fa7cc0 on the same packing, strain 1-4 (docs/physics-choices.md)
+LFDEM_ETA_R = 3334.0  # LF_DEM 00fa7cc0 on the same packing, strain 1-4 (docs/physics-choices.md, stopped flows)
 
 LFDEM_PHYSICS = """
 [contact]
