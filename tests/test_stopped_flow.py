@@ -3,9 +3,9 @@
 mu = 1, sigma/sigma0 = 10) still stops as `jammed` within a small strain; a start at kn = 800 per unit stress
 from a packing steady at kn 53 (LF_DEM's physics, sigma/sigma0 = 100), whose start-up drives the shear rate
 negative for a hundred evaluations in a row, runs through them and completes.
-With --validate also the sigma/sigma0 = 100 flow at LF_DEM's physics on a 2D N = 500 packing at phi = 0.78
-(thicket init --seed 2), strain 0-4 at the default numerics: it completes, and eta_r over strain 1-4 is
-within 30 % of LF_DEM's on the same packing (docs/physics-choices.md, stopped flows).
+With --validate also the sigma/sigma0 = 100 flow at LF_DEM's physics and step (implicit springs, disp_max
+1e-3) on a 2D N = 500 packing at phi = 0.78 (thicket init --seed 2), strain 0-4: it completes, and eta_r over
+strain 1-4 is within 30 % of LF_DEM's on the same packing (docs/physics-choices.md, stopped flows).
     /usr/bin/python3 tests/test_stopped_flow.py THICKET ROOT [--validate]"""
 import json
 import os
@@ -66,7 +66,7 @@ try:
           f"through {s.get('negative_rate_evaluations')} negative-rate evaluations, "
           f"{s.get('negative_rate_time_fraction')} of the time")
     if validate:
-        s, r = run(work, "s100", init(work, 500, 0.78, 2), 100, 4.0, LFDEM_PHYSICS)
+        s, r = run(work, "s100", init(work, 500, 0.78, 2), 100, 4.0, "disp_max = 1e-3\n" + LFDEM_PHYSICS)
         check(s.get("status") == "completed" and abs(s.get("strain", 0) - 4) < 1e-6,
               f"sigma/sigma0 = 100 completes to strain 4: {s.get('status')} at {s.get('strain')} ({s.get('reason')})")
         eta = s.get("eta_r") or 0

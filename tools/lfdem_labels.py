@@ -6,7 +6,7 @@ analysis.labels="lfdem_output"` relabels each sliding contact as LF_DEM's output
 snapshots again: the census, χ and, in 2D, the pebble game (into SWEEP_DIR/lfdem_labels/RUN_DIR/). This
 writes SWEEP_DIR/lfdem_labels/summary.csv: the sweep's rows with Z_L, Z_NL, χ, the activation, the sliding
 fraction and the median S_max/N (with their error bars) from those analyses, η_r and the rest as the run
-gave them (the trajectory is the same under either labels), and run_dir pointing at the analysis, so that
+gave them (the trajectory is the same under either labels), and run_dir naming the analysis, so that
 `thicket fit`, tools/study_report.py and tools/rigidity_onset.py read it as a sweep. Runs without snapshots
 keep their law-label values and are listed.
     /usr/bin/python3 tools/lfdem_labels.py SWEEP_DIR [--thicket build/engine/thicket] [-j 2]"""
@@ -67,7 +67,8 @@ def main():
                         row[key] = "nan" if v is None else v
             if "s_max_fraction_median" in columns and summary.get("s_max_fraction_median") is not None:
                 row["s_max_fraction_median"] = summary["s_max_fraction_median"]
-            row["run_dir"] = os.path.join("lfdem_labels", r["run_dir"])
+            # relative to SWEEP_DIR/lfdem_labels, where the analysis lies: the new sweep directory
+            row["run_dir"] = r["run_dir"]
             try:
                 shifts.append(float(row["chi"]) - float(r["chi"]))
             except (ValueError, TypeError):
