@@ -31,6 +31,13 @@ struct TangentialResult {
   int state;     // contact state label (docs/physics.md §3.4)
 };
 
+// The Coulomb cap on the tangential spring force for a spring normal force fn: mu F_n, or mu (F_n - F0) under
+// the critical load model with LF_DEM's cap; never negative.
+inline double frictionCap(const Parameters& p, double fn) {
+  const double load = p.law == Law::kCriticalLoad && p.cap == Cap::kMuFnMinusF0 ? fn - p.f0 : fn;
+  return p.mu * (load > 0 ? load : 0.0);
+}
+
 // Projects the stretch on the tangent plane of the new normal and applies the friction law to the spring
 // normal force fn (dashpot excluded). previousState picks static vs dynamic under plain Coulomb (mu_s = mu_d
 // here, so it does not matter yet).
@@ -39,8 +46,7 @@ inline TangentialResult frictionLaw(const Parameters& p, Vec3 stretch, const Vec
   stretch -= stretch.dot(n) * n;
   const double k = p.kt * abar;
   Vec3 ft = k * stretch;
-  const double load = p.law == Law::kCriticalLoad && p.cap == Cap::kMuFnMinusF0 ? fn - p.f0 : fn;
-  const double cap = p.mu * (load > 0 ? load : 0.0);
+  const double cap = frictionCap(p, fn);
   const double size = ft.norm();
   if (size > cap) {
     const double s = size > 0 ? cap / size : 0.0;
@@ -55,8 +61,7 @@ inline TangentialResult frictionLaw(const Parameters& p, Vec3 stretch, const Vec
 // when |ft|^2 exceeds the squared cap, locked otherwise; which one is decided by round-off.
 inline int reappliedState(const Parameters& p, const Vec3& ft, double fn) {
   if (p.law == Law::kCriticalLoad && fn < p.f0) return contact::kFrictionless;
-  const double load = p.law == Law::kCriticalLoad && p.cap == Cap::kMuFnMinusF0 ? fn - p.f0 : fn;
-  const double cap = p.mu * (load > 0 ? load : 0.0);
+  const double cap = frictionCap(p, fn);
   return ft.squaredNorm() > cap * cap ? contact::kSliding : contact::kLocked;
 }
 
