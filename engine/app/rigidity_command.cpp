@@ -29,15 +29,14 @@ std::string detectFormat(const std::string& path) {
 
 // The bonds of one traj.h5 snapshot under LF_DEM's output labels: the run's friction law (its
 // scene.resolved.toml) applied once more to each sliding contact's stored forces.
-std::vector<RigidContact> lfdemOutputBonds(const std::string& path, long snapshot) {
+std::vector<RigidContact> lfdemOutputBonds(const std::string& path, const TrajContacts& t) {
   const std::string scene = (std::filesystem::path(path).parent_path() / "scene.resolved.toml").string();
   if (!std::filesystem::exists(scene))
     throw InputError(path + ": --labels lfdem_output needs the run's scene.resolved.toml beside it (" + scene + ")");
   const friction::Parameters law = modelOf(loadScene(scene, {})).frictionLaw;
-  std::vector<ContactNetwork> networks = readContactNetworks(path, nullptr);
-  ContactNetwork& n = networks.at(static_cast<std::size_t>(snapshot));
+  const ContactNetwork& n = t.network;
   if (!n.state.empty() && n.normalForce.empty())
-    throw InputError(path + ": snapshot " + std::to_string(snapshot) + " holds no contact forces to relabel from");
+    throw InputError(path + ": snapshot " + std::to_string(t.snapshot) + " holds no contact forces to relabel from");
   const std::vector<int> state = lfdemOutputStates(n.state, n.normalForce, n.tangentialForce, law);
   std::vector<RigidContact> bonds;
   for (std::size_t k = 0; k < state.size(); ++k) bonds.push_back({n.i[k], n.j[k], bondsOfState(state[k])});
@@ -57,7 +56,7 @@ int rigidityCommand(const RigidityRequest& q) {
       throw InputError(q.path + ": a 3D run; the (3,3) pebble game is for 2D disks, and no deterministic pebble "
                        "game exists for 3D frictional spheres, so thicket does not run one");
     list = t.list;
-    if (q.labels == "lfdem_output") list.contacts = lfdemOutputBonds(q.path, t.snapshot);
+    if (q.labels == "lfdem_output") list.contacts = lfdemOutputBonds(q.path, t);
     j.string("labels", q.labels);
     j.integer("snapshot", t.snapshot).integer("snapshots", t.snapshots).number("strain", t.strain);
   } else {

@@ -40,6 +40,17 @@ std::vector<T> readAll(hid_t parent, const std::string& name, hid_t type, const 
   return v;
 }
 
+// The spring forces of a contact snapshot group, when it has them (thicket writes them; older files and
+// LF_DEM's do not): c.normalForce and c.tangentialForce, checked against the states' length.
+void readContactForces(hid_t g, const std::string& path, const char* name, ContactNetwork& c) {
+  if (H5Lexists(g, "normal_force", H5P_DEFAULT) <= 0 || H5Lexists(g, "tangential_force", H5P_DEFAULT) <= 0) return;
+  c.normalForce = readAll<double>(g, "normal_force", H5T_NATIVE_DOUBLE, path);
+  const std::vector<double> ft = readAll<double>(g, "tangential_force", H5T_NATIVE_DOUBLE, path);
+  if (c.normalForce.size() != c.state.size() || ft.size() != 3 * c.state.size())
+    throw InputError(path + ": " + name + ": the contact forces differ in length from the states");
+  for (std::size_t p = 0; p < c.state.size(); ++p) c.tangentialForce.emplace_back(ft[3 * p], ft[3 * p + 1], ft[3 * p + 2]);
+}
+
 }  // namespace
 
 TrajContacts readTrajContacts(const std::string& path, long snapshot) {
@@ -71,6 +82,11 @@ TrajContacts readTrajContacts(const std::string& path, long snapshot) {
                        std::to_string(i[k]) + ", " + std::to_string(j[k]));
     t.list.contacts.push_back({i[k], j[k], bondsOfState(state[k])});
   }
+  t.network.i = i;
+  t.network.j = j;
+  t.network.state = state;
+  t.network.strain = t.strain;
+  readContactForces(g, path, name, t.network);
   const H5Handle box = h5Group(H5Gopen2(f, "particles/trajectory/box", H5P_DEFAULT));
   const int dimension = box.valid() ? readAttribute<int>(box, "thicket_dimension", H5T_NATIVE_INT, 0) : 0;
   if (dimension > 0) {
@@ -127,13 +143,7 @@ std::vector<ContactNetwork> readContactNetworks(const std::string& path, int* pa
       c.i = readAll<int>(g, "i", H5T_NATIVE_INT, path);
       c.j = readAll<int>(g, "j", H5T_NATIVE_INT, path);
       c.state = readAll<int>(g, "state", H5T_NATIVE_INT, path);
-      if (H5Lexists(g, "normal_force", H5P_DEFAULT) > 0 && H5Lexists(g, "tangential_force", H5P_DEFAULT) > 0) {
-        c.normalForce = readAll<double>(g, "normal_force", H5T_NATIVE_DOUBLE, path);
-        const std::vector<double> ft = readAll<double>(g, "tangential_force", H5T_NATIVE_DOUBLE, path);
-        if (c.normalForce.size() != c.state.size() || ft.size() != 3 * c.state.size())
-          throw InputError(path + ": " + name + ": the contact forces differ in length from the states");
-        for (std::size_t p = 0; p < c.state.size(); ++p) c.tangentialForce.emplace_back(ft[3 * p], ft[3 * p + 1], ft[3 * p + 2]);
-      }
+      readContactForces(g, path, name, c);
     } catch (const InputError&) {  // a snapshot a killed run left half written ends the list
       break;
     }

@@ -10,12 +10,21 @@
 
 namespace thicket {
 
+struct ContactNetwork {
+  long step = 0;
+  double time = 0, strain = 0;
+  std::vector<int> i, j, state;
+  std::vector<double> normalForce;  // the spring forces of a thicket snapshot (empty from LF_DEM's int_ files)
+  std::vector<Vec3> tangentialForce;
+};
+
 struct TrajContacts {
   ContactList list;      // bonds from the contact states (pebble_game.h bondsOfState)
   long snapshots = 0;    // snapshots in the file
   long snapshot = 0;     // the one read
   bool monolayer = true; // box ly = 0
   double strain = 0;
+  ContactNetwork network;  // the snapshot's contacts: states, and the spring forces where the file has them
 };
 
 // snapshot < 0 counts from the end (-1: the last). Throws InputError naming the file.
@@ -32,13 +41,6 @@ struct StoredObservables {
 StoredObservables readObservables(const std::string& path, const std::vector<std::string>& names);
 
 // Every /contacts snapshot of a traj.h5 (pairs in contact, with their states), and the particle count.
-struct ContactNetwork {
-  long step = 0;
-  double time = 0, strain = 0;
-  std::vector<int> i, j, state;
-  std::vector<double> normalForce;  // the spring forces of a thicket snapshot (empty from LF_DEM's int_ files)
-  std::vector<Vec3> tangentialForce;
-};
 std::vector<ContactNetwork> readContactNetworks(const std::string& path, int* particles);
 
 }  // namespace thicket
