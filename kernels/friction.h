@@ -39,9 +39,9 @@ inline double frictionCap(const Parameters& p, double fn) {
 }
 
 // Projects the stretch on the tangent plane of the new normal and applies the friction law to the spring
-// normal force fn (dashpot excluded). previousState picks static vs dynamic under plain Coulomb (mu_s = mu_d
-// here, so it does not matter yet).
-inline TangentialResult frictionLaw(const Parameters& p, Vec3 stretch, const Vec3& n, double abar, double fn) {
+// normal force fn (dashpot excluded); previousState is the contact's label at the previous evaluation.
+inline TangentialResult frictionLaw(const Parameters& p, Vec3 stretch, const Vec3& n, double abar, double fn,
+                                    [[maybe_unused]] int previousState = contact::kLocked) {
   if (p.law == Law::kCriticalLoad && fn < p.f0) return {Vec3::Zero(), Vec3::Zero(), contact::kFrictionless};
   stretch -= stretch.dot(n) * n;
   const double k = p.kt * abar;

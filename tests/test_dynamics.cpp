@@ -188,6 +188,7 @@ TEST(Dynamics, NonFiniteForceIsReported) {
   Dynamics<3> d(p, m, makeCholmodSolver(), 0.0);
   EXPECT_TRUE(d.evaluate(FlowControl{true, 1.0, 0}).ok);
   d.setStiffness(std::nan(""), 0.5);
+  d.advance(1e-6, 1.0);  // the pairs take the stiffness at their next update
   const Evaluation e = d.evaluate(FlowControl{true, 1.0, 0});
   EXPECT_FALSE(e.ok);
   EXPECT_NE(e.failure.find("non-finite force"), std::string::npos) << e.failure;

@@ -327,3 +327,34 @@ TEST(Friction, ContactHistorySurvivesRebuildsAndTheShearedBoundary) {
   EXPECT_GE(inside.pairs().state[0], contact::kLocked);
   EXPECT_GT(inside.pairs().stretch[0].norm(), 0.0);
 }
+
+// The contact evaluator (kernels/contact_force.h): F_n = kn abar delta, the friction law's tangential force,
+// and the spring force on i -F_n n + F_t; frictionless laws keep no stretch.
+TEST(ContactForce, EvaluatorCombinesTheNormalAndTangentialLaws) {
+  const Vec3 n = Vec3(1, 0, 1).normalized();
+  const Vec3 stretch(0.001, 0.0, -0.001);  // on the tangent plane of n
+  contact::Laws laws{2000.0, true, law()};
+  const contact::Force f = contact::evaluateContact(laws, 1.2, -0.01, n, stretch, contact::kLocked);
+  EXPECT_DOUBLE_EQ(f.normal, 2000.0 * 1.2 * 1.2 * 0.01);
+  EXPECT_EQ(f.state, contact::kLocked);  // |F_t| = 1000 * 1.2 * 0.0014 = 1.7 < mu F_n = 28.8
+  EXPECT_LT((f.tangential - 1000.0 * 1.2 * stretch).norm(), 1e-12);
+  EXPECT_LT((f.onI(n) - (-f.normal * n + f.tangential)).norm(), 1e-15);
+  laws.friction = false;
+  const contact::Force g = contact::evaluateContact(laws, 1.2, -0.01, n, stretch, contact::kLocked);
+  EXPECT_EQ(g.state, contact::kFrictionless);
+  EXPECT_EQ(g.stretch, Vec3::Zero());
+  EXPECT_EQ(g.onI(n), -g.normal * n);
+}
+
+// Every contact's stored spring force is the evaluator's on its own geometry.
+TEST(ContactForce, PairKernelStoresTheEvaluatorsForce) {
+  Packing p = pair2D(Vec3(10, 0, 10), Vec3(11.98, 0, 10.1));
+  Dynamics<3> d(p, frictionalModel(), makeCholmodSolver(), 0.0);
+  ASSERT_TRUE(d.evaluate(FlowControl{false, 0, 1.0}).ok);
+  d.advance(1e-4, 1.0);
+  const PairSet& s = d.pairs();
+  ASSERT_EQ(s.kind[0], PairKind::kContact);
+  EXPECT_GE(s.state[0], contact::kLocked);
+  EXPECT_DOUBLE_EQ(s.normalForce[0], contact::normalSpringForce(2000.0, 1.0, s.gap[0]));
+  EXPECT_LT((s.contactForce[0] - (-s.normalForce[0] * s.normal[0] + s.tangential[0])).norm(), 1e-15);
+}

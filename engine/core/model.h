@@ -1,6 +1,6 @@
 // The physical model of a run as plain data: every switch of docs/physics.md that a scene can set.
 #pragma once
-#include "kernels/friction.h"
+#include "kernels/contact_force.h"
 
 namespace thicket {
 
@@ -21,6 +21,7 @@ struct Model {
   // evaluation (kernels/contact.h, SpringStep); 0: explicit springs, as LF_DEM
   double springStep = 0;
 
+  contact::Laws contactLaws() const { return {kn, friction, frictionLaw}; }
   bool tangential() const { return lubrication == LubricationModel::kTangential; }
   double rangeFactor() const { return 2.0 + maxGap; }
 };

@@ -23,9 +23,7 @@ void pairWrenches(const PairSet& p, const Box& box, const std::vector<Vec3>& x, 
       if (p.kind[k] == PairKind::kLubrication) {
         h = lub::strainWrench(p.scalars[k], p.factors[k], n, E, m.tangential());
       } else if (p.kind[k] == PairKind::kContact) {
-        const double abar = 0.5 * (a[i] + a[j]);
-        const double fn = contact::normalSpringForce(m.kn, abar, p.gap[k]);
-        c.Fi = -fn * n + p.tangential[k];  // tangential: zero unless state >= 2 (docs/physics.md §3.5)
+        c.Fi = p.contactForce[k];  // the pair kernel's (kernels/contact_force.h)
         c.Fj = -c.Fi;
         if (p.state[k] >= contact::kLocked) friction::contactTorques(n, a[i], a[j], p.tangential[k], c.Ti, c.Tj);
         // -R^d U_inf with total affine velocities of i and of j's image (docs/physics.md §3.6); an implicit spring

@@ -43,6 +43,8 @@ void installPairList(PairSet& p, PairList list, const std::vector<double>& a) {
   p.factors.resize(m);
   p.resistance.resize(m);
   p.tangential.assign(m, Vec3::Zero());
+  p.normalForce.assign(m, 0.0);
+  p.contactForce.assign(m, Vec3::Zero());
 }
 
 namespace {
@@ -55,36 +57,26 @@ double lubricationCutoff(double ai, double aj, double maxGap) {
   return maxGap * std::min(ai, aj) / (0.5 * (ai + aj));
 }
 
-// Tangential part of a contact (docs/physics.md §3.3, §3.4): increment with the old geometry, then the law.
-void tangentialUpdate(PairSet& p, int k, int i, int j, const Vec3& oldNormal, int oldZOffset, bool wasContact,
-                      double abar, double fn, const Box& box, const std::vector<double>& a, const Model& m,
-                      const PairMotion* motion) {
-  const friction::Parameters& law = m.frictionLaw;
-  if (law.law == friction::Law::kCriticalLoad && fn < law.f0) {  // below F0: nothing to pay for
-    p.stretch[k].setZero();
-    p.tangential[k].setZero();
-    p.state[k] = contact::kFrictionless;
-    return;
-  }
+// The stretch of a contact before the law: zero for a new contact, else incremented with the motion over
+// the old geometry (docs/physics.md §3.1, §3.3).
+Vec3 stretchBeforeLaw(const PairSet& p, int k, int i, int j, const Vec3& oldNormal, int oldZOffset, bool wasContact,
+                      const Box& box, const std::vector<double>& a, const PairMotion* motion) {
+  if (!wasContact) return Vec3::Zero();
   Vec3 stretch = motion && motion->base ? (*motion->base)[k] : p.stretch[k];
-  if (!wasContact) {
-    stretch.setZero();  // a new contact starts unstretched (docs/physics.md §3.1)
-  } else if (motion && motion->dt != 0.0) {
+  if (motion && motion->dt != 0.0) {
     const auto& U = *motion->U;
     const auto& W = *motion->W;
     const Vec3 ujImage = U[j] + Vec3(oldZOffset * motion->shearRate * box.lz, 0, 0);
     stretch += friction::slidingVelocity(oldNormal, a[i], a[j], U[i], W[i], ujImage, W[j]) * motion->dt;
   }
-  const auto r = friction::frictionLaw(law, stretch, p.normal[k], abar, fn);
-  p.stretch[k] = r.stretch;
-  p.tangential[k] = r.state >= contact::kLocked ? r.force : Vec3::Zero();
-  p.state[k] = r.state;
+  return stretch;
 }
 
 }  // namespace
 
 void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a,
                  const Model& m, const PairMotion* motion) {
+  const contact::Laws laws = m.contactLaws();
   const contact::DashpotCoefficients dash =
       contact::dashpotCoefficients(m.kn, m.relaxationTime, m.delta, m.tangential(), m.friction);
   parallelFor(0, p.size(), 512, [&](const IndexRange& r) {
@@ -105,16 +97,20 @@ void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const s
         p.factors[k] = {0.0, 0.0};
         p.resistance[k] = lub::scaledResistance(p.scalars[k], dash.cn, dash.ct);
         if (dash.ct == 0.0) p.resistance[k] = lub::squeezeOnly(p.resistance[k]);
-        if (m.friction) {
-          const double fn = contact::normalSpringForce(m.kn, abar, xi);
-          tangentialUpdate(p, k, i, j, oldNormal, oldZOffset, wasContact, abar, fn, box, a, m, motion);
-        } else {
-          p.state[k] = contact::kFrictionless;
-        }
+        const Vec3 stretch =
+            m.friction ? stretchBeforeLaw(p, k, i, j, oldNormal, oldZOffset, wasContact, box, a, motion) : Vec3::Zero();
+        const contact::Force f = contact::evaluateContact(laws, abar, xi, p.normal[k], stretch, p.state[k]);
+        p.stretch[k] = f.stretch;
+        p.tangential[k] = f.tangential;
+        p.state[k] = f.state;
+        p.normalForce[k] = f.normal;
+        p.contactForce[k] = f.onI(p.normal[k]);
       } else {
         p.state[k] = contact::kNone;
         p.stretch[k].setZero();
         p.tangential[k].setZero();
+        p.normalForce[k] = 0.0;
+        p.contactForce[k].setZero();
         if (xi < lubricationCutoff(a[i], a[j], m.maxGap) && m.lubrication != LubricationModel::kNone) {
           p.kind[k] = PairKind::kLubrication;
           p.factors[k] = lub::gapFactors(xi, m.delta);
@@ -128,6 +124,19 @@ void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const s
       }
     }
   });
+}
+
+void restoreContactForces(PairSet& p, const std::vector<double>& a, double kn) {
+  p.normalForce.assign(p.size(), 0.0);
+  p.contactForce.assign(p.size(), Vec3::Zero());
+  for (int k = 0; k < p.size(); ++k) {
+    if (p.kind[k] != PairKind::kContact) continue;
+    contact::Force f;
+    f.normal = contact::normalSpringForce(kn, 0.5 * (a[p.list.first[k]] + a[p.list.second[k]]), p.gap[k]);
+    f.tangential = p.tangential[k];
+    p.normalForce[k] = f.normal;
+    p.contactForce[k] = f.onI(p.normal[k]);
+  }
 }
 
 double maxOverlap(const PairSet& p) {

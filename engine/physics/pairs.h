@@ -7,6 +7,7 @@
 #include "engine/core/model.h"
 #include "engine/physics/neighbors.h"
 #include "kernels/contact.h"
+#include "kernels/contact_force.h"
 #include "kernels/lubrication.h"
 
 namespace thicket {
@@ -26,6 +27,8 @@ struct PairSet {
   std::vector<lub::ResistanceScalars> resistance;  // scalars of the R_FU blocks (zero when idle)
   std::vector<Vec3> stretch;              // tangential stretch xi_t (carried across steps and rebuilds)
   std::vector<Vec3> tangential;           // tangential spring force on i (state >= 2), zero otherwise
+  std::vector<double> normalForce;        // the normal spring's F_n (contacts), zero otherwise
+  std::vector<Vec3> contactForce;         // the spring force on i, -F_n n + tangential (kernels/contact_force.h)
 
   int size() const { return list.size(); }
 };
@@ -47,6 +50,10 @@ struct PairMotion {
 // contact state, springs and friction law, lubrication factors and resistance scalars, from the positions.
 void updatePairs(PairSet& pairs, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a,
                  const Model& m, const PairMotion* motion = nullptr);
+
+// The stored contact forces (normalForce, contactForce) again from the gaps and tangential forces of a pair
+// set read back from a checkpoint, which does not hold them.
+void restoreContactForces(PairSet& pairs, const std::vector<double>& radius, double kn);
 
 // Largest overlap -xi over contacts (0 when none).
 double maxOverlap(const PairSet& pairs);

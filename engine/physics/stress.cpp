@@ -37,8 +37,7 @@ StressSplit pairStress(const PairSet& p, int k, const Box& box, const std::vecto
     // the dashpot, and an implicit spring (kernels/contact.h), which changes over the step by -K dt
     // (relative motion): the stress of the step is its time average, the springs at mid-step, so half
     const lub::ResistanceScalars d = pairResistance(p, k, a, m, 0.5);
-    const double abar = 0.5 * (a[i] + a[j]);
-    const Vec3 spring = -contact::normalSpringForce(m.kn, abar, p.gap[k]) * n + p.tangential[k];
+    const Vec3& spring = p.contactForce[k];
     const Vec3 dash0 = contact::dashpotForceOnI(d, n, v.uC[i], v.wC[i], v.uC[j], v.wC[j]);
     const Vec3 uiT = v.uR[i] + unitAffineVelocity(x[i]);
     const Vec3 ujT = v.uR[j] + unitAffineVelocity(x[j]) + Vec3(p.zOffset[k] * box.lz, 0, 0);
@@ -140,8 +139,7 @@ PairConstants pairShearCoefficients(const PairSet& p, int k, const Box& box, con
     g.Fj = -(d.XA[1] * sn * n + d.YA[1] * across);
     g.Ti = -d.YB[0] * turn;
     g.Tj = -d.YB[2] * turn;
-    const double abar = 0.5 * (a[i] + a[j]);
-    const Vec3 spring = -contact::normalSpringForce(m.kn, abar, p.gap[k]) * n + p.tangential[k];
+    const Vec3& spring = p.contactForce[k];
     const Vec3 w = unitShearVorticity();
     const Vec3 uj = unitAffineVelocity(x[j]) + Vec3(p.zOffset[k] * box.lz, 0, 0);
     c.contact0 = stresslet::contactStress<stresslet::ShearEntry>(p.rij[k], spring);

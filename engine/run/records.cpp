@@ -76,7 +76,7 @@ std::vector<double> recordValues(const RecordInput& in) {
   return v;
 }
 
-ContactSnapshot contactSnapshot(const PairSet& p, const std::vector<double>& a, double kn, const std::vector<int>& label) {
+ContactSnapshot contactSnapshot(const PairSet& p, const std::vector<int>& label) {
   ContactSnapshot c;
   for (int k = 0; k < p.size(); ++k) {
     if (p.kind[k] != PairKind::kContact) continue;
@@ -86,7 +86,7 @@ ContactSnapshot contactSnapshot(const PairSet& p, const std::vector<double>& a, 
     c.i.push_back(std::min(li, lj));
     c.j.push_back(std::max(li, lj));
     c.state.push_back(p.state[k]);
-    c.normalForce.push_back(contact::normalSpringForce(kn, 0.5 * (a[i] + a[j]), p.gap[k]));
+    c.normalForce.push_back(p.normalForce[k]);
     c.gap.push_back(p.gap[k]);
     for (int d = 0; d < 3; ++d) c.tangentialForce.push_back(sign * p.tangential[k][d]);
   }

@@ -31,8 +31,7 @@ std::vector<double> recordValues(const RecordInput& in);
 
 // The live contacts (state >= 1) for traj.h5: pair indices, state, spring normal force, tangential force (on
 // i), gap. With a label (Packing::label) the indices are input indices, i < j, the force turned with the pair.
-ContactSnapshot contactSnapshot(const PairSet& pairs, const std::vector<double>& radius, double kn,
-                                const std::vector<int>& label = {});
+ContactSnapshot contactSnapshot(const PairSet& pairs, const std::vector<int>& label = {});
 // Flattens 3-vectors for the trajectory writer.
 std::vector<double> flatten(const std::vector<Vec3>& v);
 

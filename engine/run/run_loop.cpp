@@ -162,12 +162,7 @@ class RunLoop {
   // relabelled by the law applied once more to its capped spring force.
   std::vector<int> lfdemOutputLabels() const {
     const PairSet& p = dyn_.pairs();
-    const std::vector<double>& a = dyn_.packing().radius;
-    std::vector<double> fn(p.size(), 0.0);
-    for (int k = 0; k < p.size(); ++k)
-      if (p.state[k] == contact::kSliding)
-        fn[k] = contact::normalSpringForce(dyn_.model().kn, 0.5 * (a[p.list.first[k]] + a[p.list.second[k]]), p.gap[k]);
-    return lfdemOutputStates(p.state, fn, p.tangential, dyn_.model().frictionLaw);
+    return lfdemOutputStates(p.state, p.normalForce, p.tangential, dyn_.model().frictionLaw);
   }
 
   // The (3,3) pebble game on the live frictional contacts (docs/analysis.md §5), on its own strain schedule.
@@ -231,7 +226,7 @@ class RunLoop {
     TrajectoryWriter& traj = outputs_->traj();
     traj.append(L_.step, dyn_.time(), strain, edges, b.offset, flatten(inInputOrder(q, q.position)),
                 flatten(inInputOrder(q, dyn_.velocity())), flatten(inInputOrder(q, dyn_.angularVelocity())),
-                contactSnapshot(dyn_.pairs(), q.radius, dyn_.model().kn, q.label));
+                contactSnapshot(dyn_.pairs(), q.label));
     L_.snapshots = traj.snapshots();
     L_.nextSnapshot = L_.nextSnapshot < 0 ? snapshots_.first(L_.strain0, L_.step)
                                           : snapshots_.after(L_.nextSnapshot, L_.strain0, strain, L_.step);
