@@ -240,7 +240,7 @@ int analyzeRun(FinishedRun r, const Scene& s, const std::string& outDir, const s
   j.string("status", r.status).string("analyzed_from", r.source).string("code", r.code);
   j.number("strain", r.rheology.strain.back() - r.rheology.strain.front());
   j.integer("particles", r.particles).integer("dimension", r.dimension);
-  j.number("mu", s.mu).number("stress", s.stress);
+  j.number("mu", s.friction.mu).number("stress", s.stress);
   putViscosity(j, eta);
   putCensusAverages(j, h, transientEnd);
   for (int a = 0; a < kZAverages; ++a) {  // chi of every average, so that one analysis compares them

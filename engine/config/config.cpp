@@ -17,11 +17,16 @@
 namespace thicket {
 namespace {
 
-using Member = std::variant<long Scene::*, double Scene::*, bool Scene::*, std::string Scene::*, Mixing Scene::*,
-                            Control Scene::*, FrictionLawChoice Scene::*, FrictionCap Scene::*, KnScaling Scene::*,
-                            Springs Scene::*, LubricationChoice Scene::*, Preset Scene::*, RotationalStresslet Scene::*,
-                            Integrator Scene::*, ParticleOrder Scene::*, SolverMethod Scene::*, SolverOrdering Scene::*,
-                            LinearSolve Scene::*, ZAverageChoice Scene::*, LabelsChoice Scene::*, ScheduleKind Scene::*>;
+// Where a key's value lives in the Scene: a function that returns a reference to it, so that a key can reach
+// into a parameter struct of the physics (contact.mu is Scene::friction.mu). FIELD(path) makes one.
+template <class T>
+using Field = T& (*)(Scene&);
+#define FIELD(path) +[](Scene& s) -> decltype(auto) { return (s.path); }
+using Member = std::variant<Field<long>, Field<double>, Field<bool>, Field<std::string>, Field<Mixing>, Field<Control>,
+                            Field<friction::Law>, Field<friction::Cap>, Field<KnScaling>, Field<Springs>,
+                            Field<LubricationModel>, Field<Preset>, Field<RotationalStresslet>, Field<Integrator>,
+                            Field<ParticleOrder>, Field<SolverMethod>, Field<SolverOrdering>, Field<LinearSolve>,
+                            Field<ZAverageChoice>, Field<LabelsChoice>, Field<ScheduleKind>>;
 
 // The range a numeric key must lie in whatever the other keys say (the checks that depend on other keys are
 // validateScene's). Open bounds exclude the value; a missing bound is NaN.
@@ -33,7 +38,7 @@ struct Range {
 
 struct KeyInfo {
   const char* name;
-  Member member;
+  Member field;
   std::vector<std::string> choices;  // allowed strings (empty: any)
   Range range = {};                  // numbers: the values allowed (none: any finite value)
 };
@@ -48,69 +53,69 @@ Range between(double lo, double hi, bool loOpen, bool hiOpen, const char* why = 
 
 const std::vector<KeyInfo>& keyTable() {
   static const std::vector<KeyInfo> t = {
-      {"system.dimension", &Scene::dimension, {}},
-      {"system.n", &Scene::n, {}},
-      {"system.phi", &Scene::phi, {}},
-      {"system.size_ratio", &Scene::size_ratio, {}, between(1, 4, false, false)},
-      {"system.configuration", &Scene::configuration, {}},
-      {"system.seed", &Scene::seed, {}},
-      {"system.mixing", &Scene::mixing, {"volume", "number"}},
-      {"system.number_fraction_large", &Scene::number_fraction_large, {}, between(0, 1, false, false)},
-      {"system.overlap_tolerance", &Scene::overlap_tolerance, {}, between(0, 1, false, true)},
-      {"flow.control", &Scene::control, {"stress", "rate"}},
-      {"flow.stress", &Scene::stress, {}},
-      {"flow.rate", &Scene::rate, {}},
-      {"contact.mu", &Scene::mu, {}, atLeast(0)},
-      {"contact.friction_law", &Scene::friction_law, {"critical_load", "coulomb"}},
-      {"contact.friction_cap", &Scene::friction_cap, {"mu_fn", "mu_fn_minus_f0"}},
-      {"contact.kn", &Scene::kn, {}, above(0)},
-      {"contact.kn_scaling", &Scene::kn_scaling, {"none", "stress", "adaptive"}},
-      {"contact.target_overlap", &Scene::target_overlap, {}, between(0, 0.5, true, true)},
-      {"contact.kt_ratio", &Scene::kt_ratio, {}, above(0)},
-      {"contact.relaxation_time", &Scene::relaxation_time, {}},
-      {"contact.springs", &Scene::springs, {"explicit", "implicit"}},
-      {"lubrication.model", &Scene::model, {"tangential", "normal", "none"}},
-      {"lubrication.max_gap", &Scene::max_gap, {}},
-      {"lubrication.regularization", &Scene::regularization, {}, between(0, 1, true, false)},
-      {"lubrication.drag", &Scene::drag, {}, above(0, "without drag R_FU is singular")},
-      {"model.preset", &Scene::preset, {"paper", "lfdem"}},
-      {"model.einstein", &Scene::einstein, {}},
-      {"model.rotational_stresslet", &Scene::rotational_stresslet, {"YH", "YM"}},
-      {"run.strain_end", &Scene::strain_end, {}, atLeast(0)},
-      {"run.transient", &Scene::transient, {}, atLeast(0)},
-      {"run.integrator", &Scene::integrator, {"euler", "predictor-corrector"}},
-      {"run.disp_max", &Scene::disp_max, {}, between(0, 1, true, true)},
-      {"run.dt_max", &Scene::dt_max, {}},
-      {"run.dt_min", &Scene::dt_min, {}},
-      {"run.step_cap", &Scene::step_cap, {}},
-      {"run.overlap_limit", &Scene::overlap_limit, {}, between(0, 2, true, true)},
-      {"run.pair_skin", &Scene::pair_skin, {}, atMost(5, "negative: the default for the dimension")},
-      {"run.particle_order", &Scene::particle_order, {"spatial", "input"}},
-      {"solver.method", &Scene::solver_method, {"supernodal", "simplicial", "auto"}},
-      {"solver.ordering", &Scene::solver_ordering, {"auto", "default", "amd", "metis", "nesdis"}},
-      {"solver.supernode_relax", &Scene::supernode_relax, {}},
-      {"solver.linear", &Scene::solver_linear, {"auto", "cholesky", "cg"}},
-      {"solver.cg_tolerance", &Scene::cg_tolerance, {}, between(0, 1e-4, true, false)},
-      {"solver.cg_max_iterations", &Scene::cg_max_iterations, {}, between(1, 100000, false, false)},
-      {"analysis.jamming_table", &Scene::jamming_table, {}},
-      {"analysis.alpha", &Scene::alpha, {}},
-      {"analysis.beta", &Scene::beta, {}},
-      {"analysis.sliding_is_locked", &Scene::sliding_is_locked, {}},
-      {"analysis.z_average", &Scene::z_average, {"all", "contacting", "non_rattler"}},
-      {"analysis.labels", &Scene::labels, {"law", "lfdem_output"}},
-      {"analysis.rattler_contacts", &Scene::rattler_contacts, {}, between(1, 12, false, false, "a particle with fewer contacts is a rattler; 2 by default")},
-      {"analysis.rigidity_interval", &Scene::rigidity_interval, {}, atLeast(0, "0: off")},
-      {"output.schedule", &Scene::schedule, {"strain", "steps", "log"}},
-      {"output.interval", &Scene::interval, {}, above(0, "a schedule that never fires")},
-      {"output.step_interval", &Scene::step_interval, {}, above(0, "a schedule that never fires")},
-      {"output.per_decade", &Scene::per_decade, {}, above(0, "a schedule that never fires")},
-      {"output.progress_seconds", &Scene::progress_seconds, {}, atLeast(0)},
-      {"output.snapshot_schedule", &Scene::snapshot_schedule, {"strain", "steps", "log"}},
-      {"output.snapshot_interval", &Scene::snapshot_interval, {}, atLeast(0, "0: no snapshots")},
-      {"output.snapshot_step_interval", &Scene::snapshot_step_interval, {}, above(0)},
-      {"output.snapshot_per_decade", &Scene::snapshot_per_decade, {}, above(0)},
-      {"output.checkpoint_minutes", &Scene::checkpoint_minutes, {}, atLeast(0, "0: only at the end")},
-      {"output.checkpoint_steps", &Scene::checkpoint_steps, {}, atLeast(0, "0: off")},
+      {"system.dimension", FIELD(dimension), {}},
+      {"system.n", FIELD(n), {}},
+      {"system.phi", FIELD(phi), {}},
+      {"system.size_ratio", FIELD(size_ratio), {}, between(1, 4, false, false)},
+      {"system.configuration", FIELD(configuration), {}},
+      {"system.seed", FIELD(seed), {}},
+      {"system.mixing", FIELD(mixing), {"volume", "number"}},
+      {"system.number_fraction_large", FIELD(number_fraction_large), {}, between(0, 1, false, false)},
+      {"system.overlap_tolerance", FIELD(overlap_tolerance), {}, between(0, 1, false, true)},
+      {"flow.control", FIELD(control), {"stress", "rate"}},
+      {"flow.stress", FIELD(stress), {}},
+      {"flow.rate", FIELD(rate), {}},
+      {"contact.mu", FIELD(friction.mu), {}, atLeast(0)},
+      {"contact.friction_law", FIELD(friction.law), {"critical_load", "coulomb"}},
+      {"contact.friction_cap", FIELD(friction.cap), {"mu_fn", "mu_fn_minus_f0"}},
+      {"contact.kn", FIELD(kn), {}, above(0)},
+      {"contact.kn_scaling", FIELD(kn_scaling), {"none", "stress", "adaptive"}},
+      {"contact.target_overlap", FIELD(target_overlap), {}, between(0, 0.5, true, true)},
+      {"contact.kt_ratio", FIELD(kt_ratio), {}, above(0)},
+      {"contact.relaxation_time", FIELD(relaxation_time), {}},
+      {"contact.springs", FIELD(springs), {"explicit", "implicit"}},
+      {"lubrication.model", FIELD(model), {"none", "normal", "tangential"}},
+      {"lubrication.max_gap", FIELD(max_gap), {}},
+      {"lubrication.regularization", FIELD(regularization), {}, between(0, 1, true, false)},
+      {"lubrication.drag", FIELD(drag), {}, above(0, "without drag R_FU is singular")},
+      {"model.preset", FIELD(preset), {"paper", "lfdem"}},
+      {"model.einstein", FIELD(einstein), {}},
+      {"model.rotational_stresslet", FIELD(rotational_stresslet), {"YH", "YM"}},
+      {"run.strain_end", FIELD(strain_end), {}, atLeast(0)},
+      {"run.transient", FIELD(transient), {}, atLeast(0)},
+      {"run.integrator", FIELD(integrator), {"euler", "predictor-corrector"}},
+      {"run.disp_max", FIELD(disp_max), {}, between(0, 1, true, true)},
+      {"run.dt_max", FIELD(dt_max), {}},
+      {"run.dt_min", FIELD(dt_min), {}},
+      {"run.step_cap", FIELD(step_cap), {}},
+      {"run.overlap_limit", FIELD(overlap_limit), {}, between(0, 2, true, true)},
+      {"run.pair_skin", FIELD(pair_skin), {}, atMost(5, "negative: the default for the dimension")},
+      {"run.particle_order", FIELD(particle_order), {"spatial", "input"}},
+      {"solver.method", FIELD(solver_method), {"supernodal", "simplicial", "auto"}},
+      {"solver.ordering", FIELD(solver_ordering), {"auto", "default", "amd", "metis", "nesdis"}},
+      {"solver.supernode_relax", FIELD(supernode_relax), {}},
+      {"solver.linear", FIELD(solver_linear), {"auto", "cholesky", "cg"}},
+      {"solver.cg_tolerance", FIELD(cg_tolerance), {}, between(0, 1e-4, true, false)},
+      {"solver.cg_max_iterations", FIELD(cg_max_iterations), {}, between(1, 100000, false, false)},
+      {"analysis.jamming_table", FIELD(jamming_table), {}},
+      {"analysis.alpha", FIELD(alpha), {}},
+      {"analysis.beta", FIELD(beta), {}},
+      {"analysis.sliding_is_locked", FIELD(sliding_is_locked), {}},
+      {"analysis.z_average", FIELD(z_average), {"all", "contacting", "non_rattler"}},
+      {"analysis.labels", FIELD(labels), {"law", "lfdem_output"}},
+      {"analysis.rattler_contacts", FIELD(rattler_contacts), {}, between(1, 12, false, false, "a particle with fewer contacts is a rattler; 2 by default")},
+      {"analysis.rigidity_interval", FIELD(rigidity_interval), {}, atLeast(0, "0: off")},
+      {"output.schedule", FIELD(schedule), {"strain", "steps", "log"}},
+      {"output.interval", FIELD(interval), {}, above(0, "a schedule that never fires")},
+      {"output.step_interval", FIELD(step_interval), {}, above(0, "a schedule that never fires")},
+      {"output.per_decade", FIELD(per_decade), {}, above(0, "a schedule that never fires")},
+      {"output.progress_seconds", FIELD(progress_seconds), {}, atLeast(0)},
+      {"output.snapshot_schedule", FIELD(snapshot_schedule), {"strain", "steps", "log"}},
+      {"output.snapshot_interval", FIELD(snapshot_interval), {}, atLeast(0, "0: no snapshots")},
+      {"output.snapshot_step_interval", FIELD(snapshot_step_interval), {}, above(0)},
+      {"output.snapshot_per_decade", FIELD(snapshot_per_decade), {}, above(0)},
+      {"output.checkpoint_minutes", FIELD(checkpoint_minutes), {}, atLeast(0, "0: only at the end")},
+      {"output.checkpoint_steps", FIELD(checkpoint_steps), {}, atLeast(0, "0: off")},
   };
   return t;
 }
@@ -166,19 +171,20 @@ void setLeaf(Scene& s, const std::string& key, const toml::node& v, const std::s
     return InputError(where + ": key '" + key + "' expects " + expected + ", got " + typeName(v));
   };
   std::visit(
-      [&](auto member) {
-        using T = std::decay_t<decltype(s.*member)>;
+      [&](auto field) {
+        auto& value = field(s);
+        using T = std::decay_t<decltype(value)>;
         if constexpr (std::is_same_v<T, long>) {
           if (!v.is_integer()) throw wrong("an integer");
-          s.*member = static_cast<long>(*v.value<int64_t>());
+          value = static_cast<long>(*v.value<int64_t>());
         } else if constexpr (std::is_same_v<T, double>) {
           if (!v.is_number()) throw wrong("a number");
           const double d = *v.value<double>();
           if (!std::isfinite(d)) throw InputError(where + ": key '" + key + "' must be finite");
-          s.*member = d;
+          value = d;
         } else if constexpr (std::is_same_v<T, bool>) {
           if (!v.is_boolean()) throw wrong("a boolean (true or false)");
-          s.*member = *v.value<bool>();
+          value = *v.value<bool>();
         } else {
           if (!v.is_string()) throw wrong("a string");
           const std::string str = *v.value<std::string>();
@@ -189,13 +195,13 @@ void setLeaf(Scene& s, const std::string& key, const toml::node& v, const std::s
             throw InputError(where + ": key '" + key + "' must be one of " + list + " (got \"" + str + "\")");
           }
           if constexpr (std::is_enum_v<T>) {
-            s.*member = static_cast<T>(choice - it->choices.begin());  // the enumerators follow the words
+            value = static_cast<T>(choice - it->choices.begin());  // the enumerators follow the words
           } else {
-            s.*member = str;
+            value = str;
           }
         }
       },
-      it->member);
+      it->field);
   s.given.insert(key);
   s.where[key] = where;
 }
@@ -240,28 +246,29 @@ std::string formatValue(const Scene& s, const KeyInfo& k) {
   std::ostringstream o;
   o.precision(17);
   std::visit(
-      [&](auto member) {
-        using T = std::decay_t<decltype(s.*member)>;
+      [&](auto field) {
+        const auto& value = field(const_cast<Scene&>(s));
+        using T = std::decay_t<decltype(value)>;
         if constexpr (std::is_same_v<T, bool>) {
-          o << (s.*member ? "true" : "false");
+          o << (value ? "true" : "false");
         } else if constexpr (std::is_same_v<T, std::string>) {
-          o << toml::value<std::string>(s.*member);
+          o << toml::value<std::string>(value);
         } else if constexpr (std::is_enum_v<T>) {
-          o << toml::value<std::string>(k.choices.at(static_cast<std::size_t>(s.*member)));
+          o << toml::value<std::string>(k.choices.at(static_cast<std::size_t>(value)));
         } else if constexpr (std::is_same_v<T, double>) {
           // the shortest text that reads back as the same double (0.2, not 0.20000000000000001)
           char text[64];
-          const auto end = std::to_chars(text, text + sizeof text, s.*member).ptr;
+          const auto end = std::to_chars(text, text + sizeof text, value).ptr;
           const std::string t(text, end);
           o << t;
           if (t.find_first_of(".e") == std::string::npos && t.find("inf") == std::string::npos &&
               t.find("nan") == std::string::npos)
             o << ".0";
         } else {
-          o << s.*member;
+          o << value;
         }
       },
-      k.member);
+      k.field);
   return o.str();
 }
 
@@ -309,11 +316,12 @@ void checkKeyRanges(const Scene& s) {
     if (std::isnan(r.lo) && std::isnan(r.hi)) continue;
     double v = 0;
     std::visit(
-        [&](auto member) {
-          using T = std::decay_t<decltype(s.*member)>;
-          if constexpr (std::is_same_v<T, long> || std::is_same_v<T, double>) v = static_cast<double>(s.*member);
+        [&](auto field) {
+          const auto& value = field(const_cast<Scene&>(s));
+          using T = std::decay_t<decltype(value)>;
+          if constexpr (std::is_same_v<T, long> || std::is_same_v<T, double>) v = static_cast<double>(value);
         },
-        k.member);
+        k.field);
     const bool ok = (std::isnan(r.lo) || (r.loOpen ? v > r.lo : v >= r.lo)) &&
                     (std::isnan(r.hi) || (r.hiOpen ? v < r.hi : v <= r.hi));
     if (!ok) throw InputError(s.locate(k.name) + ": key '" + k.name + "' " + rangeText(k.range));

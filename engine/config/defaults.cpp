@@ -15,7 +15,7 @@ void resolveDefaults(Scene& s) {
   // the lfdem preset: LF_DEM's stresslet and friction cap, no Einstein term (docs/physics-choices.md)
   if (!given("model.einstein")) s.einstein = !lfdem;
   if (!given("model.rotational_stresslet")) s.rotational_stresslet = lfdem ? RotationalStresslet::kYM : RotationalStresslet::kYH;
-  if (!given("contact.friction_cap")) s.friction_cap = lfdem ? FrictionCap::kMuFnMinusF0 : FrictionCap::kMuFn;
+  if (!given("contact.friction_cap")) s.friction.cap = lfdem ? friction::Cap::kMuFnMinusF0 : friction::Cap::kMuFn;
   if (!given("contact.kn_scaling")) s.kn_scaling = s.control == Control::kStress ? KnScaling::kStress : KnScaling::kNone;
   if (!given("contact.kn"))
     s.kn = s.kn_scaling != KnScaling::kStress ? kRateKnDefault

@@ -5,17 +5,18 @@
 #include <set>
 #include <string>
 
+#include "engine/core/model.h"
+#include "kernels/friction.h"
+
 namespace thicket {
 
 // The keys that take one of a few words, as enums; the words are the key table's (config.cpp), in the
-// order of the enumerators.
+// order of the enumerators. A choice the physics reads is the physics' own enum (friction::Law, friction::Cap,
+// LubricationModel), so nothing maps one onto another.
 enum class Mixing { kVolume, kNumber };
 enum class Control { kStress, kRate };
-enum class FrictionLawChoice { kCriticalLoad, kCoulomb };
-enum class FrictionCap { kMuFn, kMuFnMinusF0 };
 enum class KnScaling { kNone, kStress, kAdaptive };
 enum class Springs { kExplicit, kImplicit };
-enum class LubricationChoice { kTangential, kNormal, kNone };
 enum class Preset { kPaper, kLfdem };
 enum class RotationalStresslet { kYH, kYM };
 enum class Integrator { kEuler, kPredictorCorrector };
@@ -43,9 +44,10 @@ struct Scene {
   double stress = 10.0;            // sigma/sigma0
   double rate = 1.0;               // shear rate in sigma0/eta0 (rate control)
   // [contact]
-  double mu = 1.0;                 // friction coefficient (0: frictionless)
-  FrictionLawChoice friction_law = FrictionLawChoice::kCriticalLoad;  // friction only while F_n >= F0, or Coulomb
-  FrictionCap friction_cap = FrictionCap::kMuFn;  // paper: mu F_n; lfdem preset: mu (F_n - F0)
+  // contact.mu (0: frictionless), contact.friction_law (friction only while F_n >= F0, or Coulomb),
+  // contact.friction_cap (paper: mu F_n; lfdem preset: mu (F_n - F0)): the friction law's own parameters,
+  // which the key table fills directly (its kt and F0 are set from kt_ratio and the force unit by modelOf)
+  friction::Parameters friction;
   // normal stiffness, F0/a; resolved: 800 per unit stress in 2D, 200 in 3D (53.05 with the lfdem preset)
   double kn = 2000.0;
   KnScaling kn_scaling = KnScaling::kNone;  // fixed, kn x sigma/sigma0, adaptive; default: stress
@@ -55,7 +57,7 @@ struct Scene {
   double relaxation_time = 1e-3;   // contact dashpot t_r in t*; <= 0: lubrication value at contact
   Springs springs = Springs::kExplicit;  // LF_DEM's, or linearised backward Euler (Euler only); resolved: implicit with Euler
   // [lubrication]
-  LubricationChoice model = LubricationChoice::kTangential;  // squeeze+shear+pump, squeeze only, none
+  LubricationModel model = LubricationModel::kTangential;  // squeeze+shear+pump, squeeze only, none
   double max_gap = 0.5;            // xi_max
   double regularization = 1e-3;    // delta, units of abar
   double drag = 1.0;               // one-body Stokes drag multiplier

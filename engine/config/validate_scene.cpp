@@ -31,7 +31,7 @@ void validateScene(Scene& s) {
           "= \"stress\" needs flow.control = \"stress\"");
   require(s, s.springs == Springs::kExplicit || s.integrator == Integrator::kEuler, "contact.springs",
           "= \"implicit\" needs run.integrator = \"euler\" (the springs are linearised over one Euler step)");
-  if (s.model == LubricationChoice::kTangential)
+  if (s.model == LubricationModel::kTangential)
     require(s, s.max_gap > 0 && s.max_gap < 1, "lubrication.max_gap",
             "must be in (0, 1) with the tangential model (the log terms turn negative at 1)");
   else

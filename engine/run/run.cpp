@@ -91,25 +91,21 @@ ChiWeights chiWeightsOf(const Scene& s) {
     fs::path path = s.jamming_table;
     if (!path.empty() && path.is_relative() && s.source != "(defaults)") path = fs::path(s.source).parent_path() / path;
     const JammingTable t = path.empty() ? JammingTable::builtIn() : JammingTable::read(path.string());
-    w.beta = 1.0 / t.contactNumber(d, s.mu);
+    w.beta = 1.0 / t.contactNumber(d, s.friction.mu);
   }
   return w;
 }
 
 Model modelOf(const Scene& s) {
   Model m;
-  m.lubrication = s.model == LubricationChoice::kTangential ? LubricationModel::kTangential
-                  : s.model == LubricationChoice::kNormal   ? LubricationModel::kNormal
-                                          : LubricationModel::kNone;
+  m.lubrication = s.model;
   m.maxGap = s.max_gap;
   m.delta = s.regularization;
   m.drag = s.drag;
   m.kn = s.kn * (s.kn_scaling == KnScaling::kStress ? s.stress : 1.0);
   m.relaxationTime = s.relaxation_time;
-  m.friction = s.mu > 0;
-  m.frictionLaw.law = s.friction_law == FrictionLawChoice::kCoulomb ? friction::Law::kCoulomb : friction::Law::kCriticalLoad;
-  m.frictionLaw.cap = s.friction_cap == FrictionCap::kMuFn ? friction::Cap::kMuFn : friction::Cap::kMuFnMinusF0;
-  m.frictionLaw.mu = s.mu;
+  m.friction = s.friction.mu > 0;
+  m.frictionLaw = s.friction;  // law, cap and coefficients as the key table set them
   m.frictionLaw.kt = s.kt_ratio * m.kn;
   m.frictionLaw.f0 = 1.0;  // the critical load is the internal force unit
   m.einstein = s.einstein;

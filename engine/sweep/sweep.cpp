@@ -263,7 +263,7 @@ std::vector<SweepPoint> sweepPoints(const SweepSpec& spec, const std::string& ba
     try {
       const Scene s = loadScene(baseScene, p.sets);
       p.d = s.dimension;
-      p.mu = s.mu;
+      p.mu = s.friction.mu;
       p.phi = s.phi;
       p.stress = s.control == Control::kStress ? s.stress : s.rate;
     } catch (const InputError& e) {
