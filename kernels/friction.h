@@ -12,7 +12,9 @@ enum class Cap { kMuFn, kMuFnMinusF0 };  // paper: mu F_n; LF_DEM HEAD: mu (F_n 
 struct Parameters {
   Law law = Law::kCriticalLoad;
   Cap cap = Cap::kMuFn;
-  double mu = 1.0;
+  double mu = 1.0;         // static: a locked contact slides when its spring force exceeds mu F_n
+  double muDynamic = -1;   // dynamic: a sliding contact is held at muDynamic F_n (LF_DEM's mu_dynamic); < 0: mu
+  double dynamicMu() const { return muDynamic < 0 ? mu : muDynamic; }
   double kt = 1000.0;  // tangential stiffness (raw; the spring is kt abar)
   double f0 = 1.0;     // critical load (1 in the internal force unit)
 };
@@ -31,25 +33,27 @@ struct TangentialResult {
   int state;     // contact state label (docs/physics.md §3.4)
 };
 
-// The Coulomb cap on the tangential spring force for a spring normal force fn: mu F_n, or mu (F_n - F0) under
-// the critical load model with LF_DEM's cap; never negative.
-inline double frictionCap(const Parameters& p, double fn) {
+// The Coulomb cap on the tangential spring force for a spring normal force fn and a friction coefficient mu:
+// mu F_n, or mu (F_n - F0) under the critical load model with LF_DEM's cap; never negative.
+inline double frictionCap(const Parameters& p, double fn, double mu) {
   const double load = p.law == Law::kCriticalLoad && p.cap == Cap::kMuFnMinusF0 ? fn - p.f0 : fn;
-  return p.mu * (load > 0 ? load : 0.0);
+  return mu * (load > 0 ? load : 0.0);
 }
 
 // Projects the stretch on the tangent plane of the new normal and applies the friction law to the spring
-// normal force fn (dashpot excluded); previousState is the contact's label at the previous evaluation.
+// normal force fn (dashpot excluded). A contact locked before slides when its spring force exceeds mu F_n,
+// any other when it exceeds muDynamic F_n; a sliding one is held at muDynamic F_n (docs/physics.md §3.4).
 inline TangentialResult frictionLaw(const Parameters& p, Vec3 stretch, const Vec3& n, double abar, double fn,
-                                    [[maybe_unused]] int previousState = contact::kLocked) {
+                                    int previousState = contact::kLocked) {
   if (p.law == Law::kCriticalLoad && fn < p.f0) return {Vec3::Zero(), Vec3::Zero(), contact::kFrictionless};
   stretch -= stretch.dot(n) * n;
   const double k = p.kt * abar;
   Vec3 ft = k * stretch;
-  const double cap = frictionCap(p, fn);
+  const double held = frictionCap(p, fn, p.dynamicMu());
+  const double threshold = previousState == contact::kLocked ? frictionCap(p, fn, p.mu) : held;
   const double size = ft.norm();
-  if (size > cap) {
-    const double s = size > 0 ? cap / size : 0.0;
+  if (size > threshold) {
+    const double s = size > 0 ? held / size : 0.0;
     stretch *= s;
     return {stretch, k * stretch, contact::kSliding};
   }
@@ -58,10 +62,10 @@ inline TangentialResult frictionLaw(const Parameters& p, Vec3 stretch, const Vec
 
 // The label a sliding contact gets when the law is applied once more to its capped spring force ft, as
 // LF_DEM does in the zero-length step before it writes its output files (docs/physics-choices.md): sliding
-// when |ft|^2 exceeds the squared cap, locked otherwise; which one is decided by round-off.
+// when |ft|^2 exceeds the squared dynamic cap, locked otherwise; which one is decided by round-off.
 inline int reappliedState(const Parameters& p, const Vec3& ft, double fn) {
   if (p.law == Law::kCriticalLoad && fn < p.f0) return contact::kFrictionless;
-  const double cap = frictionCap(p, fn);
+  const double cap = frictionCap(p, fn, p.dynamicMu());
   return ft.squaredNorm() > cap * cap ? contact::kSliding : contact::kLocked;
 }
 

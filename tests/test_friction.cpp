@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <random>
 
+#include "engine/config/config.h"
 #include "engine/physics/dynamics.h"
 #include "engine/physics/packing_generator.h"
 #include "kernels/friction.h"
@@ -357,4 +358,38 @@ TEST(ContactForce, PairKernelStoresTheEvaluatorsForce) {
   EXPECT_GE(s.state[0], contact::kLocked);
   EXPECT_DOUBLE_EQ(s.normalForce[0], contact::normalSpringForce(2000.0, 1.0, s.gap[0]));
   EXPECT_LT((s.contactForce[0] - (-s.normalForce[0] * s.normal[0] + s.tangential[0])).norm(), 1e-15);
+}
+
+// Static and dynamic friction (contact.mu = mu_s, contact.mu_dynamic = mu_d; LF_DEM's mu_static, mu_dynamic):
+// a locked contact slides when |F_t| > mu_s F_n, any other when |F_t| > mu_d F_n; a sliding one is held at
+// mu_d F_n. Here F_n = 10 and |F_t| = kt abar |stretch| = 7: between mu_d F_n = 5 and mu_s F_n = 8.
+TEST(Friction, StaticAndDynamicCoefficients) {
+  friction::Parameters p = law(friction::Cap::kMuFn, 0.8);
+  p.muDynamic = 0.5;
+  const Vec3 n = Vec3::UnitZ(), stretch(0.007, 0.0, 0.0);  // kt = 1000, abar = 1
+  const auto held = friction::frictionLaw(p, stretch, n, 1.0, 10.0, contact::kLocked);
+  EXPECT_EQ(held.state, contact::kLocked);
+  EXPECT_NEAR(held.force.norm(), 7.0, 1e-12);
+  for (int before : {contact::kSliding, contact::kNone}) {
+    const auto slid = friction::frictionLaw(p, stretch, n, 1.0, 10.0, before);
+    EXPECT_EQ(slid.state, contact::kSliding) << before;
+    EXPECT_NEAR(slid.force.norm(), 5.0, 1e-12) << before;
+    EXPECT_NEAR(slid.stretch.norm(), 0.005, 1e-15) << before;
+  }
+  const auto broke = friction::frictionLaw(p, 2.0 * stretch, n, 1.0, 10.0, contact::kLocked);  // 14 > 8
+  EXPECT_EQ(broke.state, contact::kSliding);
+  EXPECT_NEAR(broke.force.norm(), 5.0, 1e-12);
+  // LF_DEM's output step applies the law once more to the held force, against mu_d F_n: a force just under
+  // it is locked, one just over it sliding
+  EXPECT_EQ(friction::reappliedState(p, Vec3(5.0 * (1 - 1e-12), 0, 0), 10.0), contact::kLocked);
+  EXPECT_EQ(friction::reappliedState(p, Vec3(5.0 * (1 + 1e-12), 0, 0), 10.0), contact::kSliding);
+}
+
+// contact.mu_dynamic follows contact.mu unless given.
+TEST(Friction, DynamicCoefficientDefaultsToTheStaticOne) {
+  EXPECT_EQ(sceneFromOverrides({"contact.mu=0.3"}).friction.muDynamic, 0.3);
+  const Scene s = sceneFromOverrides({"contact.mu=0.3", "contact.mu_dynamic=0.2"});
+  EXPECT_EQ(s.friction.mu, 0.3);
+  EXPECT_EQ(s.friction.muDynamic, 0.2);
+  EXPECT_NE(resolvedToml(s).find("mu_dynamic = 0.2"), std::string::npos);
 }

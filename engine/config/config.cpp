@@ -41,6 +41,7 @@ struct KeyInfo {
   Member field;
   std::vector<std::string> choices;  // allowed strings (empty: any)
   Range range = {};                  // numbers: the values allowed (none: any finite value)
+  const char* sameAs = nullptr;      // not given: the value of this key (of the same type)
 };
 
 constexpr double kNone = NAN;
@@ -66,6 +67,7 @@ const std::vector<KeyInfo>& keyTable() {
       {"flow.stress", FIELD(stress), {}},
       {"flow.rate", FIELD(rate), {}},
       {"contact.mu", FIELD(friction.mu), {}, atLeast(0)},
+      {"contact.mu_dynamic", FIELD(friction.muDynamic), {}, atLeast(0), "contact.mu"},
       {"contact.friction_law", FIELD(friction.law), {"critical_load", "coulomb"}},
       {"contact.friction_cap", FIELD(friction.cap), {"mu_fn", "mu_fn_minus_f0"}},
       {"contact.kn", FIELD(kn), {}, above(0)},
@@ -204,6 +206,21 @@ void setLeaf(Scene& s, const std::string& key, const toml::node& v, const std::s
       it->field);
   s.given.insert(key);
   s.where[key] = where;
+}
+
+// Keys not given that follow another key take its value.
+void followKeys(Scene& s) {
+  for (const KeyInfo& k : keyTable()) {
+    if (!k.sameAs || s.given.count(k.name)) continue;
+    const auto from = std::find_if(keyTable().begin(), keyTable().end(), [&](const KeyInfo& o) { return std::string(o.name) == k.sameAs; });
+    std::visit([&](auto to) {
+      std::visit([&](auto source) {
+        using To = std::decay_t<decltype(to(s))>;
+        using From = std::decay_t<decltype(source(s))>;
+        if constexpr (std::is_same_v<To, From>) to(s) = source(s);
+      }, from->field);
+    }, k.field);
+  }
 }
 
 void walk(Scene& s, const toml::table& t, const std::string& prefix, const std::string& file) {
@@ -348,6 +365,7 @@ Scene sceneFromOverrides(const std::vector<std::string>& overrides) {
   Scene s;
   s.source = "(defaults)";
   for (const auto& kv : overrides) applyOverride(s, kv);
+  followKeys(s);
   resolveDefaults(s);
   validateScene(s);
   return s;
@@ -369,6 +387,7 @@ Scene loadScene(const std::string& path, const std::vector<std::string>& overrid
                             "e.g. [run] strain_end, or --set)");
   walk(s, t, "", path);
   for (const auto& kv : overrides) applyOverride(s, kv);
+  followKeys(s);
   resolveDefaults(s);
   validateScene(s);
   return s;
