@@ -1,7 +1,5 @@
 find_package(GTest REQUIRED)
 
-set(THICKET_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "the shared/ folder beside the clone")
-
 add_executable(thicket_tests
   test_lubrication.cpp test_box.cpp test_oracle.cpp test_dynamics.cpp test_lookahead.cpp test_packing.cpp test_spatial_order.cpp test_config.cpp
   test_steady_state.cpp test_run.cpp test_friction.cpp test_analyzer.cpp test_schedule.cpp
@@ -10,13 +8,18 @@ target_include_directories(thicket_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${H
 target_link_libraries(thicket_tests PRIVATE thicket_engine GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES})
 target_compile_definitions(thicket_tests PRIVATE
   THICKET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  THICKET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  THICKET_SHARED_DIR="${THICKET_SHARED_DIR}")
+  THICKET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 include(GoogleTest)
-# CHOLMOD's OpenMP and BLAS threads are capped as the thicket program caps them (engine/app/threads.h).
-gtest_discover_tests(thicket_tests
-  PROPERTIES ENVIRONMENT "OMP_THREAD_LIMIT=1;OPENBLAS_NUM_THREADS=1"
+# CHOLMOD's OpenMP threads are capped as the thicket program caps them (engine/app/threads.h; one value:
+# gtest_discover_tests splits a list).
+# Labels (docs/testing.md): unit (the kernels and classes alone), integration (whole runs and the program's
+# commands), python (the tools), layout (the house rules), validate (long physics checks, not in CI).
+gtest_discover_tests(thicket_tests TEST_FILTER "-Run.*"
+  PROPERTIES ENVIRONMENT OMP_THREAD_LIMIT=1 LABELS unit
+  DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(thicket_tests TEST_FILTER "Run.*"
+  PROPERTIES ENVIRONMENT OMP_THREAD_LIMIT=1 LABELS integration
   DISCOVERY_TIMEOUT 60)
 
 add_test(NAME bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_input.sh $<TARGET_FILE:thicket>)
@@ -69,3 +72,8 @@ add_test(NAME short_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/te
 add_test(NAME study_report COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_study_report.py ${CMAKE_SOURCE_DIR} $<TARGET_FILE:thicket>)
 add_test(NAME rigidity_onset COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_rigidity_onset.py ${CMAKE_SOURCE_DIR})
 add_test(NAME lfdem_labels COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_lfdem_labels.py $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
+
+set_tests_properties(bad_input output_contract stopped_flow contact_labels restart determinism sweep analyze
+  faults regression_s2 repair short_runs fit_rigidity_cli PROPERTIES LABELS integration)
+set_tests_properties(figures study_report rigidity_onset lfdem_labels h5md_readers PROPERTIES LABELS python)
+set_tests_properties(layers kernels_alone links PROPERTIES LABELS layout)

@@ -1,12 +1,10 @@
-// Where the tests find their data files, and ../shared (absent in a bare clone: those tests skip).
+// Where the tests find their data files: tests/data, in the repository (each folder says where its files
+// came from).
 #pragma once
-#include <filesystem>
 #include <string>
 
 namespace thicket::fixture {
 
 inline std::string dataDir() { return THICKET_TEST_DATA_DIR; }
-inline std::string sharedDir() { return THICKET_SHARED_DIR; }
-inline bool haveShared() { return std::filesystem::exists(sharedDir() + "/design/physics.md"); }
 
 }  // namespace thicket::fixture

@@ -122,8 +122,7 @@ TEST(PackingFiles, RoundTripBothFormats) {
 }
 
 TEST(PackingFiles, ReadsLfdemRegressionPacking) {
-  if (!fixture::haveShared()) GTEST_SKIP() << "../shared is not beside this clone";
-  const Packing p = readPacking(fixture::sharedDir() + "/data/lfdem/D3N200VF0.45Bidi1.4_0.5Cubic_1.dat");
+  const Packing p = readPacking(fixture::dataDir() + "/lfdem_regression/D3N200VF0.45Bidi1.4_0.5Cubic_1.dat");
   EXPECT_EQ(p.size(), 200);
   EXPECT_EQ(p.dimension, 3);
   EXPECT_NEAR(p.fraction(), 0.45, 1e-4);

@@ -10,6 +10,7 @@
 #include "engine/io/contact_list_io.h"
 #include "engine/io/packing_io.h"
 #include "engine/analysis/pebble_game.h"
+#include "test_data.h"
 
 namespace thicket {
 namespace {
@@ -94,8 +95,7 @@ TEST(PebbleGame, RefusesBadIndices) {
   EXPECT_THROW(play(3, {{1, 1, L}}), std::invalid_argument);
 }
 
-std::string rigidityData(const std::string& name) { return std::string(THICKET_SHARED_DIR) + "/data/rigidity/" + name; }
-bool haveRigidityData() { return std::filesystem::exists(rigidityData("DataSim_Contact5000.dat")); }
+std::string rigidityData(const std::string& name) { return fixture::dataDir() + "/rigidlibrary/" + name; }
 
 long lines(const std::string& path) {
   std::ifstream f(path);
@@ -105,7 +105,6 @@ long lines(const std::string& path) {
 }
 
 TEST(PebbleGame, RigidLibraryLattices) {
-  if (!haveRigidityData()) GTEST_SKIP() << "../shared/data/rigidity is not beside the clone";
   struct Case {
     const char *file, *maxCluster;
     int sMax, free;
@@ -122,7 +121,6 @@ TEST(PebbleGame, RigidLibraryLattices) {
 }
 
 TEST(PebbleGame, RigidLibrarySimulationSnapshot) {
-  if (!haveRigidityData()) GTEST_SKIP() << "../shared/data/rigidity is not beside the clone";
   const ContactList list = readContactList(rigidityData("DataSim_Contact5000.dat"), "rigidlibrary-sim");
   const RigidityResult r = playPebbleGame(list.particles, list.contacts);
   EXPECT_EQ(r.particles, 1024);

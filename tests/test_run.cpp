@@ -167,7 +167,6 @@ TEST(Run, OverlapBeyondTheLimitStopsWithStatusTwoAndKeepsTheFiles) {
 // Stored numbers from this engine on fixed inputs: a change in the physics shows up here.
 // Format: name, overrides, eta_r of the last record, relative tolerance.
 TEST(Run, RegressionAgainstStoredNumbers) {
-  if (!fixture::haveShared()) GTEST_SKIP() << "../shared is not beside this clone";
   std::ifstream in(fixture::dataDir() + "/regression.csv");
   ASSERT_TRUE(in);
   std::string line;
@@ -180,8 +179,8 @@ TEST(Run, RegressionAgainstStoredNumbers) {
     std::getline(row, sets, ',');
     std::getline(row, value, ',');
     std::getline(row, tol, ',');
-    std::vector<std::string> overrides = {"system.configuration=" + fixture::sharedDir() +
-                                              "/data/lfdem/D3N200VF0.45Bidi1.4_0.5Cubic_1.dat",
+    std::vector<std::string> overrides = {"system.configuration=" + fixture::dataDir() +
+                                              "/lfdem_regression/D3N200VF0.45Bidi1.4_0.5Cubic_1.dat",
                                           "system.n=200", "system.phi=0.45", "system.dimension=3",
                                           "run.strain_end=0", "output.progress_seconds=0"};
     std::stringstream ss(sets);
