@@ -1,4 +1,4 @@
-// The analysis kernels: the (3,3) pebble game on a 2D contact network of N disks (issue 5 asks for
+// The analysis kernels: the (3,3) pebble game on a 2D contact network of N disks (the analysis asks for
 // N = 5000 at every contact snapshot) and one collapse-fit landscape.
 #include <benchmark/benchmark.h>
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Thread scaling of S2 and S3 on a machine with more cores (issue 6), in one prepared call. The device
+# Thread scaling of S2 and S3 on a machine with more cores, in one prepared call. The device
 # machines have no Debian packages, so the binary travels with its libraries:
 #   here:   bench/device_scaling.sh bundle [build/engine/thicket]   -> .device_bundle/ (ignored by git)
 #   there:  bench/device_scaling.sh run [OUT] [THREADS...]           -> OUT/scaling.csv and a table

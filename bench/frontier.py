@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Speed-accuracy frontier (issues 6 and 23): a converged reference for a 2D N = 500 frictional scene (phi = 0.76,
+"""Speed-accuracy frontier: a converged reference for a 2D N = 500 frictional scene (phi = 0.76,
 mu = 1, sigma/sigma0 = 10) at the 2D default stiffness (kn = 800 per unit stress; implicit springs at disp_max
 2.5e-4, run for 1.5 times the strain of the others) and runs that trade accuracy for speed: the step (disp_max), the
 spring scheme (contact.springs), the integrator, the lubrication cutoff xi_max, the h_min regularisation, the

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Which 2D linear solver wins at which N on sheared packings (issue 23): for each N, a generated packing
+"""Which 2D linear solver wins at which N on sheared packings: for each N, a generated packing
 (phi = 0.78, seed 4) is sheared at the defaults (mu = 1, sigma/sigma0 = 10) for --shear strain, its last
 state taken as the start (tools/packing_from_run.py; kept in OUT for later calls), and from it Cholesky and
 block-Jacobi conjugate gradients (the defaults otherwise) each run two lengths, about --steps and twice that (from the shearing run's steps per strain), in

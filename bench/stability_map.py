@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Stability map (issue 6): which (disp_max, kn) pairs stay stable, for Euler, predictor-corrector and Euler
+"""Stability map: which (disp_max, kn) pairs stay stable, for Euler, predictor-corrector and Euler
 with implicit contact springs (contact.springs = "implicit"), on a
 small frictional 2D scene (N = 200, phi = 0.76, mu = 1, sigma/sigma0 = 10, 0.3 strain from a fresh packing,
 or --strain S from a steady-state packing given with --packing: the harder test, since the contact network

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""thicket analyze (issue 19): the analyzer on a finished run.
+"""thicket analyze: the analyzer on a finished run.
 1. An LF_DEM output made here (tests/data/lfdem_2d_n40): every census record against counts taken here from
    the int_ file (all particles, contacting particles, non-rattlers peeled to 2 contacts), LF_DEM's own
    contact-number column, and eta_r and chi over the window computed here from the data_ file.

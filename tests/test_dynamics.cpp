@@ -180,7 +180,7 @@ TEST(Dynamics, FailedFactorisationIsReported) {
   EXPECT_EQ(e.failureKind, EvaluationFailure::kFactorisation);
 }
 
-// The guard of issue 7: a non-finite force (here a NaN stiffness on an overlapping pair) fails the
+// The guard of: a non-finite force (here a NaN stiffness on an overlapping pair) fails the
 // evaluation before the solve, with the reason, so the run loop stops with status 2.
 TEST(Dynamics, NonFiniteForceIsReported) {
   Model m;

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Faults (issue 7): SIGKILL at 10 random moments, each followed by --resume, reproduces the uninterrupted run
+"""Faults: SIGKILL at 10 random moments, each followed by --resume, reproduces the uninterrupted run
 bit for bit; the numerical guards stop a run with status 2, the step and the reason, and leave a checkpoint
 from before the failure that resumes (with the limit relaxed) to the end; a full disk (a small tmpfs) ends the
 run with a clear message, status write_failed and a readable checkpoint, and the run continues once there

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""thicket fit and thicket rigidity from the command line (issue 5): fit.json carries the interface's keys
+"""thicket fit and thicket rigidity from the command line: fit.json carries the interface's keys
 per mu and the landscape its arrays; NaN rows are dropped with a warning that counts them; rigidity on a 2D
 traj.h5 agrees with the run's own rigidity.h5 stream; a 3D traj.h5 is refused with the reason."""
 import json

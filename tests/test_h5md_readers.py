@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""traj.h5 read by MDAnalysis's H5MD reader with its defaults (issue 22), 2D and 3D: the frames, times,
+"""traj.h5 read by MDAnalysis's H5MD reader with its defaults, 2D and 3D: the frames, times,
 positions and velocities equal what h5py reads from the file, the box dimensions are the box's edges (a 2D
 monolayer's y edge its thickness, twice the largest radius), the units are the ones the file declares; and
 the extended XYZ export read by ASE, where Debian's python3-ase is installed."""

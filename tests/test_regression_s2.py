@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""S2-sized regression (issue 6): 65 steps of the S2 scene (2D N = 2000, phi = 0.78, mu = 1, sigma/sigma0 = 10,
+"""S2-sized regression: 65 steps of the S2 scene (2D N = 2000, phi = 0.78, mu = 1, sigma/sigma0 = 10,
 fresh packing of seed 2), every observable at every 20th step against tests/data/regression_s2.csv to
 1e-12 (|a - b| <= 1e-12 max(|a|, 1)): an approximation-free optimisation must pass it. The stored numbers
 were made with explicit springs at disp_max 1e-3 and kn = 200 per unit stress, which the run pins (the 2D

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Files of a killed run open in every reader (issue 22): a run killed with SIGKILL leaves rheo.h5 and
+"""Files of a killed run open in every reader: a run killed with SIGKILL leaves rheo.h5 and
 rigidity.h5 marked open by their SWMR writer, which plain h5py and h5dump refuse; `thicket repair DIR` makes
 them ordinary files again with every flushed record, says what it found, and refuses a directory a live run
 is writing; `run --resume` and `analyze` repair on their way."""

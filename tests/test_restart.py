@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Checkpoints and --resume (issue 4): a run stopped at half its strain and resumed equals the uninterrupted
+"""Checkpoints and --resume: a run stopped at half its strain and resumed equals the uninterrupted
 run bit for bit (particles, contact history, streams); so does a run killed with SIGKILL in the middle and
 one stopped by SIGTERM; bad checkpoints are refused with exit 1."""
 import os

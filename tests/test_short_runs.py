@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Numbers for short runs (issue 22): a window after the transient too short for 4 blocks still gives the mean
+"""Numbers for short runs: a window after the transient too short for 4 blocks still gives the mean
 (eta_r, Z_L, Z_NL, chi, ...) with no error bar and a note saying why; summary.csv carries the values with nan
 errors; thicket fit uses the points and the flow-curve figure draws them without error bars."""
 import csv

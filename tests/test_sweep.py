@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""thicket sweep (issue 5): a 4-point grid of tiny scenes runs; killed (SIGKILL of the sweep) and started
+"""thicket sweep: a 4-point grid of tiny scenes runs; killed (SIGKILL of the sweep) and started
 again it resumes and gives the same summary.csv as an uninterrupted sweep; --plan slurm writes a job array
 whose tasks, run here one by one, and --collect give that summary too; a failing point (a corrupt packing,
 a physics stop) is recorded and the sweep goes on; each point gets the threads the sweep was asked for."""

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""What moves chi at eta_r = 100: the same grid of state points under each candidate choice (issue 19).
+"""What moves chi at eta_r = 100: the same grid of state points under each candidate choice.
 
 Each SOURCE is LABEL=SWEEP_DIR, optionally LABEL=SWEEP_DIR?COLUMN=VALUE to keep the rows of summary.csv whose
 column has that value (e.g. kn53=attr?contact.kn=53.05). Every completed point is re-analysed with

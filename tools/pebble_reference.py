@@ -2,7 +2,7 @@
 """thicket's pebble game against the paper group's own code on a run's contact snapshots.
 
 The reference is github:mikevandernaald/rigidCluster_LFDEM (van der Naald et al.; Python, reads LF_DEM int_
-files; checked at HEAD 938c634), fetched beside the project and never copied into it: pass its checkout or
+files; see docs/testing.md for the version checked), fetched beside the project and never copied into it: pass its checkout or
 its bare git directory. For every traj.h5 snapshot in the strain range, `thicket rigidity --contacts` gives
 the frictional contacts (i, j, state) under the chosen labels (law or lfdem_output, analysis.labels) and
 thicket's S_max, cluster count, redundant bonds and free pebbles; the reference plays its (3,3) game on the

@@ -48,8 +48,9 @@ struct Scene {
   // contact.friction_cap (paper: mu F_n; lfdem preset: mu (F_n - F0)): the friction law's own parameters,
   // which the key table fills directly (its kt and F0 are set from kt_ratio and the force unit by modelOf)
   friction::Parameters friction;
-  // normal stiffness, F0/a; resolved: 800 per unit stress in 2D, 200 in 3D (53.05 with the lfdem preset)
-  double kn = 2000.0;
+  // normal stiffness, F0/a (per unit sigma/sigma0 with kn_scaling "stress"); not given: resolved by
+  // resolveDefaults (engine/config/defaults.h), so the default lives there alone
+  double kn = 0.0;
   KnScaling kn_scaling = KnScaling::kNone;  // fixed, kn x sigma/sigma0, adaptive; default: stress
                                    // under stress control, "none" under rate control
   double target_overlap = 0.03;    // for "adaptive"
@@ -85,9 +86,7 @@ struct Scene {
   SolverOrdering solver_ordering = SolverOrdering::kAuto;
   double supernode_relax = 0.0;  // supernode amalgamation factor (CHOLMOD's = 1); <= 0: 1.5 in 2D, 1 in 3D (docs/performance.md)
   LinearSolve solver_linear = LinearSolve::kAuto;  // "cholesky", "cg" (block-Jacobi conjugate gradients), "auto": cg in 3D, cholesky in 2D
-  // ||b - R x|| / ||b|| of those solves. 1e-6: 3D, sigma/sigma0 = 100, five packings, eta_r and chi the same
-  // as at 1e-8 (+21 +- 79, +0.003 +- 0.006) in 0.65x the iterations; 1e-4 put eta_r 160 +- 17 low
-  // (docs/performance.md, the solve's tolerance)
+  // ||b - R x|| / ||b|| of those solves (docs/performance.md, the solve's tolerance)
   double cg_tolerance = 1e-6;  // resolved: 1e-8 in 2D, 1e-6 in 3D (engine/config/defaults.h)
   long cg_max_iterations = 2000;       // past this, that evaluation is solved by Cholesky
   // [analysis]
