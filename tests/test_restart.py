@@ -155,8 +155,23 @@ with tempfile.TemporaryDirectory() as tmp:
     r = run("--resume", bad)
     check(r.returncode == 1 and "written under another scene" in r.stderr and "stress = 4" in r.stderr,
           f"a checkpoint of another scene refused: {r.stderr.strip()}")
-    os.remove(f"{bad}/checkpoint.h5")
-    r = run("--resume", bad)
-    check(r.returncode == 1 and "no checkpoint" in r.stderr, "a missing checkpoint refused")
+    r = run("--resume", f"{tmp}/nowhere")
+    check(r.returncode == 1 and "scene.resolved.toml" in r.stderr, f"a directory that holds no run refused: {r.stderr.strip()}")
+
+    # killed before its first checkpoint (checkpoints only at the end): --resume starts it over and says so
+    early = f"{tmp}/early"
+    p = subprocess.Popen([thicket, "run", scene, "--out", early, "--threads", "2", "--set", "output.checkpoint_minutes=0"],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    while not os.path.exists(f"{early}/rheo.h5") and p.poll() is None:
+        time.sleep(0.02)
+    time.sleep(0.5)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    check(not os.path.exists(f"{early}/checkpoint.h5") and not os.path.exists(f"{early}/summary.json"),
+          "SIGKILL landed before the first checkpoint")
+    r = run("--resume", early)
+    check(r.returncode == 0 and "starting it over" in r.stderr, f"resume without a checkpoint starts over: {r.stderr.strip()[:200]}")
+    diff = same(ref, early)
+    check(diff is None, f"the run started over equals the uninterrupted one ({diff or 'identical'})")
 
 finish("restart")

@@ -44,7 +44,8 @@ std::string versionText() {
 }
 
 // thicket run --resume DIR: the scene is DIR/scene.resolved.toml (plus --set, e.g. a longer run.strain_end),
-// which must match the one the checkpoint was written under.
+// which must match the one the checkpoint was written under. A run stopped before its first checkpoint is
+// started over in DIR from that scene, and says so (docs/commands.md).
 int resumeRun(const std::string& dir, const std::vector<std::string>& sets, const std::string& outDir,
               const std::string& scenePath, RunOptions o) {
   if (!outDir.empty() || !scenePath.empty())
@@ -52,6 +53,15 @@ int resumeRun(const std::string& dir, const std::vector<std::string>& sets, cons
   Scene scene = loadScene(dir + "/scene.resolved.toml", sets);
   if (!repairOnTheWay(dir, "run --resume"))
     throw InputError(dir + ": another thicket process is writing this run directory");
+  if (!std::filesystem::exists(dir + "/checkpoint.h5")) {
+    std::fprintf(stderr,
+                 "run --resume: %s has no checkpoint.h5 (the run stopped before its first one; output.checkpoint_minutes "
+                 "= %g): starting it over from %s/scene.resolved.toml\n",
+                 dir.c_str(), scene.checkpoint_minutes, dir.c_str());
+    o.outDir = dir;
+    o.overwrite = true;
+    return runScene(scene, o);
+  }
   const Checkpoint c = readCheckpoint(dir + "/checkpoint.h5");
   const std::string key = checkpointSceneKey(scene);
   if (key != c.scene) {
