@@ -33,6 +33,14 @@ with tempfile.TemporaryDirectory() as tmp:
         for name in ["strain", "shear_rate", "viscosity", "dt", "max_overlap"]:
             g = h[f"observables/{name}"]
             check(set(g.keys()) >= {"step", "time", "value"}, f"{name} has step, time, value")
+        listed = subprocess.run([thicket, "streams"], capture_output=True, text=True).stdout
+        names = [line.split("`")[1] for line in listed.split("\n\n")[0].splitlines()[2:]]
+        check(sorted(names) == sorted(h["observables"].keys()), "thicket streams lists exactly the observables of rheo.h5")
+        v = h["observables/viscosity/value"]
+        check(v.attrs["thicket_unit"] == "eta0" and "viscosity" in v.attrs["description"],
+              "each observable carries its unit and description (the streams table's)")
+        outputs_md = open(os.path.join(os.path.dirname(os.path.abspath(sys.argv[2])), "docs", "outputs.md")).read()
+        check(listed.strip() in outputs_md, "docs/outputs.md holds the output of thicket streams")
         strain = h["observables/strain/value"][:]
         check(strain[0] == 0.0, "first record at strain 0")
         check(np.allclose(np.diff(strain), 0.02, atol=1e-9), "records every output.interval of strain")

@@ -48,13 +48,12 @@ struct FinishedRun {
 };
 
 // rheo.h5 of an analysis: where the census stands (strain, shear rate, viscosity), then the census.
-const std::vector<std::string>& analysisNames() {
-  static const std::vector<std::string> n = [] {
-    std::vector<std::string> v = {"strain", "shear_rate", "viscosity"};
-    v.insert(v.end(), censusNames().begin(), censusNames().end());
-    return v;
-  }();
-  return n;
+std::vector<SeriesInfo> analysisInfos() {
+  std::vector<SeriesInfo> v = observableInfos();
+  v.resize(3);  // strain, shear rate, viscosity
+  const std::vector<SeriesInfo> census = censusInfos();
+  v.insert(v.end(), census.begin(), census.end());
+  return v;
 }
 
 // The keys analyze takes: the analysis section, the transient, and (LF_DEM runs) mu.
@@ -201,7 +200,7 @@ int analyzeRun(FinishedRun r, const Scene& s, const std::string& outDir, const s
   const std::vector<std::size_t> at = nearestRecords(r.rheology.strain, r.strain);
   History h;  // the census series on the census records
   {
-    ObservableWriter out(outDir + "/rheo.h5", analysisNames(), resolved, version);
+    ObservableWriter out(outDir + "/rheo.h5", analysisInfos(), resolved, version);
     for (std::size_t k = 0; k < census.size(); ++k) {
       const ContactCensus& c = census[k];
       std::vector<double> v = {r.strain[k], r.rheology.shearRate[at[k]], r.rheology.viscosity[at[k]]};
@@ -220,7 +219,7 @@ int analyzeRun(FinishedRun r, const Scene& s, const std::string& outDir, const s
   }
   // the pebble game on every network (2D), or the stored one
   if (r.dimension == 2 && !r.networks.empty()) {
-    ObservableWriter rig(outDir + "/rigidity.h5", rigidityNames(), resolved, version);
+    ObservableWriter rig(outDir + "/rigidity.h5", rigidityInfos(), resolved, version);
     for (const ContactNetwork& n : r.networks) {
       std::vector<RigidContact> bonds;
       for (std::size_t p = 0; p < n.i.size(); ++p)

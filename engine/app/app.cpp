@@ -20,6 +20,7 @@
 #include "engine/io/h5_writer.h"
 #include "engine/physics/packing_generator.h"
 #include "engine/io/packing_io.h"
+#include "engine/run/records.h"
 #include "engine/run/run.h"
 #include "engine/linalg/solver.h"
 #include "engine/app/threads.h"
@@ -75,6 +76,18 @@ int resumeRun(const std::string& dir, const std::vector<std::string>& sets, cons
   o.outDir = dir;
   o.resume = &c;
   return runScene(scene, o);
+}
+
+// thicket streams: every streamed observable as a Markdown table (docs/outputs.md holds this output).
+int streamsCommand() {
+  auto table = [](const char* file, const std::vector<SeriesInfo>& series) {
+    std::printf("| %s: `/observables/NAME` | unit | what |\n|---|---|---|\n", file);
+    for (const SeriesInfo& s : series) std::printf("| `%s` | %s | %s |\n", s.name.c_str(), s.unit.c_str(), s.description.c_str());
+  };
+  table("rheo.h5", observableInfos());
+  std::printf("\n");
+  table("rigidity.h5", rigidityInfos());
+  return 0;
 }
 
 // thicket repair DIR: says, file by file, what it found and what it did.
@@ -177,6 +190,7 @@ int appMain(int argc, char** argv) {
   analyze->add_option("--out", aq.outDir, "output directory (default: PATH/analysis; LF_DEM: analysis_<run> beside it)");
   analyze->add_option("--set", aq.sets, "an analysis setting, e.g. --set analysis.z_average=\"all\"")->take_all();
 
+  auto* streams = app.add_subcommand("streams", "list every streamed observable of rheo.h5 and rigidity.h5 (a Markdown table)");
   auto* repair = app.add_subcommand("repair", "make the HDF5 files of a killed run open in every reader (h5py, h5dump, HDFView)");
   std::string repairDir;
   repair->add_option("dir", repairDir, "a run directory")->required();
@@ -207,6 +221,7 @@ int appMain(int argc, char** argv) {
     }
     if (*rigidity) return rigidityCommand(rq);
     if (*repair) return repairCommand(repairDir);
+    if (*streams) return streamsCommand();
     if (*fit) return fitCommand(fq);
     if (*analyze) {
       aq.version = std::string(kVersion) + " (git " + kGitRevision + ")";

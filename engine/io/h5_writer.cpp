@@ -62,7 +62,11 @@ void h5mdHeader(hid_t file, const std::string& version) {
 
 }  // namespace
 
-ObservableWriter::ObservableWriter(const std::string& path, const std::vector<std::string>& names,
+namespace {
+void textAttribute(hid_t obj, const char* name, const std::string& value);
+}  // namespace
+
+ObservableWriter::ObservableWriter(const std::string& path, const std::vector<SeriesInfo>& series,
                                    const std::string& scene, const std::string& version) {
   quietHdf5Errors();
   // SWMR (single writer, multiple readers) needs the latest file format; readers open the file with
@@ -77,11 +81,14 @@ ObservableWriter::ObservableWriter(const std::string& path, const std::vector<st
   stringAttribute(params, "scene", scene);
   H5Gclose(params);
   const hid_t obs = H5Gcreate2(file_, "observables", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  for (const auto& n : names) {
-    const hid_t g = H5Gcreate2(obs, n.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  for (const SeriesInfo& s : series) {
+    const hid_t g = H5Gcreate2(obs, s.name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     step_.push_back(extendable(g, "step", H5T_NATIVE_LLONG));
     time_.push_back(extendable(g, "time", H5T_NATIVE_DOUBLE));
     value_.push_back(extendable(g, "value", H5T_NATIVE_DOUBLE));
+    textAttribute(value_.back(), "thicket_unit", s.unit);
+    textAttribute(value_.back(), "description", s.description);
+    textAttribute(time_.back(), "thicket_unit", "eta0/sigma0");
     H5Gclose(g);
   }
   H5Gclose(obs);
@@ -105,7 +112,7 @@ void ObservableWriter::append(long step, double time, const std::vector<double>&
   ++records_;
 }
 
-std::unique_ptr<ObservableWriter> ObservableWriter::resume(const std::string& path, const std::vector<std::string>& names,
+std::unique_ptr<ObservableWriter> ObservableWriter::resume(const std::string& path, const std::vector<SeriesInfo>& series,
                                                            const std::string& scene, const std::string& version,
                                                            long records) {
   quietHdf5Errors();
@@ -115,7 +122,7 @@ std::unique_ptr<ObservableWriter> ObservableWriter::resume(const std::string& pa
   if (!old.valid()) throw std::runtime_error(path + ": cannot read the stream to resume");
   std::vector<long long> steps(records);
   std::vector<double> times(records);
-  std::vector<std::vector<double>> values(names.size(), std::vector<double>(records));
+  std::vector<std::vector<double>> values(series.size(), std::vector<double>(records));
   auto readFirst = [&](const std::string& name, hid_t type, void* out) {
     const H5Handle d = h5Dataset(H5Dopen2(old, name.c_str(), H5P_DEFAULT));
     const H5Handle fs = h5Space(d.valid() ? H5Dget_space(d) : -1);
@@ -128,15 +135,15 @@ std::unique_ptr<ObservableWriter> ObservableWriter::resume(const std::string& pa
     const H5Handle ms = h5Space(H5Screate_simple(1, count, nullptr));
     if (records > 0) H5Dread(d, type, ms, fs, H5P_DEFAULT, out);
   };
-  readFirst("/observables/" + names[0] + "/step", H5T_NATIVE_LLONG, steps.data());
-  readFirst("/observables/" + names[0] + "/time", H5T_NATIVE_DOUBLE, times.data());
-  for (std::size_t k = 0; k < names.size(); ++k)
-    readFirst("/observables/" + names[k] + "/value", H5T_NATIVE_DOUBLE, values[k].data());
+  readFirst("/observables/" + series[0].name + "/step", H5T_NATIVE_LLONG, steps.data());
+  readFirst("/observables/" + series[0].name + "/time", H5T_NATIVE_DOUBLE, times.data());
+  for (std::size_t k = 0; k < series.size(); ++k)
+    readFirst("/observables/" + series[k].name + "/value", H5T_NATIVE_DOUBLE, values[k].data());
   old.close();
-  auto w = std::make_unique<ObservableWriter>(path + ".resume", names, scene, version);
-  std::vector<double> row(names.size());
+  auto w = std::make_unique<ObservableWriter>(path + ".resume", series, scene, version);
+  std::vector<double> row(series.size());
   for (long r = 0; r < records; ++r) {
-    for (std::size_t k = 0; k < names.size(); ++k) row[k] = values[k][r];
+    for (std::size_t k = 0; k < series.size(); ++k) row[k] = values[k][r];
     w->append(static_cast<long>(steps[r]), times[r], row);
   }
   w->flush();

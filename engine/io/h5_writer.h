@@ -7,10 +7,15 @@
 
 namespace thicket {
 
+// One observable's series: its name under /observables and what its value attributes say.
+struct SeriesInfo {
+  std::string name, unit, description;
+};
+
 class ObservableWriter {
  public:
   // Creates (truncates) the file with /h5md, /parameters (the resolved scene) and one group per observable.
-  ObservableWriter(const std::string& path, const std::vector<std::string>& names, const std::string& resolvedScene,
+  ObservableWriter(const std::string& path, const std::vector<SeriesInfo>& series, const std::string& resolvedScene,
                    const std::string& creatorVersion);
   ~ObservableWriter();
   ObservableWriter(const ObservableWriter&) = delete;
@@ -18,10 +23,10 @@ class ObservableWriter {
 
   // Resuming: rewrites the file with its first `records` records (read as a SWMR reader, so a file left by a
   // killed run works too), then appends as usual.
-  static std::unique_ptr<ObservableWriter> resume(const std::string& path, const std::vector<std::string>& names,
+  static std::unique_ptr<ObservableWriter> resume(const std::string& path, const std::vector<SeriesInfo>& series,
                                                   const std::string& resolvedScene, const std::string& creatorVersion,
                                                   long records);
-  // One record: a value per observable, in the order of the names given at creation.
+  // One record: a value per observable, in the order of the series given at creation.
   void append(long step, double time, const std::vector<double>& values);
   void flush();
   long records() const { return records_; }

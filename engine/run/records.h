@@ -10,14 +10,6 @@
 
 namespace thicket {
 
-const std::vector<std::string>& observableNames();
-// The analyzer's part of a record (a subset of observableNames(), in this order), and its values.
-const std::vector<std::string>& censusNames();
-std::vector<double> censusValues(const ContactCensus& census);
-// The records of rigidity.h5 (2D pebble game).
-const std::vector<std::string>& rigidityNames();
-std::vector<double> rigidityValues(double strain, const RigidityResult& result, int particles);
-
 struct RecordInput {
   const Evaluation* ev;
   const PairSet* pairs;
@@ -25,9 +17,34 @@ struct RecordInput {
   double strain, dt, kn;
   ContactCensus census;
 };
+struct RigidityInput {
+  double strain;
+  const RigidityResult* result;
+  int particles;
+};
 
-// Values in the order of observableNames(); stresses in units of sigma0.
+// A streamed observable: its name, unit and meaning (written as H5MD attributes, listed by `thicket
+// streams` and docs/outputs.md) and how a record computes it.
+struct StreamText {
+  const char *name, *unit, *description;
+};
+template <class In>
+struct Stream {
+  StreamText info;
+  double (*value)(const In&);
+};
+// rheo.h5: the rheology, then the contact census; rigidity.h5: the pebble game (2D).
+const std::vector<Stream<RecordInput>>& rheologyStreams();
+const std::vector<Stream<ContactCensus>>& censusStreams();
+const std::vector<Stream<RigidityInput>>& rigidityStreams();
+
+// The series of each file, in order, and one record's values in that order (stresses in units of sigma0).
+std::vector<SeriesInfo> observableInfos();
+std::vector<SeriesInfo> censusInfos();
+std::vector<SeriesInfo> rigidityInfos();
 std::vector<double> recordValues(const RecordInput& in);
+std::vector<double> censusValues(const ContactCensus& census);
+std::vector<double> rigidityValues(double strain, const RigidityResult& result, int particles);
 
 // The live contacts (state >= 1) for traj.h5: pair indices, state, spring normal force, tangential force (on
 // i), gap. With a label (Packing::label) the indices are input indices, i < j, the force turned with the pair.

@@ -9,14 +9,14 @@ RunOutputs::RunOutputs(const Scene& s, const std::string& outDir, const std::str
                        const LoopState* resume) {
   const bool rigidity = twoD && s.rigidity_interval > 0, traj = s.snapshot_interval > 0;
   if (resume) {
-    rheo_ = ObservableWriter::resume(outDir + "/rheo.h5", observableNames(), resolved, version, resume->records);
+    rheo_ = ObservableWriter::resume(outDir + "/rheo.h5", observableInfos(), resolved, version, resume->records);
     if (rigidity)
-      rigidity_ = ObservableWriter::resume(outDir + "/rigidity.h5", rigidityNames(), resolved, version,
+      rigidity_ = ObservableWriter::resume(outDir + "/rigidity.h5", rigidityInfos(), resolved, version,
                                            resume->rigidityRecords);
     if (traj) traj_ = TrajectoryWriter::resume(outDir + "/traj.h5", radius, version, twoD ? 2 : 3, resume->snapshots);
   } else {
-    rheo_ = std::make_unique<ObservableWriter>(outDir + "/rheo.h5", observableNames(), resolved, version);
-    if (rigidity) rigidity_ = std::make_unique<ObservableWriter>(outDir + "/rigidity.h5", rigidityNames(), resolved, version);
+    rheo_ = std::make_unique<ObservableWriter>(outDir + "/rheo.h5", observableInfos(), resolved, version);
+    if (rigidity) rigidity_ = std::make_unique<ObservableWriter>(outDir + "/rigidity.h5", rigidityInfos(), resolved, version);
     if (traj) traj_ = std::make_unique<TrajectoryWriter>(outDir + "/traj.h5", radius, version, twoD ? 2 : 3);
   }
 }
