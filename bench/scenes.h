@@ -1,6 +1,6 @@
 // The benchmark packings: S2 (2D, N = 2000, phi = 0.78) and S3 (3D, N = 3000, phi = 0.56), from fixed seeds.
 #pragma once
-#include "engine/physics/packing_generator.h"
+#include "engine/packing/packing_generator.h"
 
 namespace thicket::bench {
 

@@ -15,11 +15,13 @@ set(core_SOURCES core/timing.cpp)
 set(linalg_SOURCES linalg/allocator.cpp linalg/block_jacobi.cpp linalg/openmp_inline.cpp linalg/pcg.cpp
   linalg/solver_cholmod.cpp linalg/solver_dense.cpp)
 set(physics_SOURCES physics/pair_list_keeper.cpp physics/velocity_solver.cpp physics/dynamics.cpp physics/forces.cpp physics/hydro.cpp physics/neighbors.cpp
-  physics/packing_generator.cpp physics/pairs.cpp physics/spatial_order.cpp physics/stress.cpp)
+  physics/pairs.cpp physics/stress.cpp)
+set(packing_SOURCES packing/packing_generator.cpp packing/spatial_order.cpp)
 set(analysis_SOURCES analysis/analyzer.cpp analysis/collapse_fit.cpp analysis/flow_watch.cpp analysis/pebble_game.cpp
   analysis/steady_state.cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/jamming_table.cpp)
-set(io_SOURCES io/atomic_file.cpp io/h5_repair.cpp io/run_lock.cpp io/checkpoint.cpp io/contact_list_io.cpp io/h5_reader.cpp io/h5_writer.cpp io/lfdem_output.cpp
-  io/packing_io.cpp)
+set(files_SOURCES files/atomic_file.cpp files/run_lock.cpp files/contact_list_io.cpp
+  files/packing_io.cpp)
+set(io_SOURCES io/lfdem_output.cpp io/h5_repair.cpp io/checkpoint.cpp io/h5_reader.cpp io/h5_writer.cpp)
 set(config_SOURCES config/defaults.cpp config/config.cpp config/config_sweep.cpp config/validate_scene.cpp)
 set(run_SOURCES run/records.cpp run/run.cpp run/run_loop.cpp run/run_outputs.cpp run/run_summary.cpp run/step_control.cpp)
 set(sweep_SOURCES sweep/sweep.cpp sweep/sweep_collect.cpp)

@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "engine/physics/neighbors.h"
-#include "engine/physics/packing_generator.h"
+#include "engine/packing/packing_generator.h"
 #include "engine/physics/pairs.h"
 
 namespace thicket::fixture {

@@ -3,7 +3,7 @@
 
 #include "engine/analysis/analyzer.h"
 #include "engine/config/config.h"
-#include "engine/io/packing_io.h"
+#include "engine/files/packing_io.h"
 #include "engine/run/run.h"
 
 using namespace thicket;

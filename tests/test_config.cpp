@@ -9,7 +9,7 @@
 #include <unistd.h>
 
 #include "engine/config/config.h"
-#include "engine/io/packing_io.h"
+#include "engine/files/packing_io.h"
 
 using namespace thicket;
 

@@ -8,7 +8,7 @@
 
 #include "engine/config/config.h"
 #include "engine/physics/dynamics.h"
-#include "engine/physics/packing_generator.h"
+#include "engine/packing/packing_generator.h"
 #include "kernels/friction.h"
 
 using namespace thicket;

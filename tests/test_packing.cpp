@@ -7,8 +7,8 @@
 #include <unistd.h>
 
 #include "engine/core/limits.h"
-#include "engine/physics/packing_generator.h"
-#include "engine/io/packing_io.h"
+#include "engine/packing/packing_generator.h"
+#include "engine/files/packing_io.h"
 #include "engine/physics/neighbors.h"
 #include "test_data.h"
 

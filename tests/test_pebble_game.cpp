@@ -7,8 +7,8 @@
 #include <string>
 #include <unistd.h>
 
-#include "engine/io/contact_list_io.h"
-#include "engine/io/packing_io.h"
+#include "engine/files/contact_list_io.h"
+#include "engine/files/packing_io.h"
 #include "engine/analysis/pebble_game.h"
 #include "test_data.h"
 

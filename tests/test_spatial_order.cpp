@@ -1,4 +1,4 @@
-// The spatial renumbering of the particles (engine/physics/spatial_order.h): a permutation, neighbours in space
+// The spatial renumbering of the particles (engine/packing/spatial_order.h): a permutation, neighbours in space
 // close in memory, labels that lead back to the input order.
 #include <gtest/gtest.h>
 
@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "engine/physics/packing_generator.h"
-#include "engine/physics/spatial_order.h"
+#include "engine/packing/packing_generator.h"
+#include "engine/packing/spatial_order.h"
 
 using namespace thicket;
 

@@ -10,9 +10,9 @@
 #include "engine/analysis/analyzer.h"
 #include "engine/analysis/collapse_fit.h"
 #include "engine/app/commands.h"
-#include "engine/io/csv.h"
+#include "engine/files/csv.h"
 #include "engine/io/h5_writer.h"
-#include "engine/io/json.h"
+#include "engine/files/json.h"
 #include "engine/core/errors.h"
 
 namespace thicket {

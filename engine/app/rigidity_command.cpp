@@ -10,7 +10,7 @@
 #include "engine/config/config.h"
 #include "engine/run/run.h"
 #include "engine/io/h5_reader.h"
-#include "engine/io/json.h"
+#include "engine/files/json.h"
 #include "engine/core/errors.h"
 
 namespace thicket {

@@ -42,7 +42,9 @@ struct KeyInfo {
   std::vector<std::string> choices;  // allowed strings (empty: any)
   Range range = {};                  // numbers: the values allowed (none: any finite value)
   const char* sameAs = nullptr;      // not given: the value of this key (of the same type)
+  bool resumable = false;            // run --resume may change it (docs/commands.md)
 };
+constexpr bool kResumable = true;
 
 constexpr double kNone = NAN;
 Range above(double lo, const char* why = nullptr) { return {lo, kNone, true, false, why}; }
@@ -83,14 +85,14 @@ const std::vector<KeyInfo>& keyTable() {
       {"model.preset", FIELD(preset), {"paper", "lfdem"}},
       {"model.einstein", FIELD(einstein), {}},
       {"model.rotational_stresslet", FIELD(rotational_stresslet), {"YH", "YM"}},
-      {"run.strain_end", FIELD(strain_end), {}, atLeast(0)},
+      {"run.strain_end", FIELD(strain_end), {}, atLeast(0), nullptr, kResumable},
       {"run.transient", FIELD(transient), {}, atLeast(0)},
       {"run.integrator", FIELD(integrator), {"euler", "predictor-corrector"}},
-      {"run.disp_max", FIELD(disp_max), {}, between(0, 1, true, true)},
-      {"run.dt_max", FIELD(dt_max), {}},
-      {"run.dt_min", FIELD(dt_min), {}},
-      {"run.step_cap", FIELD(step_cap), {}},
-      {"run.overlap_limit", FIELD(overlap_limit), {}, between(0, 2, true, true)},
+      {"run.disp_max", FIELD(disp_max), {}, between(0, 1, true, true), nullptr, kResumable},
+      {"run.dt_max", FIELD(dt_max), {}, {}, nullptr, kResumable},
+      {"run.dt_min", FIELD(dt_min), {}, {}, nullptr, kResumable},
+      {"run.step_cap", FIELD(step_cap), {}, {}, nullptr, kResumable},
+      {"run.overlap_limit", FIELD(overlap_limit), {}, between(0, 2, true, true), nullptr, kResumable},
       {"run.pair_skin", FIELD(pair_skin), {}, atMost(5, "negative: the default for the dimension")},
       {"run.particle_order", FIELD(particle_order), {"spatial", "input"}},
       {"solver.method", FIELD(solver_method), {"supernodal", "simplicial", "auto"}},
@@ -111,13 +113,13 @@ const std::vector<KeyInfo>& keyTable() {
       {"output.interval", FIELD(interval), {}, above(0, "a schedule that never fires")},
       {"output.step_interval", FIELD(step_interval), {}, above(0, "a schedule that never fires")},
       {"output.per_decade", FIELD(per_decade), {}, above(0, "a schedule that never fires")},
-      {"output.progress_seconds", FIELD(progress_seconds), {}, atLeast(0)},
+      {"output.progress_seconds", FIELD(progress_seconds), {}, atLeast(0), nullptr, kResumable},
       {"output.snapshot_schedule", FIELD(snapshot_schedule), {"strain", "steps", "log"}},
       {"output.snapshot_interval", FIELD(snapshot_interval), {}, atLeast(0, "0: no snapshots")},
       {"output.snapshot_step_interval", FIELD(snapshot_step_interval), {}, above(0)},
       {"output.snapshot_per_decade", FIELD(snapshot_per_decade), {}, above(0)},
-      {"output.checkpoint_minutes", FIELD(checkpoint_minutes), {}, atLeast(0, "0: only at the end")},
-      {"output.checkpoint_steps", FIELD(checkpoint_steps), {}, atLeast(0, "0: off")},
+      {"output.checkpoint_minutes", FIELD(checkpoint_minutes), {}, atLeast(0, "0: only at the end"), nullptr, kResumable},
+      {"output.checkpoint_steps", FIELD(checkpoint_steps), {}, atLeast(0, "0: off"), nullptr, kResumable},
   };
   return t;
 }
@@ -393,7 +395,7 @@ Scene loadScene(const std::string& path, const std::vector<std::string>& overrid
   return s;
 }
 
-std::string resolvedToml(const Scene& s) {
+std::string resolvedToml(const Scene& s, bool withoutResumable) {
   std::string out, section;
   for (const auto& k : keyTable()) {
     const std::string name = k.name;
@@ -402,6 +404,7 @@ std::string resolvedToml(const Scene& s) {
       out += (section.empty() ? "[" : "\n[") + sec + "]\n";
       section = sec;
     }
+    if (withoutResumable && k.resumable) continue;
     if (name == "system.configuration" && s.configuration.empty()) {
       out += "# configuration = \"\"   (generated packing)\n";
       continue;

@@ -17,7 +17,9 @@ void validateScene(Scene& s);
 // The ranges of the key table (the checks that hold whatever the other keys are); part of validateScene.
 void checkKeyRanges(const Scene& s);
 // Every key with its value, as TOML.
-std::string resolvedToml(const Scene& s);
+// withoutResumable: without the keys a resume may change (the key table's resumable ones): what a checkpoint
+// records of its scene.
+std::string resolvedToml(const Scene& s, bool withoutResumable = false);
 // All known dotted keys.
 std::vector<std::string> knownKeys();
 // The word a key that takes one of a few words holds (e.g. "non_rattler" for analysis.z_average).

@@ -13,7 +13,7 @@ struct Packing {
   std::vector<Vec3> position;
   std::vector<double> radius;
   double strain = 0;  // accumulated strain (the project's own format keeps it; LF_DEM's does not)
-  std::vector<int> label;  // label[k]: particle k's index in the input (engine/physics/spatial_order.h); empty: the same
+  std::vector<int> label;  // label[k]: particle k's index in the input (engine/packing/spatial_order.h); empty: the same
 
   int size() const { return static_cast<int>(radius.size()); }
   // area fraction (2D: pi a^2 / (lx lz)) or volume fraction (3D), docs/physics.md §5.1

@@ -8,7 +8,7 @@
 #include <type_traits>
 
 #include "engine/core/errors.h"
-#include "engine/io/atomic_file.h"
+#include "engine/files/atomic_file.h"
 #include "engine/io/hdf5_handle.h"
 
 namespace thicket {

@@ -1,6 +1,6 @@
 // checkpoint.h5: everything needed to continue a run bit for bit (the loop's counters and schedule, the
 // particles, the pair list with every per-pair field, the analyzer histories), written atomically
-// (engine/io/atomic_file.h) from one field table (checkpoint.cpp). Part of the HDF5 doorway.
+// (engine/files/atomic_file.h) from one field table (checkpoint.cpp). Part of the HDF5 doorway.
 #pragma once
 #include <string>
 #include <vector>

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/io/contact_list_io.h"
+#include "engine/files/contact_list_io.h"
 #include "kernels/vec.h"
 
 namespace thicket {

@@ -6,9 +6,9 @@
 #include <cstdio>
 
 #include "engine/core/errors.h"
-#include "engine/io/atomic_file.h"
+#include "engine/files/atomic_file.h"
 #include "engine/io/hdf5_handle.h"
-#include "engine/io/run_lock.h"
+#include "engine/files/run_lock.h"
 
 namespace thicket {
 namespace {

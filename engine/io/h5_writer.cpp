@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "engine/io/atomic_file.h"
+#include "engine/files/atomic_file.h"
 #include "engine/io/hdf5_handle.h"
 
 namespace thicket {

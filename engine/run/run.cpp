@@ -12,11 +12,11 @@
 #include "engine/io/checkpoint.h"
 #include "engine/config/config.h"
 #include "engine/config/defaults.h"
-#include "engine/physics/packing_generator.h"
-#include "engine/io/packing_io.h"
-#include "engine/io/run_lock.h"
+#include "engine/packing/packing_generator.h"
+#include "engine/files/packing_io.h"
+#include "engine/files/run_lock.h"
 #include "engine/run/run_loop.h"
-#include "engine/physics/spatial_order.h"
+#include "engine/packing/spatial_order.h"
 
 namespace thicket {
 namespace fs = std::filesystem;

@@ -18,8 +18,8 @@
 #include "engine/config/config.h"
 #include "engine/physics/dynamics.h"
 #include "engine/io/h5_writer.h"
-#include "engine/io/atomic_file.h"
-#include "engine/io/json.h"
+#include "engine/files/atomic_file.h"
+#include "engine/files/json.h"
 #include "engine/linalg/openmp_inline.h"
 #include "engine/core/errors.h"
 #include "engine/analysis/pebble_game.h"
@@ -30,7 +30,7 @@
 #include "engine/run/signal_guard.h"
 #include "engine/run/step_control.h"
 #include "engine/run/schedule.h"
-#include "engine/physics/spatial_order.h"
+#include "engine/packing/spatial_order.h"
 #include "engine/analysis/steady_state.h"
 #include "engine/physics/stiffness.h"
 
@@ -218,7 +218,7 @@ class RunLoop {
                                 : records_.after(L_.nextOut, L_.strain0, strain, L_.step);
   }
 
-  // Every per-particle record in input order (engine/physics/spatial_order.h).
+  // Every per-particle record in input order (engine/packing/spatial_order.h).
   void snapshot(double strain) {
     const Packing& q = dyn_.packing();
     const Box& b = q.box;
@@ -379,16 +379,7 @@ class RunLoop {
 
 }  // namespace
 
-std::string checkpointSceneKey(const Scene& s) {
-  std::istringstream in(resolvedToml(s));
-  std::string out, line;
-  while (std::getline(in, line))  // keys a continued run may change
-    if (line.rfind("strain_end =", 0) != 0 && line.rfind("progress_seconds =", 0) != 0 &&
-        line.rfind("checkpoint_", 0) != 0 && line.rfind("disp_max =", 0) != 0 && line.rfind("dt_max =", 0) != 0 &&
-        line.rfind("dt_min =", 0) != 0 && line.rfind("overlap_limit =", 0) != 0 && line.rfind("step_cap =", 0) != 0)
-      out += line + "\n";
-  return out;
-}
+std::string checkpointSceneKey(const Scene& s) { return resolvedToml(s, true); }
 
 template <int D>
 int runLoop(const Scene& s, Packing packing, const Model& model, const ChiWeights& weights, const RunOptions& o) {

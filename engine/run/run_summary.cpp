@@ -3,7 +3,7 @@
 #include <sys/resource.h>
 
 #include "engine/config/config.h"
-#include "engine/io/json.h"
+#include "engine/files/json.h"
 #include "engine/run/summary_fields.h"
 
 namespace thicket {

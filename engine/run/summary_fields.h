@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/io/json.h"
+#include "engine/files/json.h"
 #include "engine/analysis/steady_state.h"
 
 namespace thicket {

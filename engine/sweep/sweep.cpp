@@ -20,9 +20,9 @@
 #include <thread>
 
 #include "engine/core/thread_environment.h"
-#include "engine/io/atomic_file.h"
+#include "engine/files/atomic_file.h"
 #include "engine/io/h5_repair.h"
-#include "engine/io/json.h"
+#include "engine/files/json.h"
 #include "engine/core/errors.h"
 #include "engine/core/timing.h"
 

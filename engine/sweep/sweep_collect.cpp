@@ -8,9 +8,9 @@
 #include <sstream>
 
 #include "engine/config/config.h"
-#include "engine/io/atomic_file.h"
-#include "engine/io/csv.h"
-#include "engine/io/json_read.h"
+#include "engine/files/atomic_file.h"
+#include "engine/files/csv.h"
+#include "engine/files/json_read.h"
 #include "engine/core/errors.h"
 #include "engine/sweep/sweep.h"
 

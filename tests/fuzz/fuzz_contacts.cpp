@@ -1,6 +1,6 @@
 // The contact-list readers and the pebble game on what they accept: a result or an InputError.
-#include "engine/io/contact_list_io.h"
-#include "engine/io/packing_io.h"
+#include "engine/files/contact_list_io.h"
+#include "engine/files/packing_io.h"
 #include "engine/analysis/pebble_game.h"
 #include "fuzz_input.h"
 

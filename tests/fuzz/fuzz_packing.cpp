@@ -1,5 +1,5 @@
 // The packing readers (LF_DEM text and the project's own format): a packing or an InputError.
-#include "engine/io/packing_io.h"
+#include "engine/files/packing_io.h"
 #include "engine/physics/neighbors.h"
 #include "fuzz_input.h"
 

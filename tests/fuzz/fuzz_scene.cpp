@@ -1,6 +1,6 @@
 // The scene parser and its checks: any input is a scene or an InputError, never a crash or another exception.
 #include "engine/config/config.h"
-#include "engine/io/packing_io.h"
+#include "engine/files/packing_io.h"
 #include "fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,4 +1,4 @@
-#include "engine/io/run_lock.h"
+#include "engine/files/run_lock.h"
 
 #include <fcntl.h>
 #include <sys/file.h>

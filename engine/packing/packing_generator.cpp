@@ -1,4 +1,4 @@
-#include "engine/physics/packing_generator.h"
+#include "engine/packing/packing_generator.h"
 
 #include <algorithm>
 #include <cmath>

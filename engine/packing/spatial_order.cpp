@@ -1,4 +1,4 @@
-#include "engine/physics/spatial_order.h"
+#include "engine/packing/spatial_order.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,11 +1,11 @@
-#include "engine/io/contact_list_io.h"
+#include "engine/files/contact_list_io.h"
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
-#include "engine/io/packing_io.h"
+#include "engine/files/packing_io.h"
 
 namespace thicket {
 namespace {

@@ -1,6 +1,6 @@
-#include "engine/io/packing_io.h"
+#include "engine/files/packing_io.h"
 
-#include "engine/io/atomic_file.h"
+#include "engine/files/atomic_file.h"
 
 #include <algorithm>
 #include <cmath>

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/io/atomic_file.h"
+#include "engine/files/atomic_file.h"
 
 namespace thicket {
 
@@ -43,7 +43,7 @@ class JsonObject {
   }
   std::string text() const { return "{\n" + body_ + "\n}\n"; }
 
-  // engine/io/atomic_file.h: a reader never sees half a file. Throws std::runtime_error naming path.
+  // engine/files/atomic_file.h: a reader never sees half a file. Throws std::runtime_error naming path.
   void writeAtomically(const std::string& path) const { writeFileAtomically(path, text()); }
 
  private:

@@ -1,4 +1,4 @@
-#include "engine/io/atomic_file.h"
+#include "engine/files/atomic_file.h"
 
 #include <fcntl.h>
 #include <unistd.h>
