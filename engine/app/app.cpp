@@ -6,6 +6,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <iostream>
 #include <sstream>
 
@@ -101,100 +103,170 @@ int repairCommand(const std::string& dir) {
   return 0;
 }
 
+// Each subcommand: its options on the command line, and what it does once they are parsed.
+using Action = std::function<int()>;
+struct Subcommand {
+  CLI::App* cli;
+  Action act;
+};
+
+Subcommand runSubcommand(CLI::App& app, const ThreadBudget& budget) {
+  struct Args {
+    std::string scenePath, outDir, resumeDir;
+    std::vector<std::string> sets;
+    int threads = 0, solverThreads = 1;
+    long seed = -1;
+    bool overwrite = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto* c = app.add_subcommand("run", "one simulation from a scene file");
+  c->add_option("scene", a->scenePath, "scene file (TOML)");
+  c->add_option("--resume", a->resumeDir, "continue the run in DIR from its checkpoint.h5, appending to its files");
+  c->add_option("--set", a->sets, "override a scene key, e.g. --set contact.kn=5000")->take_all();
+  c->add_option("--out", a->outDir, "output directory (default: the scene file's name)");
+  c->add_option("--threads", a->threads, "threads for the TBB kernels (default: all cores)");
+  c->add_option("--solver-threads", a->solverThreads, "threads for CHOLMOD's OpenMP and BLAS (default 1)");
+  c->add_option("--seed", a->seed, "seed of the generated packing (overrides system.seed)");
+  c->add_flag("--overwrite", a->overwrite, "replace an earlier run in the output directory");
+  return {c, [a, budget] {
+            if (a->seed >= 0) a->sets.push_back("system.seed=" + std::to_string(a->seed));
+            RunOptions o;
+            o.threads = budget.kernels;
+            o.solverThreads = budget.solver;
+            o.version = std::string(kVersion) + " (git " + kGitRevision + ")";
+            o.overwrite = a->overwrite;
+            if (!a->resumeDir.empty()) return resumeRun(a->resumeDir, a->sets, a->outDir, a->scenePath, o);
+            if (a->scenePath.empty()) throw InputError("thicket run: give a scene file, or --resume DIR");
+            Scene scene = loadScene(a->scenePath, a->sets);
+            o.outDir = a->outDir.empty() ? std::filesystem::path(a->scenePath).stem().string() : a->outDir;
+            return runScene(scene, o);
+          }};
+}
+
+Subcommand initSubcommand(CLI::App& app) {
+  struct Args {
+    PackingRequest q;
+    std::string out, format = "lfdem";
+    double numberFraction = -1;
+    int threads = 0;
+  };
+  auto a = std::make_shared<Args>();
+  auto* c = app.add_subcommand("init", "write a random non-overlapping bidisperse packing");
+  c->add_option("--dimension,-d", a->q.dimension, "2 (monolayer, x-z plane) or 3")->default_val(2);
+  c->add_option("--n,-n", a->q.n, "number of particles")->default_val(500);
+  c->add_option("--phi", a->q.phi, "area (2D) or volume (3D) fraction")->default_val(0.78);
+  c->add_option("--size-ratio", a->q.sizeRatio, "radius ratio of large to small")->default_val(1.4);
+  c->add_option("--number-fraction", a->numberFraction,
+                "number fraction of large particles (default: equal area/volume fractions)");
+  c->add_option("--seed", a->q.seed, "random seed")->default_val(1);
+  c->add_option("--out,-o", a->out, "output file")->required();
+  c->add_option("--format", a->format, "lfdem (LF_DEM text) or thicket")
+      ->check(CLI::IsMember({"lfdem", "thicket"}))->default_val("lfdem");
+  c->add_option("--threads", a->threads, "threads");
+  return {c, [a] {
+            PackingRequest& q = a->q;
+            if (a->numberFraction >= 0) {
+              q.numberMixing = true;
+              q.numberFractionLarge = a->numberFraction;
+            }
+            const Packing p = generatePacking(q);
+            if (a->format == "lfdem") writeLfdemPacking(p, a->out); else writeThicketPacking(p, a->out);
+            std::printf("wrote %s: %dD, N = %d (%d large), phi = %.4f, box %.4f x %.4f x %.4f\n", a->out.c_str(),
+                        p.dimension, p.size(), largeCount(q), p.fraction(), p.box.lx, p.box.ly, p.box.lz);
+            return 0;
+          }};
+}
+
+Subcommand rigiditySubcommand(CLI::App& app) {
+  auto rq = std::make_shared<RigidityRequest>();
+  auto* c = app.add_subcommand("rigidity", "the (3,3) pebble game on a 2D contact list; prints JSON");
+  c->add_option("file", rq->path, "contact list: a traj.h5, or a RigidLibrary lattice or simulation file")->required();
+  c->add_option("--format", rq->format, "rigidlibrary-lattice, rigidlibrary-sim or traj-h5 (default: from the file)")
+      ->check(CLI::IsMember({"rigidlibrary-lattice", "rigidlibrary-sim", "traj-h5"}));
+  c->add_option("--snapshot", rq->snapshot, "traj.h5: the snapshot (negative counts from the end; default -1, the last)");
+  c->add_option("--particles", rq->particles, "number of disks (default: the largest index + 1)");
+  c->add_flag("--members", rq->members, "also list the disks of each cluster");
+  c->add_option("--labels", rq->labels, "traj.h5: the contact labels, law or lfdem_output (the friction law from the "
+                                        "scene.resolved.toml beside it)")
+      ->check(CLI::IsMember({"law", "lfdem_output"}));
+  c->add_flag("--contacts", rq->contacts, "also list the frictional contacts played: i, j, state");
+  return {c, [rq] { return rigidityCommand(*rq); }};
+}
+
+Subcommand sweepSubcommand(CLI::App& app, const char* argv0) {
+  auto sq = std::make_shared<SweepRequest>();
+  auto* c = app.add_subcommand("sweep", "run a grid of state points, several at once; writes summary.csv");
+  c->add_option("sweep", sq->sweepFile, "sweep file (TOML: [scene] and [grid])");
+  c->add_option("-j,--jobs", sq->jobs, "points run at once (default 1)");
+  c->add_option("--out", sq->outDir, "sweep directory (default: the sweep file's name)");
+  c->add_option("--threads", sq->threads, "cores shared by the points (default: all); each point gets threads/jobs");
+  c->add_option("--plan", sq->plan, "slurm: write DIR/sweep.slurm (a job array, one point per task) instead of running");
+  c->add_option("--point", sq->point, "run only this point (what a Slurm array task does)");
+  c->add_option("--collect", sq->collectDir, "merge the finished points of DIR into DIR/summary.csv");
+  c->add_option("--solver-threads", sq->solverThreads, "threads for CHOLMOD and BLAS in each point (default 1)");
+  const std::string self = argv0;
+  return {c, [sq, self] {
+            std::error_code ec;
+            sq->executable = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+            if (ec) sq->executable = self;
+            return sweepCommand(*sq);
+          }};
+}
+
+Subcommand fitSubcommand(CLI::App& app) {
+  auto fq = std::make_shared<FitRequest>();
+  auto* c = app.add_subcommand("fit", "the collapse fit of a sweep's summary.csv; writes fit.json and landscape.h5");
+  c->add_option("summary", fq->summary, "summary.csv (columns d, mu, eta_r, Z_L, Z_NL; others ignored)")->required();
+  c->add_option("--out", fq->outDir, "output directory (default: the summary's)");
+  c->add_option("--grid", fq->grid, "grid points per axis (default 101)");
+  c->add_option("--alpha-min", fq->alphaLo, "alpha range (default 1/(2d) - 0.05 to 1/(2d) + 0.05)");
+  c->add_option("--alpha-max", fq->alphaHi);
+  c->add_option("--beta-min", fq->betaLo, "beta range (default 1/(2d) - 0.03 to 1/(d+1) + 0.03)");
+  c->add_option("--beta-max", fq->betaHi);
+  c->add_option("--best-fraction", fq->bestFraction, "T = the loss spread of this best fraction of the grid (default 0.05)");
+  c->add_option("--tail-quantile", fq->tailQuantile, "the diverging tail: log10 eta_r above this quantile per mu (default 0.9)");
+  c->add_option("--tail-min-points", fq->tailMinPoints, "the diverging tail holds at least this many points per mu (default 3)");
+  c->add_option("--status", fq->statusFilter, "use rows with this status only (default completed; \"\": all)");
+  c->add_option("--restarts", fq->restarts, "restarts of the second-layer Nelder-Mead (default 8)");
+  c->add_option("--seed", fq->seed, "seed of the restarts (default 1)");
+  return {c, [fq] { return fitCommand(*fq); }};
+}
+
+Subcommand analyzeSubcommand(CLI::App& app) {
+  auto aq = std::make_shared<AnalyzeRequest>();
+  auto* c = app.add_subcommand("analyze", "the analyzer on a finished run (thicket or LF_DEM); writes rheo.h5 and summary.json");
+  c->add_option("path", aq->path, "a thicket run directory, or an LF_DEM output (directory or data_ file)")->required();
+  c->add_option("--out", aq->outDir, "output directory (default: PATH/analysis; LF_DEM: analysis_<run> beside it)");
+  c->add_option("--set", aq->sets, "an analysis setting, e.g. --set analysis.z_average=\"all\"")->take_all();
+  return {c, [aq] {
+            aq->version = std::string(kVersion) + " (git " + kGitRevision + ")";
+            return analyzeCommand(*aq);
+          }};
+}
+
+Subcommand streamsSubcommand(CLI::App& app) {
+  auto* c = app.add_subcommand("streams", "list every streamed observable of rheo.h5 and rigidity.h5 (a Markdown table)");
+  return {c, [] { return streamsCommand(); }};
+}
+
+Subcommand repairSubcommand(CLI::App& app) {
+  auto dir = std::make_shared<std::string>();
+  auto* c = app.add_subcommand("repair", "make the HDF5 files of a killed run open in every reader (h5py, h5dump, HDFView)");
+  c->add_option("dir", *dir, "a run directory")->required();
+  return {c, [dir] { return repairCommand(*dir); }};
+}
+
 int appMain(int argc, char** argv) {
   const ThreadBudget budget = settleThreadEnvironment(argc, argv);
   hdf5NoCleanupAtExit();
   keepFreedMemory();
-  const int threads = budget.kernels;
   CLI::App app{"thicket: task-parallel LF-DEM for dense suspensions under shear"};
   app.require_subcommand(0, 1);
   bool version = false;
   app.add_flag("--version", version, "version, git revision and library versions");
-
-  auto* run = app.add_subcommand("run", "one simulation from a scene file");
-  std::string scenePath, outDir;
-  std::vector<std::string> sets;
-  int threadArg = 0;
-  long seed = -1;
-  std::string resumeDir;
-  run->add_option("scene", scenePath, "scene file (TOML)");
-  run->add_option("--resume", resumeDir, "continue the run in DIR from its checkpoint.h5, appending to its files");
-  run->add_option("--set", sets, "override a scene key, e.g. --set contact.kn=5000")->take_all();
-  run->add_option("--out", outDir, "output directory (default: the scene file's name)");
-  int solverThreads = 1;
-  run->add_option("--threads", threadArg, "threads for the TBB kernels (default: all cores)");
-  run->add_option("--solver-threads", solverThreads, "threads for CHOLMOD's OpenMP and BLAS (default 1)");
-  run->add_option("--seed", seed, "seed of the generated packing (overrides system.seed)");
-  bool overwrite = false;
-  run->add_flag("--overwrite", overwrite, "replace an earlier run in the output directory");
-
-  auto* init = app.add_subcommand("init", "write a random non-overlapping bidisperse packing");
-  PackingRequest q;
-  std::string initOut, format = "lfdem";
-  double numberFraction = -1;
-  init->add_option("--dimension,-d", q.dimension, "2 (monolayer, x-z plane) or 3")->default_val(2);
-  init->add_option("--n,-n", q.n, "number of particles")->default_val(500);
-  init->add_option("--phi", q.phi, "area (2D) or volume (3D) fraction")->default_val(0.78);
-  init->add_option("--size-ratio", q.sizeRatio, "radius ratio of large to small")->default_val(1.4);
-  init->add_option("--number-fraction", numberFraction,
-                   "number fraction of large particles (default: equal area/volume fractions)");
-  init->add_option("--seed", q.seed, "random seed")->default_val(1);
-  init->add_option("--out,-o", initOut, "output file")->required();
-  init->add_option("--format", format, "lfdem (LF_DEM text) or thicket")
-      ->check(CLI::IsMember({"lfdem", "thicket"}))->default_val("lfdem");
-  init->add_option("--threads", threadArg, "threads");
-
-  auto* rigidity = app.add_subcommand("rigidity", "the (3,3) pebble game on a 2D contact list; prints JSON");
-  RigidityRequest rq;
-  rigidity->add_option("file", rq.path, "contact list: a traj.h5, or a RigidLibrary lattice or simulation file")->required();
-  rigidity->add_option("--format", rq.format, "rigidlibrary-lattice, rigidlibrary-sim or traj-h5 (default: from the file)")
-      ->check(CLI::IsMember({"rigidlibrary-lattice", "rigidlibrary-sim", "traj-h5"}));
-  rigidity->add_option("--snapshot", rq.snapshot, "traj.h5: the snapshot (negative counts from the end; default -1, the last)");
-  rigidity->add_option("--particles", rq.particles, "number of disks (default: the largest index + 1)");
-  rigidity->add_flag("--members", rq.members, "also list the disks of each cluster");
-  rigidity->add_option("--labels", rq.labels, "traj.h5: the contact labels, law or lfdem_output (the friction law from the "
-                                              "scene.resolved.toml beside it)")
-      ->check(CLI::IsMember({"law", "lfdem_output"}));
-  rigidity->add_flag("--contacts", rq.contacts, "also list the frictional contacts played: i, j, state");
-
-  auto* sweep = app.add_subcommand("sweep", "run a grid of state points, several at once; writes summary.csv");
-  SweepRequest sq;
-  sweep->add_option("sweep", sq.sweepFile, "sweep file (TOML: [scene] and [grid])");
-  sweep->add_option("-j,--jobs", sq.jobs, "points run at once (default 1)");
-  sweep->add_option("--out", sq.outDir, "sweep directory (default: the sweep file's name)");
-  sweep->add_option("--threads", sq.threads, "cores shared by the points (default: all); each point gets threads/jobs");
-  sweep->add_option("--plan", sq.plan, "slurm: write DIR/sweep.slurm (a job array, one point per task) instead of running");
-  sweep->add_option("--point", sq.point, "run only this point (what a Slurm array task does)");
-  sweep->add_option("--collect", sq.collectDir, "merge the finished points of DIR into DIR/summary.csv");
-  sweep->add_option("--solver-threads", sq.solverThreads, "threads for CHOLMOD and BLAS in each point (default 1)");
-
-  auto* fit = app.add_subcommand("fit", "the collapse fit of a sweep's summary.csv; writes fit.json and landscape.h5");
-  FitRequest fq;
-  fit->add_option("summary", fq.summary, "summary.csv (columns d, mu, eta_r, Z_L, Z_NL; others ignored)")->required();
-  fit->add_option("--out", fq.outDir, "output directory (default: the summary's)");
-  fit->add_option("--grid", fq.grid, "grid points per axis (default 101)");
-  fit->add_option("--alpha-min", fq.alphaLo, "alpha range (default 1/(2d) - 0.05 to 1/(2d) + 0.05)");
-  fit->add_option("--alpha-max", fq.alphaHi);
-  fit->add_option("--beta-min", fq.betaLo, "beta range (default 1/(2d) - 0.03 to 1/(d+1) + 0.03)");
-  fit->add_option("--beta-max", fq.betaHi);
-  fit->add_option("--best-fraction", fq.bestFraction, "T = the loss spread of this best fraction of the grid (default 0.05)");
-  fit->add_option("--tail-quantile", fq.tailQuantile, "the diverging tail: log10 eta_r above this quantile per mu (default 0.9)");
-  fit->add_option("--tail-min-points", fq.tailMinPoints, "the diverging tail holds at least this many points per mu (default 3)");
-  fit->add_option("--status", fq.statusFilter, "use rows with this status only (default completed; \"\": all)");
-  fit->add_option("--restarts", fq.restarts, "restarts of the second-layer Nelder-Mead (default 8)");
-  fit->add_option("--seed", fq.seed, "seed of the restarts (default 1)");
-
-  auto* analyze = app.add_subcommand("analyze", "the analyzer on a finished run (thicket or LF_DEM); writes rheo.h5 and summary.json");
-  AnalyzeRequest aq;
-  analyze->add_option("path", aq.path, "a thicket run directory, or an LF_DEM output (directory or data_ file)")->required();
-  analyze->add_option("--out", aq.outDir, "output directory (default: PATH/analysis; LF_DEM: analysis_<run> beside it)");
-  analyze->add_option("--set", aq.sets, "an analysis setting, e.g. --set analysis.z_average=\"all\"")->take_all();
-
-  auto* streams = app.add_subcommand("streams", "list every streamed observable of rheo.h5 and rigidity.h5 (a Markdown table)");
-  auto* repair = app.add_subcommand("repair", "make the HDF5 files of a killed run open in every reader (h5py, h5dump, HDFView)");
-  std::string repairDir;
-  repair->add_option("dir", repairDir, "a run directory")->required();
-
+  const std::vector<Subcommand> commands = {runSubcommand(app, budget), initSubcommand(app), rigiditySubcommand(app),
+                                            sweepSubcommand(app, argv[0]), fitSubcommand(app), analyzeSubcommand(app),
+                                            streamsSubcommand(app), repairSubcommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -204,46 +276,10 @@ int appMain(int argc, char** argv) {
     std::cout << versionText();
     return 0;
   }
-  const ThreadLimit limit(threads);
+  const ThreadLimit limit(budget.kernels);
   try {
-    if (*run) {
-      if (seed >= 0) sets.push_back("system.seed=" + std::to_string(seed));
-      RunOptions o;
-      o.threads = threads;
-      o.solverThreads = budget.solver;
-      o.version = std::string(kVersion) + " (git " + kGitRevision + ")";
-      o.overwrite = overwrite;
-      if (!resumeDir.empty()) return resumeRun(resumeDir, sets, outDir, scenePath, o);
-      if (scenePath.empty()) throw InputError("thicket run: give a scene file, or --resume DIR");
-      Scene scene = loadScene(scenePath, sets);
-      o.outDir = outDir.empty() ? std::filesystem::path(scenePath).stem().string() : outDir;
-      return runScene(scene, o);
-    }
-    if (*rigidity) return rigidityCommand(rq);
-    if (*repair) return repairCommand(repairDir);
-    if (*streams) return streamsCommand();
-    if (*fit) return fitCommand(fq);
-    if (*analyze) {
-      aq.version = std::string(kVersion) + " (git " + kGitRevision + ")";
-      return analyzeCommand(aq);
-    }
-    if (*sweep) {
-      std::error_code ec;
-      sq.executable = std::filesystem::read_symlink("/proc/self/exe", ec).string();
-      if (ec) sq.executable = argv[0];
-      return sweepCommand(sq);
-    }
-    if (*init) {
-      if (numberFraction >= 0) {
-        q.numberMixing = true;
-        q.numberFractionLarge = numberFraction;
-      }
-      const Packing p = generatePacking(q);
-      if (format == "lfdem") writeLfdemPacking(p, initOut); else writeThicketPacking(p, initOut);
-      std::printf("wrote %s: %dD, N = %d (%d large), phi = %.4f, box %.4f x %.4f x %.4f\n", initOut.c_str(),
-                  p.dimension, p.size(), largeCount(q), p.fraction(), p.box.lx, p.box.ly, p.box.lz);
-      return 0;
-    }
+    for (const Subcommand& c : commands)
+      if (*c.cli) return c.act();
     std::cout << app.help();
     return 0;
   } catch (const InputError& e) {
