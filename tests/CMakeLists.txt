@@ -75,5 +75,7 @@ add_test(NAME lfdem_labels COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/
 
 set_tests_properties(bad_input output_contract stopped_flow contact_labels restart determinism sweep analyze
   faults regression_s2 repair short_runs fit_rigidity_cli PROPERTIES LABELS integration)
-set_tests_properties(figures study_report rigidity_onset lfdem_labels h5md_readers PROPERTIES LABELS python)
+add_test(NAME python_tools COMMAND /usr/bin/python3 -m pytest -c ${CMAKE_CURRENT_SOURCE_DIR}/pytest.ini -p no:cacheprovider
+  ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(python_tools figures study_report rigidity_onset lfdem_labels h5md_readers PROPERTIES LABELS python)
 set_tests_properties(layers kernels_alone links PROPERTIES LABELS layout)

@@ -8,7 +8,6 @@ import subprocess
 import sys
 import tempfile
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from checks import check, finish  # noqa: E402
 
 thicket, root = sys.argv[1], sys.argv[2]
@@ -47,11 +46,14 @@ try:
         f.write("[system]\ndimension = 3\nn = 60\nphi = 0.55\n[contact]\nmu = 1\n[flow]\nstress = 3\n"
                 "[run]\nstrain_end = 0.1\n[output]\nsnapshot_interval = 0.05\nprogress_seconds = 0\n")
     subprocess.run([thicket, "run", scene3, "--out", f"{work}/tiny3"], capture_output=True, check=True)
-    sys.path.insert(0, os.path.join(root, "tools"))
+    import importlib.util
     import h5py
     import matplotlib.pyplot as plt
     import numpy as np
-    from contact_network import draw_network
+    spec = importlib.util.spec_from_file_location("contact_network", os.path.join(root, "tools", "contact_network.py"))
+    contact_network = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(contact_network)
+    draw_network = contact_network.draw_network
     with h5py.File(f"{work}/tiny3/traj.h5", "r") as h:
         t = h["particles/trajectory"]
         x, r = t["position/value"][-1], t["radius"][:]

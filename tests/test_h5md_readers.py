@@ -16,7 +16,6 @@ import numpy as np
 warnings.filterwarnings("ignore", category=DeprecationWarning)
 from MDAnalysis.coordinates.H5MD import H5MDReader  # noqa: E402
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from checks import check, finish  # noqa: E402
 
 thicket, root = sys.argv[1], sys.argv[2]

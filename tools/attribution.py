@@ -21,7 +21,6 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from figures import chi_p  # noqa: E402
 
 AVERAGES = ("all", "contacting", "non_rattler")

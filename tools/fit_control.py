@@ -16,7 +16,6 @@ import os
 import subprocess
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from figures import Fail, load_fit, load_study  # noqa: E402
 from study_report import PAPER_CHI_AT_100  # noqa: E402
 

@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 packages=(build-essential cmake ninja-build git pkg-config
   libtbb-dev libeigen3-dev libsuitesparse-dev libopenblas-dev libhdf5-dev
   libgtest-dev libbenchmark-dev libtomlplusplus-dev libcli11-dev
-  python3-h5py python3-numpy python3-matplotlib hdf5-tools python3-mdanalysis)
+  python3-h5py python3-numpy python3-matplotlib python3-pytest hdf5-tools python3-mdanalysis)
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if ((${#missing[@]})); then

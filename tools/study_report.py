@@ -13,7 +13,6 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from figures import Fail, chi_p, fitted_chi, load_study  # noqa: E402
 
 
