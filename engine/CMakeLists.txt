@@ -23,7 +23,7 @@ set(files_SOURCES files/atomic_file.cpp files/run_lock.cpp files/contact_list_io
   files/packing_io.cpp)
 set(io_SOURCES io/lfdem_output.cpp io/h5_repair.cpp io/checkpoint.cpp io/h5_reader.cpp io/h5_writer.cpp)
 set(config_SOURCES config/defaults.cpp config/config.cpp config/config_sweep.cpp config/validate_scene.cpp)
-set(run_SOURCES run/analyze_run.cpp run/records.cpp run/run.cpp run/run_loop.cpp run/run_outputs.cpp run/run_summary.cpp run/step_control.cpp)
+set(run_SOURCES run/analyze_run.cpp run/loop_state.cpp run/records.cpp run/run.cpp run/run_loop.cpp run/run_outputs.cpp run/run_summary.cpp run/step_control.cpp)
 set(sweep_SOURCES sweep/sweep.cpp sweep/sweep_collect.cpp)
 set(app_SOURCES app/analyze_command.cpp app/app.cpp app/fit_command.cpp app/rigidity_command.cpp app/threads.cpp)
 

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <string>
 
-#include "engine/io/checkpoint.h"
+#include "engine/run/loop_state.h"
 #include "engine/physics/dynamics.h"
 #include "fixtures.h"
 

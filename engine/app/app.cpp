@@ -11,7 +11,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "engine/io/checkpoint.h"
+#include "engine/run/loop_state.h"
 #include "engine/linalg/allocator.h"
 #include "engine/core/parallel.h"
 #include "engine/app/commands.h"

@@ -25,41 +25,17 @@ std::uint64_t digestOf(const char* name, const void* data, std::size_t bytes) {
   return h;
 }
 
-// The history series of the loop, in file order.
-constexpr std::pair<const char*, std::vector<double> History::*> kHistory[] = {
-    {"strain", &History::strain},         {"time", &History::time},
-    {"shear_rate", &History::shearRate},  {"viscosity", &History::viscosity},
-    {"Z_L", &History::ZL},                {"Z_NL", &History::ZNL},
-    {"chi", &History::chi},               {"activation", &History::activation},
-    {"sliding", &History::sliding},       {"rigidity_strain", &History::rigidityStrain},
-    {"s_max_fraction", &History::sMaxFraction}};
-
 // The one field table of checkpoint.h5: every dataset, its group ("" the root) and its member, for the
-// writer (C = const Checkpoint) and the reader (C = Checkpoint) alike. Io provides integer, real, reals,
-// ints, vectors, rows (an array of structs of doubles, `cols` per element), kinds and text.
+// writer (C = const CheckpointFile) and the reader (C = CheckpointFile) alike. Io provides integer, real,
+// reals, ints, vectors, rows (an array of structs of doubles, `cols` per element), kinds and text.
 template <class Io, class C>
 void fields(Io& io, C& c) {
   io.text("", "scene", c.scene);
-  auto& L = c.loop;
-  io.integer("loop", "step", L.step);
-  io.integer("loop", "records", L.records);
-  io.integer("loop", "snapshots", L.snapshots);
-  io.integer("loop", "rigidity_records", L.rigidityRecords);
-  io.real("loop", "strain0", L.strain0);
-  io.real("loop", "next_out", L.nextOut);
-  io.real("loop", "next_snapshot", L.nextSnapshot);
-  io.real("loop", "next_rigidity", L.nextRigidity);
-  io.real("loop", "disp_max", L.dispMax);
-  io.real("loop", "last_dt", L.lastDt);
-  io.real("loop", "last_record_strain", L.lastRecordStrain);
-  io.real("loop", "stiffness_average", L.stiffnessAverage);
-  io.real("loop", "scene_disp_max", L.sceneDispMax);
-  io.real("loop", "spring_dt", L.springDt);
-  for (const auto& [name, series] : kHistory) io.reals("loop", name, L.hist.*series);
-  io.reals("loop", "watch_time", L.watch.time);
-  io.reals("loop", "watch_strain", L.watch.strain);
-  io.integer("loop", "negative_evaluations", L.watch.negativeEvaluations);
-  io.real("loop", "negative_time", L.watch.negativeTime);
+  for (auto& e : c.loop.entries) {
+    if (e.kind == LoopRecord::Kind::kInteger) io.integer("loop", e.name.c_str(), e.integer);
+    else if (e.kind == LoopRecord::Kind::kReal) io.real("loop", e.name.c_str(), e.real);
+    else io.reals("loop", e.name.c_str(), e.series);
+  }
   auto& D = c.dyn;
   io.integer("dynamics", "dimension", D.packing.dimension);
   io.box("dynamics", "box", D.packing.box);
@@ -251,7 +227,7 @@ class Reader {
 
 // Sizes and indices that agree with each other: a checkpoint that passes its checksum but not this was
 // written by another program or corrupted before the checksum was taken.
-void checkConsistent(const Checkpoint& c, const std::string& path) {
+void checkConsistent(const CheckpointFile& c, const std::string& path) {
   const DynamicsState& D = c.dyn;
   const PairSet& p = D.pairs;
   const std::size_t n = D.packing.radius.size(), np = p.list.first.size();
@@ -259,9 +235,7 @@ void checkConsistent(const Checkpoint& c, const std::string& path) {
                      p.rij.size() == np && p.normal.size() == np && p.stretch.size() == np &&
                      p.tangential.size() == np && p.gap.size() == np && p.zOffset.size() == np &&
                      p.state.size() == np && p.kind.size() == np && p.factors.size() == np &&
-                     p.resistance.size() == np && c.loop.hist.time.size() == c.loop.hist.strain.size() &&
-                     c.loop.watch.time.size() == c.loop.watch.strain.size() &&
-                     D.lookahead.steps >= 0 && (D.solution.empty() || (n > 0 && D.solution.size() % (2 * n) == 0)) &&
+                     p.resistance.size() == np && D.lookahead.steps >= 0 && (D.solution.empty() || (n > 0 && D.solution.size() % (2 * n) == 0)) &&
                      (D.lookahead.steps == 0 || (D.lookahead.x.size() == n && D.lookahead.drift.size() == n));
   bool indices = true;
   for (std::size_t k = 0; k < np && indices; ++k)
@@ -280,7 +254,7 @@ void checkConsistent(const Checkpoint& c, const std::string& path) {
 
 }  // namespace
 
-void writeCheckpoint(const std::string& path, const Checkpoint& c) {
+void writeCheckpointFile(const std::string& path, const CheckpointFile& c) {
   quietHdf5Errors();
   replaceAtomically(path, [&](const std::string& tmp) {
     {
@@ -294,14 +268,14 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
       if (f.close() < 0) throw std::runtime_error(tmp + ": cannot close the checkpoint (disk full?)");
     }
     try {
-      readCheckpoint(tmp);  // the read-back: its checksum must match what was written
+      readCheckpointFile(tmp, c.loop);  // the read-back: its checksum must match what was written
     } catch (const InputError& e) {
       throw std::runtime_error(path + ": the checkpoint read back is not what was written (disk full?): " + e.what());
     }
   });
 }
 
-Checkpoint readCheckpoint(const std::string& path) {
+CheckpointFile readCheckpointFile(const std::string& path, const LoopRecord& loop) {
   quietHdf5Errors();
   if (access(path.c_str(), R_OK) != 0) throw InputError(path + ": no checkpoint to resume from");
   const H5Handle f = h5File(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
@@ -312,7 +286,8 @@ Checkpoint readCheckpoint(const std::string& path) {
   if (version != kCheckpointVersion)
     throw InputError(path + ": checkpoint format version " + std::to_string(version) + "; this thicket reads version " +
                      std::to_string(kCheckpointVersion) + " only (continue the run with the thicket that wrote it, or start it again)");
-  Checkpoint c;
+  CheckpointFile c;
+  c.loop = loop;
   fields(r, c);
   const std::uint64_t computed = r.digest;
   unsigned long long stored = 0;

@@ -5,7 +5,7 @@
 #pragma once
 #include <string>
 
-#include "engine/io/checkpoint.h"
+#include "engine/run/loop_state.h"
 
 namespace thicket {
 

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "engine/io/checkpoint.h"
+#include "engine/run/loop_state.h"
 #include "engine/config/config.h"
 #include "engine/config/defaults.h"
 #include "engine/packing/packing_generator.h"

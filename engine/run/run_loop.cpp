@@ -1,5 +1,5 @@
 #include "engine/run/run_loop.h"
-#include "engine/io/checkpoint.h"
+#include "engine/run/loop_state.h"
 
 #include <sys/resource.h>
 #include <unistd.h>

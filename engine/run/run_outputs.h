@@ -8,7 +8,7 @@
 
 #include "engine/config/scene.h"
 #include "engine/core/particles.h"
-#include "engine/io/checkpoint.h"
+#include "engine/run/loop_state.h"
 #include "engine/io/h5_writer.h"
 
 namespace thicket {

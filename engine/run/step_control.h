@@ -6,7 +6,7 @@
 #include <string>
 
 #include "engine/config/scene.h"
-#include "engine/io/checkpoint.h"
+#include "engine/run/loop_state.h"
 #include "engine/analysis/flow_watch.h"
 #include "engine/run/run_status.h"
 
