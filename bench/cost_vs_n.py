@@ -19,7 +19,6 @@ import json
 import math
 import os
 import subprocess
-import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))

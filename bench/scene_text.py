@@ -2,9 +2,8 @@
 bench/solver_crossover.py)."""
 import os
 import re
-import subprocess
-import sys
 import time
+from thicket_tools import require
 
 
 def from_packing(scene, packing):
@@ -20,9 +19,5 @@ def timed_run(thicket, scene, out, threads):
     """thicket run SCENE --out OUT on THREADS threads: its wall seconds; a failed run stops the script with its
     exit code and the end of its error output."""
     t0 = time.monotonic()
-    r = subprocess.run([thicket, "run", scene, "--out", out, "--overwrite", "--threads", str(threads)],
-                       capture_output=True, text=True)
-    wall = time.monotonic() - t0
-    if r.returncode != 0:
-        sys.exit(f"thicket failed in {out} (exit {r.returncode}): {r.stderr.strip()[-400:]}")
-    return wall
+    require(thicket, "run", scene, "--out", out, "--overwrite", "--threads", threads, what=f"thicket in {out}")
+    return time.monotonic() - t0

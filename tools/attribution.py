@@ -15,13 +15,13 @@ import csv
 import json
 import math
 import os
-import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
 from figures import chi_p  # noqa: E402
+from thicket_tools import call, summary
 
 AVERAGES = ("all", "contacting", "non_rattler")
 COLUMNS = ["d", "mu", "phi", "stress", "eta_r", "eta_r_err", "Z_L", "Z_NL", "chi", "strain", "status", "run_dir",
@@ -76,11 +76,10 @@ def analyse(thicket, run_dir, out, sets):
     cmd = [thicket, "analyze", run_dir, "--out", out]
     for s in sets:
         cmd += ["--set", s]
-    r = subprocess.run(cmd, capture_output=True, text=True)
+    r = call(*cmd)
     if r.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)}: {r.stderr.strip()}")
-    with open(os.path.join(out, "summary.json")) as f:
-        return json.load(f)
+    return summary(out)
 
 
 def chi_at(points, eta=100.0):
@@ -113,7 +112,7 @@ def measure(thicket, label, rows, work):
         w.writeheader()
         for r in rows:
             w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in COLUMNS})
-    fit = subprocess.run([thicket, "fit", path, "--out", work], capture_output=True, text=True)
+    fit = call(thicket, "fit", path, "--out", work)
     per_mu = {}
     if fit.returncode == 0:
         with open(os.path.join(work, "fit.json")) as f:

@@ -13,11 +13,11 @@ import argparse
 import csv
 import json
 import os
-import subprocess
 import sys
 
 from figures import Fail, load_fit, load_study  # noqa: E402
 from study_report import PAPER_CHI_AT_100  # noqa: E402
+from thicket_tools import require
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -47,10 +47,7 @@ def main():
         w = csv.DictWriter(f, fieldnames=columns, extrasaction="ignore")
         w.writeheader()
         w.writerows(on_paper_curve(r, d) for r in rows if r["chi"] > 0)
-    r = subprocess.run([a.thicket, "fit", os.path.join(out, "summary.csv"), "--out", out], capture_output=True, text=True)
-    if r.returncode != 0:
-        print(f"error: thicket fit on the control failed: {r.stderr.strip()[-300:]}", file=sys.stderr)
-        return 1
+    require(a.thicket, "fit", os.path.join(out, "summary.csv"), "--out", out, what="thicket fit on the control")
     control = load_fit(out)
     report = {}
     for mu, m in sorted(fit["per_mu"].items(), key=lambda kv: kv[1]["mu"]):

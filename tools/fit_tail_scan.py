@@ -14,9 +14,9 @@ import csv
 import json
 import os
 import random
-import subprocess
 import sys
 import tempfile
+from thicket_tools import require
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -27,9 +27,7 @@ def fit(thicket, rows, columns, q, min_points, work):
         w = csv.DictWriter(f, fieldnames=columns)
         w.writeheader()
         w.writerows(rows)
-    r = subprocess.run([thicket, "fit", path, "--out", work, "--tail-quantile", str(q), "--tail-min-points", str(min_points)], capture_output=True, text=True)
-    if r.returncode != 0:
-        raise SystemExit(f"error: thicket fit failed: {r.stderr.strip()[-300:]}")
+    require(thicket, "fit", path, "--out", work, "--tail-quantile", q, "--tail-min-points", min_points)
     per_mu = json.load(open(os.path.join(work, "fit.json")))["per_mu"]
     return {mu: (m["alpha"] - m["alpha_theory"], m["beta"] - m["beta_theory"], m["tail_points"])
             for mu, m in per_mu.items()}

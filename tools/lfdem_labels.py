@@ -15,20 +15,18 @@ import concurrent.futures
 import csv
 import json
 import os
-import subprocess
 import sys
+from thicket_tools import call, summary
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FROM_ANALYSIS = ("Z_L", "Z_NL", "chi", "activation", "sliding_fraction")
 
 
 def analyze(thicket, run_dir, out_dir):
-    r = subprocess.run([thicket, "analyze", run_dir, "--out", out_dir, "--set", 'analysis.labels="lfdem_output"'],
-                       capture_output=True, text=True)
+    r = call(thicket, "analyze", run_dir, "--out", out_dir, "--set", 'analysis.labels="lfdem_output"')
     if r.returncode != 0:
         return None, r.stderr.strip()
-    with open(os.path.join(out_dir, "summary.json")) as f:
-        return json.load(f), ""
+    return summary(out_dir), ""
 
 
 def main():

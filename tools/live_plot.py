@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Plots eta_r and chi of a run while it goes on (HDF5 SWMR reader).
     /usr/bin/python3 tools/live_plot.py RUN_DIR [--every 2] [--png out.png]   (--png: draw once and exit)"""
-import argparse, time
+import argparse
 import h5py, matplotlib
 ap = argparse.ArgumentParser(); ap.add_argument("run"); ap.add_argument("--every", type=float, default=2.0)
 ap.add_argument("--png"); a = ap.parse_args()

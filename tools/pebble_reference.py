@@ -20,6 +20,7 @@ import sys
 import tempfile
 
 import numpy as np
+from thicket_tools import require
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -83,10 +84,8 @@ def main():
         differ = 0
         print(f"{'snapshot':>8} {'strain':>8}  thicket S_max clusters redundant free | reference")
         for k in chosen:
-            r = subprocess.run([a.thicket, "rigidity", traj, "--snapshot", str(k), "--labels", a.labels, "--contacts"],
-                               capture_output=True, text=True)
-            if r.returncode != 0:
-                sys.exit(f"error: thicket rigidity on snapshot {k}: {r.stderr.strip()}")
+            r = require(a.thicket, "rigidity", traj, "--snapshot", k, "--labels", a.labels, "--contacts",
+                        what=f"thicket rigidity on snapshot {k}")
             t = json.loads(r.stdout)
             flat = t.get("contact_list", [])
             rows = [flat[x:x + 3] for x in range(0, len(flat), 3)]
