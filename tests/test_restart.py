@@ -23,6 +23,19 @@ def run(*args):
     return subprocess.run([thicket, "run", *args, "--threads", "2"], capture_output=True, text=True)
 
 
+def kill_run(scene, out, sets, once, after, sig=signal.SIGKILL):
+    """thicket run SCENE --out OUT --set SETS..., sent SIG `after` seconds once OUT/`once` exists; its exit code."""
+    args = [thicket, "run", scene, "--out", out, "--threads", "2"]
+    for s in sets:
+        args += ["--set", s]
+    p = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    while not os.path.exists(f"{out}/{once}") and p.poll() is None:
+        time.sleep(0.02)
+    time.sleep(after)
+    p.send_signal(sig)
+    return p.wait()
+
+
 def same(a, b):
     """Bit-for-bit equality of the final state and of every stream of two run directories."""
     with h5py.File(f"{a}/checkpoint.h5") as x, h5py.File(f"{b}/checkpoint.h5") as y:
@@ -62,13 +75,7 @@ with tempfile.TemporaryDirectory() as tmp:
           "the scene builds pair lists ahead (so the checks on lists on their way below mean something)")
 
     killed = f"{tmp}/killed"
-    p = subprocess.Popen([thicket, "run", scene, "--out", killed, "--threads", "2", "--set", "output.checkpoint_steps=3"],
-                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    while not os.path.exists(f"{killed}/checkpoint.h5") and p.poll() is None:
-        time.sleep(0.02)
-    time.sleep(0.3)
-    p.send_signal(signal.SIGKILL)
-    p.wait()
+    kill_run(scene, killed, ["output.checkpoint_steps=3"], "checkpoint.h5", 0.3)
     check(not os.path.exists(f"{killed}/summary.json"), "SIGKILL landed in the middle of the run")
     with h5py.File(f"{killed}/checkpoint.h5", "r") as h:  # scheduled checkpoints wait for a list on its way
         check(h["dynamics/lookahead_steps"][()] == 0, "the scheduled checkpoint holds no pair list on its way")
@@ -80,13 +87,7 @@ with tempfile.TemporaryDirectory() as tmp:
     check(diff is None, f"SIGKILL + resume equals the uninterrupted run ({diff or 'identical'})")
 
     term = f"{tmp}/term"
-    p = subprocess.Popen([thicket, "run", scene, "--out", term, "--threads", "2"], stdout=subprocess.DEVNULL,
-                         stderr=subprocess.DEVNULL)
-    while not os.path.exists(f"{term}/rheo.h5") and p.poll() is None:
-        time.sleep(0.02)
-    time.sleep(0.5)
-    p.send_signal(signal.SIGTERM)
-    code = p.wait()
+    code = kill_run(scene, term, [], "rheo.h5", 0.5, signal.SIGTERM)
     check(code == 130 and '"interrupted"' in open(f"{term}/summary.json").read(), "SIGTERM: status interrupted, exit 130")
     with h5py.File(f"{term}/checkpoint.h5", "r") as h:  # the signal waits for a list on its way to land
         check(h["dynamics/lookahead_steps"][()] == 0, "the checkpoint after SIGTERM holds no pair list on its way")
@@ -159,13 +160,7 @@ with tempfile.TemporaryDirectory() as tmp:
 
     # killed before its first checkpoint (checkpoints only at the end): --resume starts it over and says so
     early = f"{tmp}/early"
-    p = subprocess.Popen([thicket, "run", scene, "--out", early, "--threads", "2", "--set", "output.checkpoint_minutes=0"],
-                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    while not os.path.exists(f"{early}/rheo.h5") and p.poll() is None:
-        time.sleep(0.02)
-    time.sleep(0.5)
-    p.send_signal(signal.SIGKILL)
-    p.wait()
+    kill_run(scene, early, ["output.checkpoint_minutes=0"], "rheo.h5", 0.5)
     check(not os.path.exists(f"{early}/checkpoint.h5") and not os.path.exists(f"{early}/summary.json"),
           "SIGKILL landed before the first checkpoint")
     r = run("--resume", early)
