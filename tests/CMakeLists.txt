@@ -22,32 +22,36 @@ gtest_discover_tests(thicket_tests TEST_FILTER "Run.*"
   PROPERTIES ENVIRONMENT OMP_THREAD_LIMIT=1 LABELS integration
   DISCOVERY_TIMEOUT 60)
 
+# A pytest file of tests/ as one ctest test, the program under test in $THICKET (tests/conftest.py).
+function(thicket_pytest name file)
+  add_test(NAME ${name} COMMAND /usr/bin/python3 -m pytest -c ${CMAKE_CURRENT_SOURCE_DIR}/pytest.ini -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/${file})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "THICKET=$<TARGET_FILE:thicket>")
+endfunction()
+
 add_test(NAME bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_input.sh $<TARGET_FILE:thicket>)
-add_test(NAME output_contract COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_output_contract.py
-  $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR}/examples)
+thicket_pytest(output_contract test_output_contract.py)
 
 # Long physics checks: ctest -L validate (not in CI).
-add_test(NAME validate_flow_curve_2d COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/validate_flow_curve.py
-  $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
+thicket_pytest(validate_flow_curve_2d validate_flow_curve.py)
 set_tests_properties(validate_flow_curve_2d PROPERTIES LABELS validate TIMEOUT 3600)
 # The Slurm plan on a real single-node Slurm (root, slurm-wlm and munge; skipped without them).
 add_test(NAME validate_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/validate_slurm.sh $<TARGET_FILE:thicket>)
 set_tests_properties(validate_slurm PROPERTIES LABELS validate TIMEOUT 600 SKIP_RETURN_CODE 77)
 # sigma/sigma0 = 100 at LF_DEM's physics to strain 4 (about 3 minutes): completes, eta_r beside LF_DEM's.
-add_test(NAME validate_stopped_flow COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_stopped_flow.py
-  $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR} --validate)
+thicket_pytest(validate_stopped_flow test_stopped_flow.py)
+set_property(TEST validate_stopped_flow APPEND PROPERTY ENVIRONMENT THICKET_VALIDATE=1)
 set_tests_properties(validate_stopped_flow PROPERTIES LABELS validate TIMEOUT 1800)
 
-add_test(NAME stopped_flow COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_stopped_flow.py
-  $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
-add_test(NAME contact_labels COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_contact_labels.py $<TARGET_FILE:thicket>)
-add_test(NAME restart COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_restart.py $<TARGET_FILE:thicket>)
-add_test(NAME determinism COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_determinism.py $<TARGET_FILE:thicket>)
-add_test(NAME sweep COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep.py $<TARGET_FILE:thicket>)
-add_test(NAME figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_figures.py $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
-add_test(NAME fit_rigidity_cli COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_fit_rigidity_cli.py $<TARGET_FILE:thicket>)
-add_test(NAME analyze COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_analyze.py $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
-add_test(NAME faults COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_faults.py $<TARGET_FILE:thicket>)
+thicket_pytest(stopped_flow test_stopped_flow.py)
+thicket_pytest(contact_labels test_contact_labels.py)
+thicket_pytest(restart test_restart.py)
+thicket_pytest(determinism test_determinism.py)
+thicket_pytest(sweep test_sweep.py)
+thicket_pytest(figures test_figures.py)
+thicket_pytest(fit_rigidity_cli test_fit_rigidity_cli.py)
+thicket_pytest(analyze test_analyze.py)
+thicket_pytest(faults test_faults.py)
 set_tests_properties(faults PROPERTIES TIMEOUT 600)
 
 # ThreadSanitizer build (-DTHICKET_SANITIZE=thread): the kernels' tests under TSan, and a canary that TSan
@@ -58,7 +62,7 @@ if(THICKET_SANITIZE MATCHES "thread")
   add_test(NAME tsan_canary COMMAND tsan_canary)
   set_tests_properties(tsan_canary PROPERTIES WILL_FAIL TRUE ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1")
 endif()
-add_test(NAME regression_s2 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_regression_s2.py $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
+thicket_pytest(regression_s2 test_regression_s2.py)
 
 # The layout: engine/ folders include only what engine/LAYERS allows; kernels/ compiles with Eigen alone.
 add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${CMAKE_SOURCE_DIR})
@@ -66,12 +70,12 @@ get_target_property(THICKET_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECT
 add_test(NAME kernels_alone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_kernels_alone.sh ${CMAKE_CXX_COMPILER}
   ${THICKET_EIGEN_INCLUDE} ${CMAKE_SOURCE_DIR})
 add_test(NAME links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_links.py ${CMAKE_SOURCE_DIR})
-add_test(NAME repair COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_repair.py $<TARGET_FILE:thicket>)
-add_test(NAME h5md_readers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_h5md_readers.py $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
-add_test(NAME short_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_short_runs.py $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
-add_test(NAME study_report COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_study_report.py ${CMAKE_SOURCE_DIR} $<TARGET_FILE:thicket>)
-add_test(NAME rigidity_onset COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_rigidity_onset.py ${CMAKE_SOURCE_DIR})
-add_test(NAME lfdem_labels COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_lfdem_labels.py $<TARGET_FILE:thicket> ${CMAKE_SOURCE_DIR})
+thicket_pytest(repair test_repair.py)
+thicket_pytest(h5md_readers test_h5md_readers.py)
+thicket_pytest(short_runs test_short_runs.py)
+thicket_pytest(study_report test_study_report.py)
+thicket_pytest(rigidity_onset test_rigidity_onset.py)
+thicket_pytest(lfdem_labels test_lfdem_labels.py)
 
 set_tests_properties(bad_input output_contract stopped_flow contact_labels restart determinism sweep analyze
   faults regression_s2 repair short_runs fit_rigidity_cli PROPERTIES LABELS integration)

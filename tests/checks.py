@@ -1,6 +1,6 @@
-"""The pass/fail bookkeeping the Python test scripts share: check() prints one line per assertion and
-records it; finish() prints the tally and exits 1 if any check failed."""
-import sys
+"""The pass/fail bookkeeping the pytest tests that drive the binary share: check() prints one line per
+assertion and records it, so that one run reports every failed assertion; finish() prints the tally and
+fails the test if any check failed."""
 
 failures, passed = [], []
 
@@ -12,4 +12,7 @@ def check(cond, what):
 
 def finish(label):
     print(f"{label}: {len(passed)} passed, {len(failures)} failed")
-    sys.exit(1 if failures else 0)
+    failed = list(failures)
+    failures.clear()
+    passed.clear()
+    assert not failed, f"{label}: failed: " + "; ".join(failed)
