@@ -33,7 +33,7 @@ def test_determinism(thicket, root, validate):
                 for other in runs[1:]:
                     with h5py.File(f"{runs[0][0]}/rheo.h5", "r", libver="latest", swmr=True) as a, \
                             h5py.File(f"{other[0]}/rheo.h5", "r", libver="latest", swmr=True) as b:
-                        ok = ok and all(np.array_equal(a[f"observables/{k}/value"][:], b[f"observables/{k}/value"][:])
+                        ok = ok and all(np.array_equal(a[f"observables/{k}/value"][:], b[f"observables/{k}/value"][:], equal_nan=True)
                                         for k in a["observables"])
                     with h5py.File(f"{runs[0][0]}/checkpoint.h5") as a, h5py.File(f"{other[0]}/checkpoint.h5") as b:
                         ok = ok and np.array_equal(a["dynamics/position"][:], b["dynamics/position"][:])

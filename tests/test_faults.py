@@ -45,7 +45,7 @@ def test_faults(thicket, root, validate):
         with h5py.File(f"{a}/rheo.h5", "r", libver="latest", swmr=True) as x, \
                 h5py.File(f"{b}/rheo.h5", "r", libver="latest", swmr=True) as y:
             for name in x["observables"]:
-                if not np.array_equal(x[f"observables/{name}/value"][:], y[f"observables/{name}/value"][:]):
+                if not np.array_equal(x[f"observables/{name}/value"][:], y[f"observables/{name}/value"][:], equal_nan=True):
                     return f"rheo.h5 {name}"
         return ""
 

@@ -47,7 +47,8 @@ def test_restart(thicket, root, validate):
                 h5py.File(f"{b}/rheo.h5", "r", libver="latest", swmr=True) as y:
             for name in x["observables"]:
                 for part in ("step", "time", "value"):
-                    if not np.array_equal(x[f"observables/{name}/{part}"][:], y[f"observables/{name}/{part}"][:]):
+                    if not np.array_equal(x[f"observables/{name}/{part}"][:], y[f"observables/{name}/{part}"][:],
+                                          equal_nan=part == "value"):
                         return f"rheo.h5 {name}/{part} differs"
         with h5py.File(f"{a}/traj.h5") as x, h5py.File(f"{b}/traj.h5") as y:
             if not np.array_equal(x["particles/trajectory/position/value"][:], y["particles/trajectory/position/value"][:]):

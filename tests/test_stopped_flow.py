@@ -14,6 +14,9 @@ import subprocess
 import sys
 import tempfile
 
+import h5py
+import numpy as np
+
 from checks import check, finish  # noqa: E402
 
 
@@ -46,6 +49,10 @@ def test_stopped_flow(thicket, root, validate):
         return (json.load(open(path)) if os.path.exists(path) else {}), r
 
 
+    def margins(out):
+        with h5py.File(os.path.join(out, "rheo.h5"), "r") as h:
+            return h["observables/flow_margin/value"][()]
+
     def init(work, n, phi, seed):
         path = os.path.join(work, f"n{n}_phi{phi}_seed{seed}.dat")
         subprocess.run([thicket, "init", "-n", str(n), "--phi", str(phi), "--seed", str(seed), "-o", path],
@@ -59,9 +66,14 @@ def test_stopped_flow(thicket, root, validate):
         check(s.get("status") == "jammed" and s.get("strain", 1) < 0.1,
               f"phi = 0.82 stops as jammed within 0.1 strain: {s.get('status')} at {s.get('strain')} ({s.get('reason')})")
         check("the flow stopped" in s.get("reason", ""), "the reason says the flow stopped")
+        margin = margins(os.path.join(work, "jam"))
+        check(np.isnan(margin[0]) and np.isfinite(margin[-1]) and margin[-1] < 0.5,
+              f"flow_margin: not judged at the start, well under 1 by the last record before the stop ({margin[-1]:.3g})")
         steady = os.path.join(root, "bench", "packings", "n500_steady.dat")
         s, r = run(work, "kn800", steady, 100, 0.02, LFDEM_PHYSICS.replace("[contact]\n", '[contact]\nkn = 800\nkn_scaling = "stress"\n'))
         check(s.get("status") == "completed", f"the kn = 800 start completes: {s.get('status')} ({s.get('reason')}) {r.stderr[-300:]}")
+        margin = margins(os.path.join(work, "kn800"))
+        check(np.all(np.isnan(margin) | (margin > 0.01)), "the flow_margin of a flow that completes stays above the rule's 0.01")
         check(s.get("negative_rate_evaluations", 0) > 50 and 0 < s.get("negative_rate_time_fraction", 0) < 0.5,
               f"through {s.get('negative_rate_evaluations')} negative-rate evaluations, "
               f"{s.get('negative_rate_time_fraction')} of the time")

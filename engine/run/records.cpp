@@ -38,6 +38,9 @@ const std::vector<Stream<RecordInput>>& rheologyStreams() {
        ON(kStressUnit * (in.ev->stress(0, 0) - in.ev->stress(2, 2)))},
       {{"pressure", "sigma0", "-trace(S)/3"}, ON(-kStressUnit * in.ev->stress.trace() / 3)},
       {{"kn", "F0/a", "the contact stiffness in use"}, ON(in.kn)},
+      {{"flow_margin", "1", "stress control: strain advanced over the stopped-flow window / what the mean rate gives "
+                            "(jammed at 0.01; NaN until judged)"},
+       ON(in.flowMargin)},
   };
   return t;
 }

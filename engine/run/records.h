@@ -1,5 +1,6 @@
 // One record of rheo.h5: the observables of an evaluation and the contact census, in a fixed order.
 #pragma once
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@ struct RecordInput {
   int particles;
   double strain, dt, kn;
   ContactCensus census;
+  double flowMargin = NAN;  // the stopped-flow rule's advance over what the mean rate gives (NaN: not judged)
 };
 struct RigidityInput {
   double strain;

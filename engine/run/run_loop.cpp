@@ -158,6 +158,13 @@ class RunLoop {
          ev.failure + where);
   }
 
+  // How near the flow is to the stopped-flow rule (docs/physics.md §7), on the samples so far.
+  double flowMargin() const {
+    if (s_.control != Control::kStress) return NAN;
+    const FlowVerdict v = StepControl::flowRule(dyn_.model().kn).verdict(L_.watch);
+    return v.expected > 0 ? v.advance / v.expected : NAN;
+  }
+
   // The states under LF_DEM's output labels (analysis.labels = "lfdem_output"): each sliding contact
   // relabelled by the law applied once more to its capped spring force.
   std::vector<int> lfdemOutputLabels() const {
@@ -196,7 +203,7 @@ class RunLoop {
     }
     Timers::Scope t(&timers_, Region::kOutput);
     const std::vector<double> values =
-        recordValues({&ev, &dyn_.pairs(), dyn_.packing().size(), strain, L_.lastDt, dyn_.model().kn, c});
+        recordValues({&ev, &dyn_.pairs(), dyn_.packing().size(), strain, L_.lastDt, dyn_.model().kn, c, flowMargin()});
     outputs_->record(L_.step, dyn_.time(), values);
     ++L_.records;
     History& h = L_.hist;

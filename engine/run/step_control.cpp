@@ -22,7 +22,7 @@ StepChoice StepControl::choose(LoopState& L, const StepInputs& in) const {
   const bool negative = stressControlled_ && in.shearRate <= 0;
   if (stressControlled_) {
     L.dispMax = negative ? std::max(L.dispMax / kNegativeReduction, kNegativeFloor * L.sceneDispMax) : L.sceneDispMax;
-    const StoppedFlowRule rule(kWindowContactTimes / in.kn);
+    const StoppedFlowRule rule = flowRule(in.kn);
     rule.add(L.watch, in.time, in.strain);
     const FlowVerdict v = rule.verdict(L.watch);
     if (v.stopped) {

@@ -38,6 +38,8 @@ class StepControl {
   // while the rate is non-positive under stress control, restored once it is positive), the flow watch and
   // the springs' step.
   StepChoice choose(LoopState& L, const StepInputs& in) const;
+  // The stopped-flow rule at stiffness kn (its shortest window is kWindowContactTimes / kn).
+  static StoppedFlowRule flowRule(double kn) { return StoppedFlowRule(kWindowContactTimes / kn); }
 
   // While the rate is non-positive each evaluation divides disp_max by this, down to kNegativeFloor times
   // the scene's; a positive rate restores it.
