@@ -2,6 +2,7 @@
 // constraint ratio chi = alpha Z_NL + beta Z_L, the activation f = Z_L/(Z_L + Z_NL) and the sliding
 // fraction, computed in the engine at every output record.
 #pragma once
+#include "engine/analysis/census_choices.h"
 #include <string>
 #include <vector>
 
@@ -34,23 +35,9 @@ struct ChiWeights {
   double alpha = 0.25, beta = 1.0 / 3;
 };
 
-// Over which particles Z, Z_L and Z_NL are averaged (docs/analysis.md §2). All three are computed at every record;
-// the chosen one feeds chi and the summary.
-//   all:         every particle, rattlers included (Z = 2 N_contacts / N, LF_DEM's "contact number");
-//   contacting:  the particles with at least one contact ("Znet" of the paper group's analysis codes);
-//   non_rattler: the particles left after iteratively removing those with fewer than rattlerContacts
-//                contacts (any class), and the contacts among them (the backbone jamming counts refer to).
-enum class ZAverage { kAll = 0, kContacting = 1, kNonRattler = 2 };
-constexpr int kZAverages = 3;
 const char* zAverageName(ZAverage a);        // "all", "contacting", "non_rattler"
 ZAverage zAverageOf(const std::string& name);  // throws InputError
-
-// Which contact labels the census and the pebble game read (analysis.labels, docs/analysis.md §1):
-//   law:          the state the friction law gave each contact at that step (the default);
-//   lfdem_output: LF_DEM's output files' labels: each sliding contact relabelled by applying the law once
-//                 more to its capped spring force (friction::reappliedState).
-enum class ContactLabels { kLaw = 0, kLfdemOutput = 1 };
-ContactLabels contactLabelsOf(const std::string& name);  // throws InputError
+ContactLabels contactLabelsOf(const std::string& name);  // "law", "lfdem_output"; throws InputError
 
 // The states with every sliding contact (state 3) relabelled as LF_DEM's output writes it; fn[k] the normal
 // spring force, ft[k] the tangential spring force of contact k.

@@ -26,7 +26,7 @@ using Member = std::variant<Field<long>, Field<double>, Field<bool>, Field<std::
                             Field<friction::Law>, Field<friction::Cap>, Field<KnScaling>, Field<Springs>,
                             Field<LubricationModel>, Field<Preset>, Field<RotationalStresslet>, Field<Integrator>,
                             Field<ParticleOrder>, Field<SolverMethod>, Field<SolverOrdering>, Field<LinearSolve>,
-                            Field<ZAverageChoice>, Field<LabelsChoice>, Field<ScheduleKind>>;
+                            Field<ZAverage>, Field<ContactLabels>, Field<ScheduleKind>>;
 
 // The range a numeric key must lie in whatever the other keys say (the checks that depend on other keys are
 // validateScene's). Open bounds exclude the value; a missing bound is NaN.

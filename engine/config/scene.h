@@ -5,14 +5,15 @@
 #include <set>
 #include <string>
 
+#include "engine/analysis/census_choices.h"
 #include "engine/core/model.h"
 #include "kernels/friction.h"
 
 namespace thicket {
 
 // The keys that take one of a few words, as enums; the words are the key table's (config.cpp), in the
-// order of the enumerators. A choice the physics reads is the physics' own enum (friction::Law, friction::Cap,
-// LubricationModel), so nothing maps one onto another.
+// order of the enumerators. A choice the physics or the analysis reads is its own enum (friction::Law,
+// friction::Cap, LubricationModel, ZAverage, ContactLabels), so nothing maps one onto another.
 enum class Mixing { kVolume, kNumber };
 enum class Control { kStress, kRate };
 enum class KnScaling { kNone, kStress, kAdaptive };
@@ -24,8 +25,6 @@ enum class ParticleOrder { kSpatial, kInput };
 enum class SolverMethod { kSupernodal, kSimplicial, kAuto };
 enum class SolverOrdering { kAuto, kDefault, kAmd, kMetis, kNesdis };
 enum class LinearSolve { kAuto, kCholesky, kCg };
-enum class ZAverageChoice { kAll, kContacting, kNonRattler };
-enum class LabelsChoice { kLaw, kLfdemOutput };
 enum class ScheduleKind { kStrain, kSteps, kLog };
 
 struct Scene {
@@ -95,8 +94,8 @@ struct Scene {
   double alpha = -1.0;             // > 0: fixed alpha; else 1/(2d)
   double beta = -1.0;              // > 0: fixed beta; else 1/Z_J(mu) from the table
   bool sliding_is_locked = false;  // count sliding contacts (state 3) as locked (the paper's Fig. S1B)
-  LabelsChoice labels = LabelsChoice::kLaw;  // contact labels of the census: "law" or "lfdem_output" (docs/analysis.md §1)
-  ZAverageChoice z_average = ZAverageChoice::kNonRattler;  // particles Z is averaged over: "all", "contacting", "non_rattler"
+  ContactLabels labels = ContactLabels::kLaw;  // contact labels of the census: "law" or "lfdem_output" (docs/analysis.md §1)
+  ZAverage z_average = ZAverage::kNonRattler;  // particles Z is averaged over: "all", "contacting", "non_rattler"
                                    // (docs/physics-choices.md); every average is streamed to rheo.h5
   long rattler_contacts = 2;       // non_rattler: fewer contacts than this (any class) make a rattler
   double rigidity_interval = 0.1;  // 2D: strain between pebble-game records in rigidity.h5 (0: off; 3D: none)

@@ -121,10 +121,10 @@ FinishedRun finishedLfdemRun(const LfdemRun& l) {
 }
 
 int analyzeFinishedRun(FinishedRun r, const Scene& s, const std::string& outDir, const std::string& version) {
-  const CensusOptions options{chiWeightsOf(s), s.sliding_is_locked, zAverageOf(choiceText(s, "analysis.z_average")),
+  const CensusOptions options{chiWeightsOf(s), s.sliding_is_locked, s.z_average,
                               static_cast<int>(s.rattler_contacts)};
   std::vector<ContactCensus> census;
-  if (contactLabelsOf(choiceText(s, "analysis.labels")) == ContactLabels::kLfdemOutput) {
+  if (s.labels == ContactLabels::kLfdemOutput) {
     if (r.code == "LF_DEM") {
       std::fprintf(stderr, "note: analysis.labels = \"lfdem_output\": an LF_DEM run's int_ files already carry those labels\n");
     } else {

@@ -96,8 +96,8 @@ class RunLoop {
                                             inInputOrder(dyn_.packing(), dyn_.packing().radius), D == 3,
                                             resume ? &L_ : nullptr);
     startStrain_ = dyn_.packing().strain;
-    records_ = Schedule{Schedule::kindOf(choiceText(s, "output.schedule")), s.interval, s.step_interval, s.per_decade};
-    snapshots_ = Schedule{Schedule::kindOf(choiceText(s, "output.snapshot_schedule")), s.snapshot_interval, s.snapshot_step_interval,
+    records_ = Schedule{s.schedule, s.interval, s.step_interval, s.per_decade};
+    snapshots_ = Schedule{s.snapshot_schedule, s.snapshot_interval, s.snapshot_step_interval,
                           s.snapshot_per_decade};
     strainEnd_ = L_.strain0 + s.strain_end;
     eps_ = 1e-9 * std::max(1.0, strainEnd_);
@@ -363,8 +363,8 @@ class RunLoop {
   const Scene& s_;
   const bool implicitSprings_ = s_.springs == Springs::kImplicit;  // contact.springs, read once
   ChiWeights weights_;
-  const ContactLabels labels_ = contactLabelsOf(choiceText(s_, "analysis.labels"));
-  CensusOptions census_{weights_, s_.sliding_is_locked, zAverageOf(choiceText(s_, "analysis.z_average")), static_cast<int>(s_.rattler_contacts)};
+  const ContactLabels labels_ = s_.labels;
+  CensusOptions census_{weights_, s_.sliding_is_locked, s_.z_average, static_cast<int>(s_.rattler_contacts)};
   RunOptions o_;
   Clock::time_point t0_;
   Timers timers_;

@@ -4,19 +4,18 @@
 #pragma once
 #include <cmath>
 #include <limits>
-#include <string>
+
+#include "engine/config/scene.h"
 
 namespace thicket {
 
 struct Schedule {
-  enum class Kind { kStrain, kSteps, kLog } kind = Kind::kStrain;
+  using Kind = ScheduleKind;  // output.schedule, output.snapshot_schedule
+  Kind kind = Kind::kStrain;
   double interval = 0.01;  // strain (kStrain), first point (kLog)
   long steps = 100;        // kSteps
   double perDecade = 10;   // kLog
 
-  static Kind kindOf(const std::string& s) {
-    return s == "steps" ? Kind::kSteps : s == "log" ? Kind::kLog : Kind::kStrain;
-  }
   // The first target after the record at strain 0 of a run starting at strain0.
   double first(double strain0, long step0) const {
     if (kind == Kind::kSteps) return static_cast<double>(step0 + steps);
