@@ -170,13 +170,13 @@ TEST(Config, CgToleranceFollowsTheDimension) {
 
 // The step (docs/performance.md, the step): implicit springs with Euler at disp_max 2e-3 in 2D and 1e-3 in 3D
 // (2e-3 leaves chi 0.02 low there at sigma/sigma0 = 100); explicit springs (the predictor-corrector) at 1e-3;
-// a step the user gave stays.
+// the lfdem preset at most LF_DEM's 1e-3; a step the user gave stays.
 TEST(Config, DefaultStepFollowsTheSpringsTheDimensionAndTheStiffness) {
   // implicit springs: 2e-3 in 2D, 1e-3 in 3D at 200 per unit stress or softer, times sqrt(200 / kn) above
   const Scene twoD = sceneFromOverrides({});
   EXPECT_EQ(twoD.springs, Springs::kImplicit);
   EXPECT_DOUBLE_EQ(twoD.disp_max, 1e-3);  // the 2D default stiffness, 800
-  EXPECT_DOUBLE_EQ(sceneFromOverrides({"model.preset=\"lfdem\""}).disp_max, 2e-3);
+  EXPECT_DOUBLE_EQ(sceneFromOverrides({"model.preset=\"lfdem\""}).disp_max, 1e-3);  // at most LF_DEM's step
   EXPECT_DOUBLE_EQ(sceneFromOverrides({"contact.kn=200"}).disp_max, 2e-3);
   EXPECT_DOUBLE_EQ(sceneFromOverrides({"contact.kn=3200"}).disp_max, 5e-4);
   const Scene threeD = sceneFromOverrides({"system.dimension=3", "system.phi=0.5"});

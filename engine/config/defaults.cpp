@@ -1,5 +1,7 @@
 #include "engine/config/defaults.h"
 
+#include <algorithm>
+
 namespace thicket {
 
 double implicitStep(int dimension, KnScaling scaling, double kn) {
@@ -24,8 +26,12 @@ void resolveDefaults(Scene& s) {
   // the spring scheme and the step (docs/performance.md, the frontier)
   if (!given("contact.springs"))
     s.springs = s.integrator == Integrator::kEuler ? Springs::kImplicit : Springs::kExplicit;
+  // the lfdem preset steps at most as LF_DEM does: at the larger implicit step its high-stress flows stopped
+  // where LF_DEM's flowed (docs/physics-choices.md, stopped flows)
   if (!given("run.disp_max"))
-    s.disp_max = s.springs != Springs::kImplicit ? kDispMaxExplicit : implicitStep(s.dimension, s.kn_scaling, s.kn);
+    s.disp_max = s.springs != Springs::kImplicit ? kDispMaxExplicit
+                 : lfdem ? std::min(kDispMaxExplicit, implicitStep(s.dimension, s.kn_scaling, s.kn))
+                         : implicitStep(s.dimension, s.kn_scaling, s.kn);
   // the solver per dimension (docs/performance.md)
   if (!given("run.pair_skin") || s.pair_skin < 0) s.pair_skin = twoD ? kPairSkin2D : kPairSkin3D;
   if (!given("solver.ordering") || s.solver_ordering == SolverOrdering::kAuto) s.solver_ordering = twoD ? SolverOrdering::kNesdis : SolverOrdering::kDefault;
