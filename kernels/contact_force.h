@@ -5,6 +5,7 @@
 #pragma once
 #include "kernels/contact.h"
 #include "kernels/friction.h"
+#include "kernels/repulsion.h"
 
 namespace thicket::contact {
 
@@ -13,6 +14,7 @@ struct Laws {
   double kn = 0;                    // normal stiffness (raw; the spring is kn abar)
   bool friction = false;            // tangential springs and the friction law (mu > 0)
   friction::Parameters tangential;  // law, cap, mu, kt, F0
+  repulsion::Parameters repulsion;  // the repulsive-force model's non-contact force (off by default)
 };
 
 struct Force {

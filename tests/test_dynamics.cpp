@@ -90,7 +90,7 @@ void shearOnlyMatchesFull(const Packing& p, const Model& m, double springDt) {
   const double s1 = std::abs(a.parts.hydro.S1(0, 2)) + std::abs(a.parts.contact.S1(0, 2));
   near(a.split.S0(0, 2), b.split.S0(0, 2), s0);
   near(a.split.S1(0, 2), b.split.S1(0, 2), s1);
-  for (auto part : {&StressParts::hydro, &StressParts::contact}) {
+  for (auto part : {&StressParts::hydro, &StressParts::contact, &StressParts::repulsion}) {
     near((a.parts.*part).S0(0, 2), (b.parts.*part).S0(0, 2), s0);
     near((a.parts.*part).S1(0, 2), (b.parts.*part).S1(0, 2), s1);
   }
@@ -110,7 +110,10 @@ TEST(Dynamics, ShearOnlyStressIsTheFullTensorsShearEntry) {
   Model lfdem = frictional;
   lfdem.rotationalYH = false;
   lfdem.einstein = false;
-  for (const Model& m : {Model{}, frictional, lfdem}) {
+  Model repulsive = frictional;  // the repulsive-force model (docs/physics.md §3.7)
+  repulsive.frictionLaw.law = friction::Law::kCoulomb;
+  repulsive.repulsion.force = 2.0;
+  for (const Model& m : {Model{}, frictional, lfdem, repulsive}) {
     shearOnlyMatchesFull<3>(squeezedPacking(2, 100, 0.75, 0.985), m, 0.0);
     shearOnlyMatchesFull<6>(squeezedPacking(3, 80, 0.55, 0.985), m, 0.0);
   }

@@ -334,7 +334,7 @@ TEST(Friction, ContactHistorySurvivesRebuildsAndTheShearedBoundary) {
 TEST(ContactForce, EvaluatorCombinesTheNormalAndTangentialLaws) {
   const Vec3 n = Vec3(1, 0, 1).normalized();
   const Vec3 stretch(0.001, 0.0, -0.001);  // on the tangent plane of n
-  contact::Laws laws{2000.0, true, law()};
+  contact::Laws laws{2000.0, true, law(), {}};
   const contact::Force f = contact::evaluateContact(laws, 1.2, -0.01, n, stretch, contact::kLocked);
   EXPECT_DOUBLE_EQ(f.normal, 2000.0 * 1.2 * 1.2 * 0.01);
   EXPECT_EQ(f.state, contact::kLocked);  // |F_t| = 1000 * 1.2 * 0.0014 = 1.7 < mu F_n = 28.8

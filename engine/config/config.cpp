@@ -78,6 +78,8 @@ const std::vector<KeyInfo>& keyTable() {
       {"contact.kt_ratio", FIELD(kt_ratio), {}, above(0)},
       {"contact.relaxation_time", FIELD(relaxation_time), {}},
       {"contact.springs", FIELD(springs), {"explicit", "implicit"}},
+      {"repulsion.force", FIELD(repulsion.force), {}, atLeast(0)},
+      {"repulsion.length", FIELD(repulsion.length), {}, above(0)},
       {"lubrication.model", FIELD(model), {"none", "normal", "tangential"}},
       {"lubrication.max_gap", FIELD(max_gap), {}},
       {"lubrication.regularization", FIELD(regularization), {}, between(0, 1, true, false)},

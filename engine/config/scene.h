@@ -8,6 +8,7 @@
 #include "engine/analysis/census_choices.h"
 #include "engine/core/model.h"
 #include "kernels/friction.h"
+#include "kernels/repulsion.h"
 
 namespace thicket {
 
@@ -47,6 +48,9 @@ struct Scene {
   // contact.friction_cap (paper: mu F_n; lfdem preset: mu (F_n - F0)): the friction law's own parameters,
   // which the key table fills directly (its kt and F0 are set from kt_ratio and the force unit by modelOf)
   friction::Parameters friction;
+  // [repulsion] repulsion.force (F_R0 in F0; 0: off) and repulsion.length (lambda in a): the repulsive-force
+  // model's parameters, filled by the key table
+  repulsion::Parameters repulsion;
   // normal stiffness, F0/a (per unit sigma/sigma0 with kn_scaling "stress"); not given: resolved by
   // resolveDefaults (engine/config/defaults.h), so the default lives there alone
   double kn = 0.0;

@@ -15,13 +15,14 @@ struct Model {
   double relaxationTime = 1e-3;  // contact dashpot t_r, t*; <= 0: lubrication value at contact (§3.6)
   bool friction = false;     // tangential contact forces (mu > 0); off: no stretch is tracked
   friction::Parameters frictionLaw;  // law, cap, mu, kt, F0 (docs/physics.md §3.3-§3.4)
+  repulsion::Parameters repulsion;  // F_R0, lambda (docs/physics.md §3.7); off by default
   bool einstein = true;      // (1 + 5 phi/2) on the solvent stress (§5.3)
   bool rotationalYH = true;  // Y^H (paper) or Y^M (LF_DEM) in the rotational stresslet (§2.7)
   // contact.springs = "implicit": the step dt over which the springs are taken implicitly in the next
   // evaluation (kernels/contact.h, SpringStep); 0: explicit springs, as LF_DEM
   double springStep = 0;
 
-  contact::Laws contactLaws() const { return {kn, friction, frictionLaw}; }
+  contact::Laws contactLaws() const { return {kn, friction, frictionLaw, repulsion}; }
   bool tangential() const { return lubrication == LubricationModel::kTangential; }
   double rangeFactor() const { return 2.0 + maxGap; }
 };

@@ -261,7 +261,7 @@ void Dynamics<D>::restoreState(DynamicsState s) {
   pairs_.scalars.resize(pairs_.size());
   for (int k = 0; k < pairs_.size(); ++k)
     pairs_.scalars[k] = lub::geometricScalars(packing_.radius[pairs_.list.first[k]], packing_.radius[pairs_.list.second[k]]);
-  restoreContactForces(pairs_, packing_.radius, model_.kn);
+  restoreContactForces(pairs_, packing_.radius, model_);
   u_.assign(n, Vec3::Zero());
   U_ = W_ = u_;
   columns_.resize(n);

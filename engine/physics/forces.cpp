@@ -37,6 +37,10 @@ void pairWrenches(const PairSet& p, const Box& box, const std::vector<Vec3>& x, 
           h.Tj = a[j] * n.cross(fd);
         }
       }
+      if (!p.repulsion.empty() && p.repulsion[k] != 0.0) {  // a rate-independent force: the contact column
+        c.Fi -= p.repulsion[k] * n;
+        c.Fj += p.repulsion[k] * n;
+      }
       cc.pair[k] = c;
       rc.pair[k] = h;
     }

@@ -79,6 +79,9 @@ void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const s
   const contact::Laws laws = m.contactLaws();
   const contact::DashpotCoefficients dash =
       contact::dashpotCoefficients(m.kn, m.relaxationTime, m.delta, m.tangential(), m.friction);
+  const bool repel = laws.repulsion.on();
+  if (repel) p.repulsion.resize(p.size());
+  else p.repulsion.clear();
   parallelFor(0, p.size(), 512, [&](const IndexRange& r) {
     for (int k = r.begin(); k != r.end(); ++k) {
       const int i = p.list.first[k], j = p.list.second[k];
@@ -92,6 +95,8 @@ void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const s
       p.rij[k] = d;
       p.normal[k] = d / dist;
       p.gap[k] = xi;
+      // the repulsion acts on every pair within LF_DEM's interaction range, the lubrication cutoff
+      if (repel) p.repulsion[k] = xi < lubricationCutoff(a[i], a[j], m.maxGap) ? repulsion::repulsiveForce(laws.repulsion, a[i], a[j], xi) : 0.0;
       if (xi <= 0.0) {  // contact: the dashpot replaces lubrication (docs/physics.md §3.1, §3.6)
         p.kind[k] = PairKind::kContact;
         p.factors[k] = {0.0, 0.0};
@@ -126,7 +131,16 @@ void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const s
   });
 }
 
-void restoreContactForces(PairSet& p, const std::vector<double>& a, double kn) {
+void restoreContactForces(PairSet& p, const std::vector<double>& a, const Model& m) {
+  const double kn = m.kn;
+  p.repulsion.clear();
+  if (m.repulsion.on()) {
+    p.repulsion.resize(p.size());
+    for (int k = 0; k < p.size(); ++k) {
+      const double ai = a[p.list.first[k]], aj = a[p.list.second[k]];
+      p.repulsion[k] = p.gap[k] < lubricationCutoff(ai, aj, m.maxGap) ? repulsion::repulsiveForce(m.repulsion, ai, aj, p.gap[k]) : 0.0;
+    }
+  }
   p.normalForce.assign(p.size(), 0.0);
   p.contactForce.assign(p.size(), Vec3::Zero());
   for (int k = 0; k < p.size(); ++k) {

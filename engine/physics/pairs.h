@@ -29,6 +29,7 @@ struct PairSet {
   std::vector<Vec3> tangential;           // tangential spring force on i (state >= 2), zero otherwise
   std::vector<double> normalForce;        // the normal spring's F_n (contacts), zero otherwise
   std::vector<Vec3> contactForce;         // the spring force on i, -F_n n + tangential (kernels/contact_force.h)
+  std::vector<double> repulsion;          // the repulsion F_R of pairs in range (kernels/repulsion.h); empty when off
 
   int size() const { return list.size(); }
 };
@@ -51,9 +52,9 @@ struct PairMotion {
 void updatePairs(PairSet& pairs, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a,
                  const Model& m, const PairMotion* motion = nullptr);
 
-// The stored contact forces (normalForce, contactForce) again from the gaps and tangential forces of a pair
-// set read back from a checkpoint, which does not hold them.
-void restoreContactForces(PairSet& pairs, const std::vector<double>& radius, double kn);
+// The stored contact forces (normalForce, contactForce, repulsion) again from the gaps and tangential forces
+// of a pair set read back from a checkpoint, which does not hold them.
+void restoreContactForces(PairSet& pairs, const std::vector<double>& radius, const Model& m);
 
 // Largest overlap -xi over contacts (0 when none).
 double maxOverlap(const PairSet& pairs);

@@ -17,6 +17,12 @@ constexpr int kStressChunk = 1024;
 
 namespace {
 
+// The repulsion's stresslet r (x) F_R of listed pair k (rate independent: an S0 alone; LF_DEM's XF term).
+template <class O>
+auto repulsionStress(const PairSet& p, int k) {
+  return stresslet::contactStress<O>(p.rij[k], Vec3(-p.repulsion[k] * p.normal[k]));
+}
+
 // The stresslets of listed pair k, whole tensors: S0 from the contact column (and the springs), S1 per unit rate.
 StressSplit pairStress(const PairSet& p, int k, const Box& box, const std::vector<Vec3>& x,
                        const std::vector<double>& a, const Model& m, const ColumnVelocities& v) {
@@ -48,43 +54,48 @@ StressSplit pairStress(const PairSet& p, int k, const Box& box, const std::vecto
   return s;
 }
 
+// The pair sums by origin: lubrication, contacts, repulsion.
+struct OriginSums {
+  StressSplit hydro, contact, repulsion;
+};
+
 // Sums over fixed chunks of pairs in chunk order (the same bits at any thread count), by origin.
-std::pair<StressSplit, StressSplit> sumByOrigin(const PairSet& p, const Box& box, const std::vector<Vec3>& x,
-                                                const std::vector<double>& a, const Model& m, const ColumnVelocities& v) {
-  using Sums = std::pair<StressSplit, StressSplit>;  // hydrodynamic, contact
-  return orderedReduce(p.size(), kStressChunk, Sums{}, [&](int lo, int hi) {
-    Sums c;
+OriginSums sumByOrigin(const PairSet& p, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a,
+                       const Model& m, const ColumnVelocities& v) {
+  const bool repel = !p.repulsion.empty();
+  return orderedReduce(p.size(), kStressChunk, OriginSums{}, [&](int lo, int hi) {
+    OriginSums c;
     for (int k = lo; k < hi; ++k) {
       const StressSplit s = pairStress(p, k, box, x, a, m, v);
-      StressSplit& into = p.kind[k] == PairKind::kContact ? c.second : c.first;
+      StressSplit& into = p.kind[k] == PairKind::kContact ? c.contact : c.hydro;
       into.S0 += s.S0;
       into.S1 += s.S1;
+      if (repel && p.repulsion[k] != 0.0) c.repulsion.S0 += repulsionStress<stresslet::Whole>(p, k);
     }
     return c;
-  }, [](Sums u, const Sums& w) {
-    u.first.S0 += w.first.S0;
-    u.first.S1 += w.first.S1;
-    u.second.S0 += w.second.S0;
-    u.second.S1 += w.second.S1;
+  }, [](OriginSums u, const OriginSums& w) {
+    for (auto [into, from] : {std::pair{&u.hydro, &w.hydro}, {&u.contact, &w.contact}, {&u.repulsion, &w.repulsion}}) {
+      into->S0 += from->S0;
+      into->S1 += from->S1;
+    }
     return u;
   });
 }
 
 // Per unit volume, with the solvent, the parts by origin and their total.
-StressSplit totalStress(StressSplit hydro, StressSplit con, const Box& box, const Model& m, double fraction,
-                        StressParts* parts) {
+StressSplit totalStress(OriginSums o, const Box& box, const Model& m, double fraction, StressParts* parts) {
   const Mat3 E = unitShearStrain();
   const double V = box.volume();
-  for (StressSplit* s : {&hydro, &con}) {
+  for (StressSplit* s : {&o.hydro, &o.contact, &o.repulsion}) {
     s->S0 /= V;
     s->S1 /= V;
   }
   const double einstein = m.einstein ? 1.0 + 2.5 * fraction : 1.0;
   const Mat3 solvent = einstein * 2.0 * E / (6.0 * M_PI);  // 2 eta0 E with eta0 = 1/(6 pi)
-  if (parts) *parts = StressParts{hydro, con, solvent};
+  if (parts) *parts = StressParts{o.hydro, o.contact, o.repulsion, solvent};
   StressSplit total;
-  total.S0 = hydro.S0 + con.S0;
-  total.S1 = hydro.S1 + con.S1 + solvent;
+  total.S0 = o.hydro.S0 + o.contact.S0 + o.repulsion.S0;
+  total.S1 = o.hydro.S1 + o.contact.S1 + solvent;
   return total;
 }
 
@@ -93,8 +104,7 @@ StressSplit totalStress(StressSplit hydro, StressSplit con, const Box& box, cons
 StressSplit stressSplit(const PairSet& p, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a,
                         const Model& m, const ColumnVelocities& v, double fraction, StressParts* parts) {
   // one pass: each pair's stresslets go straight into its chunk's sums, in pair order
-  const auto [h, c] = sumByOrigin(p, box, x, a, m, v);
-  return totalStress(h, c, box, m, fraction, parts);
+  return totalStress(sumByOrigin(p, box, x, a, m, v), box, m, fraction, parts);
 }
 
 namespace {
@@ -104,7 +114,7 @@ namespace {
 Vec3 shearDual(const Vec3& s) { return 0.5 * Vec3(s.z(), 0.0, s.x()); }
 
 struct PairConstants {
-  double hydro1 = 0, contact0 = 0, contact1 = 0;
+  double hydro1 = 0, contact0 = 0, contact1 = 0, repulsion0 = 0;
 };
 
 PairConstants pairShearCoefficients(const PairSet& p, int k, const Box& box, const std::vector<Vec3>& x,
@@ -113,6 +123,7 @@ PairConstants pairShearCoefficients(const PairSet& p, int k, const Box& box, con
   const Vec3& n = p.normal[k];
   PairConstants c;
   g = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  if (!p.repulsion.empty() && p.repulsion[k] != 0.0) c.repulsion0 = repulsionStress<stresslet::ShearEntry>(p, k);
   if (p.kind[k] == PairKind::kLubrication) {  // stresslet::velocityStresslet
     const auto& s = p.scalars[k];
     const auto f = p.factors[k];
@@ -162,17 +173,20 @@ void buildShearFunctional(const PairSet& p, const Box& box, const std::vector<Ve
       s.hydro1 += ck.hydro1;
       s.contact0 += ck.contact0;
       s.contact1 += ck.contact1;
+      s.repulsion0 += ck.repulsion0;
     }
     return s;
   }, [](PairConstants u, const PairConstants& w) {
     u.hydro1 += w.hydro1;
     u.contact0 += w.contact0;
     u.contact1 += w.contact1;
+    u.repulsion0 += w.repulsion0;
     return u;
   });
   f.hydro1 = c.hydro1;
   f.contact0 = c.contact0;
   f.contact1 = c.contact1;
+  f.repulsion0 = c.repulsion0;
   const int n = static_cast<int>(x.size());
   f.hydro.resize(D * n);
   f.contact.resize(D * n);
@@ -220,12 +234,13 @@ StressSplit shearStress(const ShearFunctional& f, const double* xC, const double
     u.cR += w.cR;
     return u;
   });
-  StressSplit hydro, con;
-  hydro.S0(0, 2) = hydro.S0(2, 0) = d.hC;
-  hydro.S1(0, 2) = hydro.S1(2, 0) = f.hydro1 + d.hR;
-  con.S0(0, 2) = con.S0(2, 0) = f.contact0 + d.cC;
-  con.S1(0, 2) = con.S1(2, 0) = f.contact1 + d.cR;
-  return totalStress(hydro, con, box, m, fraction, parts);
+  OriginSums o;
+  o.hydro.S0(0, 2) = o.hydro.S0(2, 0) = d.hC;
+  o.hydro.S1(0, 2) = o.hydro.S1(2, 0) = f.hydro1 + d.hR;
+  o.contact.S0(0, 2) = o.contact.S0(2, 0) = f.contact0 + d.cC;
+  o.contact.S1(0, 2) = o.contact.S1(2, 0) = f.contact1 + d.cR;
+  o.repulsion.S0(0, 2) = o.repulsion.S0(2, 0) = f.repulsion0;
+  return totalStress(o, box, m, fraction, parts);
 }
 
 }  // namespace thicket

@@ -14,9 +14,10 @@ struct StressSplit {
   Mat3 at(double rate) const { return S0 + rate * S1; }
 };
 
-// The same split by origin: lubrication stresslets, contacts (springs and dashpots), solvent.
+// The same split by origin: lubrication stresslets, contacts (springs and dashpots), the repulsion's r (x) F_R
+// (an S0 alone), solvent.
 struct StressParts {
-  StressSplit hydro, contact;
+  StressSplit hydro, contact, repulsion;
   Mat3 solvent1 = Mat3::Zero();  // solvent stress per unit rate
 };
 
@@ -42,6 +43,7 @@ StressSplit stressSplit(const PairSet& pairs, const Box& box, const std::vector<
 struct ShearFunctional {
   std::vector<double> hydro, contact;               // g by origin, in the solver's unknowns
   double hydro1 = 0, contact0 = 0, contact1 = 0;    // the constants, summed over pairs (hydro0 is 0)
+  double repulsion0 = 0;                            // the repulsion's stresslet, summed over pairs
   WrenchBuffer pairs;                               // each pair's coefficients, before the gather
 };
 template <int D>

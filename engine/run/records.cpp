@@ -32,6 +32,8 @@ const std::vector<Stream<RecordInput>>& rheologyStreams() {
        ON(kStressUnit * in.ev->parts.hydro.at(rate(in))(0, 2))},
       {{"stress_contact", "sigma0", "x z stress of contact springs and dashpots"},
        ON(kStressUnit * in.ev->parts.contact.at(rate(in))(0, 2))},
+      {{"stress_repulsion", "sigma0", "x z stress r F_R of the repulsion (repulsive-force model; 0 when off)"},
+       ON(kStressUnit * in.ev->parts.repulsion.at(rate(in))(0, 2))},
       {{"stress_solvent", "sigma0", "x z stress of the solvent (with the Einstein term when on)"},
        ON(kStressUnit * rate(in) * in.ev->parts.solvent1(0, 2))},
       {{"normal_stress_difference_1", "sigma0", "N1 = S_xx - S_zz"},

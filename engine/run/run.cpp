@@ -108,6 +108,7 @@ Model modelOf(const Scene& s) {
   m.frictionLaw = s.friction;  // law, cap and coefficients as the key table set them
   m.frictionLaw.kt = s.kt_ratio * m.kn;
   m.frictionLaw.f0 = 1.0;  // the critical load is the internal force unit
+  m.repulsion = s.repulsion;
   m.einstein = s.einstein;
   m.rotationalYH = s.rotational_stresslet == RotationalStresslet::kYH;
   return m;
