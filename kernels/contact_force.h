@@ -6,6 +6,7 @@
 #include "kernels/contact.h"
 #include "kernels/friction.h"
 #include "kernels/repulsion.h"
+#include "kernels/rolling.h"
 
 namespace thicket::contact {
 
@@ -15,6 +16,7 @@ struct Laws {
   bool friction = false;            // tangential springs and the friction law (mu > 0)
   friction::Parameters tangential;  // law, cap, mu, kt, F0
   repulsion::Parameters repulsion;  // the repulsive-force model's non-contact force (off by default)
+  rolling::Parameters rolling;      // rolling friction (off by default)
 };
 
 struct Force {
@@ -22,14 +24,17 @@ struct Force {
   Vec3 tangential = Vec3::Zero();      // tangential spring force on i (locked or sliding), zero otherwise
   Vec3 stretch = Vec3::Zero();         // the tangential stretch kept for the next step
   int state = kFrictionless;           // the contact's label (docs/physics.md §3.4)
+  Vec3 rolling = Vec3::Zero();         // the rolling force F_r (torques only), zero unless it acts
+  Vec3 rollingStretch = Vec3::Zero();  // the rolling stretch kept for the next step
+  int rollingState = rolling::kNotRolling;
   // The spring force on i (on j: minus this); n points from i to j.
   Vec3 onI(const Vec3& n) const { return -normal * n + tangential; }
 };
 
-// One contact at reduced gap xi <= 0 with normal n, given the stretch after its increment and its state at
-// the previous evaluation.
+// One contact at reduced gap xi <= 0 with normal n, given the tangential and rolling stretches after their
+// increments and its state at the previous evaluation.
 inline Force evaluateContact(const Laws& laws, double abar, double xi, const Vec3& n, const Vec3& stretch,
-                             int previousState) {
+                             int previousState, const Vec3& rollingStretch = Vec3::Zero()) {
   Force f;
   f.normal = normalSpringForce(laws.kn, abar, xi);
   if (!laws.friction) return f;
@@ -37,6 +42,11 @@ inline Force evaluateContact(const Laws& laws, double abar, double xi, const Vec
   f.stretch = r.stretch;
   f.tangential = r.state >= kLocked ? r.force : Vec3::Zero();
   f.state = r.state;
+  if (!laws.rolling.on()) return f;
+  const rolling::Result q = rolling::rollingLaw(laws.rolling, laws.tangential, rollingStretch, abar, f.normal, f.state);
+  f.rolling = q.force;
+  f.rollingStretch = q.stretch;
+  f.rollingState = q.state;
   return f;
 }
 

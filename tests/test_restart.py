@@ -40,7 +40,8 @@ def test_restart(thicket, root, validate):
     def same(a, b):
         """Bit-for-bit equality of the final state and of every stream of two run directories."""
         with h5py.File(f"{a}/checkpoint.h5") as x, h5py.File(f"{b}/checkpoint.h5") as y:
-            for k in ("dynamics/position", "dynamics/pair_stretch", "dynamics/pair_state", "dynamics/time", "loop/step"):
+            for k in ("dynamics/position", "dynamics/pair_stretch", "dynamics/pair_state", "dynamics/time", "loop/step",
+                      "dynamics/pair_rolling_stretch", "dynamics/pair_rolling_state"):
                 if not np.array_equal(x[k][()], y[k][()]):
                     return f"checkpoint {k} differs"
         with h5py.File(f"{a}/rheo.h5", "r", libver="latest", swmr=True) as x, \
@@ -72,6 +73,19 @@ def test_restart(thicket, root, validate):
         check(r.returncode == 0, "resume for the second half")
         diff = same(ref, half)
         check(diff is None, f"half + resume equals the uninterrupted run bit for bit ({diff or 'identical'})")
+        # the models' own state (the rolling stretch, the repulsion rebuilt from the gaps) survives the same way
+        for name, sets in (("rolling", ["contact.mu_rolling=0.1"]),
+                           ("repulsion", ["repulsion.force=1", 'contact.friction_law="coulomb"'])):
+            extra = [a for s in sets for a in ("--set", s)]
+            mref, mhalf = f"{tmp}/{name}_ref", f"{tmp}/{name}_half"
+            check(run(scene, "--out", mref, *extra).returncode == 0, f"{name}: uninterrupted run")
+            check(run(scene, "--out", mhalf, *extra, "--set", "run.strain_end=0.15").returncode == 0,
+                  f"{name}: first half")
+            check(run("--resume", mhalf, "--set", "run.strain_end=0.3").returncode == 0, f"{name}: resume")
+            diff = same(mref, mhalf)
+            check(diff is None, f"{name}: half + resume equals the uninterrupted run bit for bit ({diff or 'identical'})")
+        with h5py.File(f"{tmp}/rolling_ref/checkpoint.h5") as x:
+            check(len(x["dynamics/pair_rolling_stretch"]) > 0, "the rolling run checkpoints its rolling stretch")
         import json
         check(json.load(open(f"{ref}/summary.json"))["pair_lists_built_ahead"] > 0,
               "the scene builds pair lists ahead (so the checks on lists on their way below mean something)")

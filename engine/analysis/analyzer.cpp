@@ -120,21 +120,26 @@ std::vector<int> lfdemOutputStates(const std::vector<int>& state, const std::vec
   return out;
 }
 
-ZCounts deriveCounts(int particles, int frictionless, int locked, int sliding, const CensusOptions& o) {
+ZCounts deriveCounts(const ZCounts& counts, const CensusOptions& o) {
   ZCounts c;
-  c.particles = particles;
-  c.frictionless = frictionless;
-  c.locked = locked;
-  c.sliding = sliding;
-  const int contacts = frictionless + locked + sliding;
+  c.particles = counts.particles;
+  c.frictionless = counts.frictionless;
+  c.locked = counts.locked;
+  c.sliding = counts.sliding;
+  c.rollingLocked = counts.rollingLocked;
+  c.rollingSliding = counts.rollingSliding;
+  const int particles = c.particles, locked = c.locked, sliding = c.sliding;
+  const int contacts = c.frictionless + locked + sliding;
   const int L = locked + (o.slidingIsLocked ? sliding : 0);
   const int NL = contacts - L;
   if (particles > 0) {
     c.Z = 2.0 * contacts / particles;
     c.ZL = 2.0 * L / particles;
     c.ZNL = 2.0 * NL / particles;
+    c.ZRL = 2.0 * c.rollingLocked / particles;
   }
   c.chi = o.weights.alpha * c.ZNL + o.weights.beta * c.ZL;
+  if (o.weights.rolling != 0.0) c.chi += o.weights.rolling * c.ZRL;
   c.activation = contacts ? static_cast<double>(L) / contacts : 0.0;
   c.slidingFraction = contacts ? static_cast<double>(sliding) / contacts : 0.0;
   return c;
@@ -143,11 +148,13 @@ ZCounts deriveCounts(int particles, int frictionless, int locked, int sliding, c
 ContactCensus censusFromCounts(const ZCounts (&by)[kZAverages], const CensusOptions& o) {
   ContactCensus c;
   for (int a = 0; a < kZAverages; ++a)
-    c.by[a] = deriveCounts(by[a].particles, by[a].frictionless, by[a].locked, by[a].sliding, o);
+    c.by[a] = deriveCounts(by[a], o);
   const ZCounts& all = c.by[static_cast<int>(ZAverage::kAll)];
   c.frictionless = all.frictionless;
   c.locked = all.locked;
   c.sliding = all.sliding;
+  c.rollingLocked = all.rollingLocked;
+  c.rollingSliding = all.rollingSliding;
   c.contacts = c.frictionless + c.locked + c.sliding;
   const ZCounts& chosen = c.by[static_cast<int>(o.average)];
   c.Z = chosen.Z;
@@ -156,18 +163,25 @@ ContactCensus censusFromCounts(const ZCounts (&by)[kZAverages], const CensusOpti
   c.chi = chosen.chi;
   c.activation = chosen.activation;
   c.slidingFraction = chosen.slidingFraction;
+  c.ZRL = chosen.ZRL;
   return c;
 }
 
 ContactCensus contactCensus(const std::vector<int>& first, const std::vector<int>& second,
-                            const std::vector<int>& state, int n, const CensusOptions& o) {
+                            const std::vector<int>& state, int n, const CensusOptions& o,
+                            const std::vector<int>* rolling) {
   std::vector<int> degree(n, 0);
   std::vector<std::vector<int>> touching(n);
   ZCounts by[kZAverages];
-  auto tally = [](ZCounts& z, int s) {
+  auto tally = [&](ZCounts& z, std::size_t k) {
+    const int s = state[k];
     z.frictionless += s == contact::kFrictionless;
     z.locked += s == contact::kLocked;
     z.sliding += s == contact::kSliding;
+    if (rolling && !rolling->empty()) {
+      z.rollingLocked += (*rolling)[k] == rolling::kRollingLocked;
+      z.rollingSliding += (*rolling)[k] == rolling::kRollingSliding;
+    }
   };
   for (std::size_t k = 0; k < state.size(); ++k) {
     if (state[k] < contact::kFrictionless) continue;
@@ -175,7 +189,7 @@ ContactCensus contactCensus(const std::vector<int>& first, const std::vector<int
     ++degree[second[k]];
     touching[first[k]].push_back(second[k]);
     touching[second[k]].push_back(first[k]);
-    tally(by[0], state[k]);
+    tally(by[0], k);
   }
   by[0].particles = n;
   by[1] = by[0];
@@ -199,7 +213,7 @@ ContactCensus contactCensus(const std::vector<int>& first, const std::vector<int
   }
   for (int i = 0; i < n; ++i) by[2].particles += !removed[i];
   for (std::size_t k = 0; k < state.size(); ++k)
-    if (state[k] >= contact::kFrictionless && !removed[first[k]] && !removed[second[k]]) tally(by[2], state[k]);
+    if (state[k] >= contact::kFrictionless && !removed[first[k]] && !removed[second[k]]) tally(by[2], k);
   return censusFromCounts(by, o);
 }
 

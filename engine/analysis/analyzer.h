@@ -33,6 +33,7 @@ class JammingTable {
 
 struct ChiWeights {
   double alpha = 0.25, beta = 1.0 / 3;
+  double rolling = 0.0;  // gamma of an optional rolling term gamma Z_RL (analysis.rolling_weight; 0: none)
 };
 
 const char* zAverageName(ZAverage a);        // "all", "contacting", "non_rattler"
@@ -54,21 +55,27 @@ struct CensusOptions {
 // The contacts of one particle set, by state, and the counts per particle derived from them.
 struct ZCounts {
   int particles = 0, frictionless = 0, locked = 0, sliding = 0;  // states 1, 2, 3
+  int rollingLocked = 0, rollingSliding = 0;                      // rolling states (rolling friction)
   double Z = 0, ZL = 0, ZNL = 0, chi = 0, activation = 0, slidingFraction = 0;
+  double ZRL = 0;  // rolling-locked contacts per particle
 };
 
-// The derived values of a set from its counts (Z = 0 for an empty set).
-ZCounts deriveCounts(int particles, int frictionless, int locked, int sliding, const CensusOptions& o);
+// The derived values of a set from its counts (particles and the state counts; Z = 0 for an empty set).
+ZCounts deriveCounts(const ZCounts& counts, const CensusOptions& o);
 
 struct ContactCensus {
   int contacts = 0, frictionless = 0, locked = 0, sliding = 0;  // all contacts, states 1, 2, 3
+  int rollingLocked = 0, rollingSliding = 0;                     // all contacts, rolling states
   double Z = 0, ZL = 0, ZNL = 0, chi = 0, activation = 0, slidingFraction = 0;  // the chosen average
+  double ZRL = 0;
   ZCounts by[kZAverages];  // every average, indexed by ZAverage
 };
 
-// Counts over the contact pairs (state >= 1) of a pair list (first[k], second[k], state[k]) of n particles.
+// Counts over the contact pairs (state >= 1) of a pair list (first[k], second[k], state[k]) of n particles;
+// with rolling friction, rolling[k] the pair's rolling state (kernels/rolling.h).
 ContactCensus contactCensus(const std::vector<int>& first, const std::vector<int>& second,
-                            const std::vector<int>& state, int n, const CensusOptions& o);
+                            const std::vector<int>& state, int n, const CensusOptions& o,
+                            const std::vector<int>* rolling = nullptr);
 
 // The census from counts already taken (a stored run): by[a] holds particles and state counts of each set.
 ContactCensus censusFromCounts(const ZCounts (&by)[kZAverages], const CensusOptions& o);

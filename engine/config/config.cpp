@@ -23,7 +23,7 @@ template <class T>
 using Field = T& (*)(Scene&);
 #define FIELD(path) +[](Scene& s) -> decltype(auto) { return (s.path); }
 using Member = std::variant<Field<long>, Field<double>, Field<bool>, Field<std::string>, Field<Mixing>, Field<Control>,
-                            Field<friction::Law>, Field<friction::Cap>, Field<KnScaling>, Field<Springs>,
+                            Field<friction::Law>, Field<friction::Cap>, Field<rolling::Cap>, Field<KnScaling>, Field<Springs>,
                             Field<LubricationModel>, Field<Preset>, Field<RotationalStresslet>, Field<Integrator>,
                             Field<ParticleOrder>, Field<SolverMethod>, Field<SolverOrdering>, Field<LinearSolve>,
                             Field<ZAverage>, Field<ContactLabels>, Field<ScheduleKind>>;
@@ -76,6 +76,9 @@ const std::vector<KeyInfo>& keyTable() {
       {"contact.kn_scaling", FIELD(kn_scaling), {"none", "stress", "adaptive"}},
       {"contact.target_overlap", FIELD(target_overlap), {}, between(0, 0.5, true, true)},
       {"contact.kt_ratio", FIELD(kt_ratio), {}, above(0)},
+      {"contact.mu_rolling", FIELD(rolling.mu), {}, atLeast(0)},
+      {"contact.kr_ratio", FIELD(kr_ratio), {}, above(0)},
+      {"contact.rolling_cap", FIELD(rolling.cap), {"load", "lfdem"}},
       {"contact.relaxation_time", FIELD(relaxation_time), {}},
       {"contact.springs", FIELD(springs), {"explicit", "implicit"}},
       {"repulsion.force", FIELD(repulsion.force), {}, atLeast(0)},
@@ -106,6 +109,7 @@ const std::vector<KeyInfo>& keyTable() {
       {"analysis.jamming_table", FIELD(jamming_table), {}},
       {"analysis.alpha", FIELD(alpha), {}},
       {"analysis.beta", FIELD(beta), {}},
+      {"analysis.rolling_weight", FIELD(rolling_weight), {}, atLeast(0)},
       {"analysis.sliding_is_locked", FIELD(sliding_is_locked), {}},
       {"analysis.z_average", FIELD(z_average), {"all", "contacting", "non_rattler"}},
       {"analysis.labels", FIELD(labels), {"law", "lfdem_output"}},

@@ -18,6 +18,7 @@ void resolveDefaults(Scene& s) {
   if (!given("model.einstein")) s.einstein = !lfdem;
   if (!given("model.rotational_stresslet")) s.rotational_stresslet = lfdem ? RotationalStresslet::kYM : RotationalStresslet::kYH;
   if (!given("contact.friction_cap")) s.friction.cap = lfdem ? friction::Cap::kMuFnMinusF0 : friction::Cap::kMuFn;
+  if (!given("contact.rolling_cap")) s.rolling.cap = lfdem ? rolling::Cap::kLfdem : rolling::Cap::kLoad;
   if (!given("contact.kn_scaling")) s.kn_scaling = s.control == Control::kStress ? KnScaling::kStress : KnScaling::kNone;
   if (!given("contact.kn"))
     s.kn = s.kn_scaling != KnScaling::kStress ? kRateKnDefault

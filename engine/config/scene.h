@@ -9,6 +9,7 @@
 #include "engine/core/model.h"
 #include "kernels/friction.h"
 #include "kernels/repulsion.h"
+#include "kernels/rolling.h"
 
 namespace thicket {
 
@@ -51,6 +52,9 @@ struct Scene {
   // [repulsion] repulsion.force (F_R0 in F0; 0: off) and repulsion.length (lambda in a): the repulsive-force
   // model's parameters, filled by the key table
   repulsion::Parameters repulsion;
+  // contact.mu_rolling (0: off), contact.rolling_cap: rolling friction's own parameters (kr from kr_ratio)
+  rolling::Parameters rolling;
+  double kr_ratio = 0.5;           // kr/kn (LF_DEM's kr = 0.5kn)
   // normal stiffness, F0/a (per unit sigma/sigma0 with kn_scaling "stress"); not given: resolved by
   // resolveDefaults (engine/config/defaults.h), so the default lives there alone
   double kn = 0.0;
@@ -97,6 +101,7 @@ struct Scene {
                                    // data/jamming_contact_numbers.csv
   double alpha = -1.0;             // > 0: fixed alpha; else 1/(2d)
   double beta = -1.0;              // > 0: fixed beta; else 1/Z_J(mu) from the table
+  double rolling_weight = 0.0;     // gamma of a rolling term gamma Z_RL in chi (0: chi as the paper's)
   bool sliding_is_locked = false;  // count sliding contacts (state 3) as locked (the paper's Fig. S1B)
   ContactLabels labels = ContactLabels::kLaw;  // contact labels of the census: "law" or "lfdem_output" (docs/analysis.md §1)
   ZAverage z_average = ZAverage::kNonRattler;  // particles Z is averaged over: "all", "contacting", "non_rattler"

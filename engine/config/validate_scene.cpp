@@ -27,6 +27,8 @@ void validateScene(Scene& s) {
   }
   if (s.control == Control::kStress) require(s, s.stress > 0, "flow.stress", "must be > 0");
   if (s.control == Control::kRate) require(s, s.rate > 0, "flow.rate", "must be > 0");
+  require(s, s.rolling.mu == 0 || s.friction.mu > 0, "contact.mu_rolling",
+          "needs sliding friction (contact.mu > 0): a rolling spring lives on a frictional contact");
   require(s, s.kn_scaling != KnScaling::kStress || s.control == Control::kStress, "contact.kn_scaling",
           "= \"stress\" needs flow.control = \"stress\"");
   require(s, s.springs == Springs::kExplicit || s.integrator == Integrator::kEuler, "contact.springs",

@@ -16,13 +16,19 @@ struct Model {
   bool friction = false;     // tangential contact forces (mu > 0); off: no stretch is tracked
   friction::Parameters frictionLaw;  // law, cap, mu, kt, F0 (docs/physics.md §3.3-§3.4)
   repulsion::Parameters repulsion;  // F_R0, lambda (docs/physics.md §3.7); off by default
+  rolling::Parameters rolling;      // mu_r and the cap (docs/physics.md §3.8); off by default; kr from krRatio
+  double krRatio = 0.5;             // kr/kn: the rolling spring follows the normal stiffness in use
   bool einstein = true;      // (1 + 5 phi/2) on the solvent stress (§5.3)
   bool rotationalYH = true;  // Y^H (paper) or Y^M (LF_DEM) in the rotational stresslet (§2.7)
   // contact.springs = "implicit": the step dt over which the springs are taken implicitly in the next
   // evaluation (kernels/contact.h, SpringStep); 0: explicit springs, as LF_DEM
   double springStep = 0;
 
-  contact::Laws contactLaws() const { return {kn, friction, frictionLaw, repulsion}; }
+  contact::Laws contactLaws() const {
+    contact::Laws l{kn, friction, frictionLaw, repulsion, rolling};
+    l.rolling.kr = krRatio * kn;
+    return l;
+  }
   bool tangential() const { return lubrication == LubricationModel::kTangential; }
   double rangeFactor() const { return 2.0 + maxGap; }
 };

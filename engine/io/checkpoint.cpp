@@ -57,6 +57,8 @@ void fields(Io& io, C& c) {
   io.vectors("dynamics", "pair_normal", p.normal);
   io.vectors("dynamics", "pair_stretch", p.stretch);
   io.vectors("dynamics", "pair_tangential", p.tangential);
+  io.optionalVectors("dynamics", "pair_rolling_stretch", p.rollingStretch);  // empty without rolling friction
+  io.optionalInts("dynamics", "pair_rolling_state", p.rollingState);
   io.reals("dynamics", "pair_gap", p.gap);
   io.ints("dynamics", "pair_zoffset", p.zOffset);
   io.ints("dynamics", "pair_state", p.state);
@@ -103,6 +105,9 @@ class Writer {
   void vectors(const char* g, const char* n, const std::vector<Vec3>& v) {
     put(g, n, H5T_NATIVE_DOUBLE, v.empty() ? nullptr : v[0].data(), v.size(), 3);
   }
+  // a field only some models have, written always (empty: it digests nothing, as in files without it)
+  void optionalVectors(const char* g, const char* n, const std::vector<Vec3>& v) { vectors(g, n, v); }
+  void optionalInts(const char* g, const char* n, const std::vector<int>& v) { ints(g, n, v); }
   template <class T>
   void rows(const char* g, const char* n, const std::vector<T>& v, hsize_t cols) {
     static_assert(std::is_trivially_copyable_v<T>);
@@ -162,6 +167,16 @@ class Reader {
     v.resize(rowsOf(g, n, 3));
     if (!v.empty()) read(g, n, H5T_NATIVE_DOUBLE, v[0].data());
   }
+  // absent in a checkpoint written before the field existed: empty, as that run had it
+  void optionalVectors(const char* g, const char* n, std::vector<Vec3>& v) {
+    v.clear();
+    if (has(g, n)) vectors(g, n, v);
+  }
+  void optionalInts(const char* g, const char* n, std::vector<int>& v) {
+    v.clear();
+    if (has(g, n)) ints(g, n, v);
+  }
+  bool has(const char* g, const char* n) { return H5Lexists(group(g), n, H5P_DEFAULT) > 0; }
   template <class T>
   void rows(const char* g, const char* n, std::vector<T>& v, hsize_t cols) {
     v.resize(rowsOf(g, n, cols));
@@ -235,7 +250,8 @@ void checkConsistent(const CheckpointFile& c, const std::string& path) {
                      p.rij.size() == np && p.normal.size() == np && p.stretch.size() == np &&
                      p.tangential.size() == np && p.gap.size() == np && p.zOffset.size() == np &&
                      p.state.size() == np && p.kind.size() == np && p.factors.size() == np &&
-                     p.resistance.size() == np && D.lookahead.steps >= 0 && (D.solution.empty() || (n > 0 && D.solution.size() % (2 * n) == 0)) &&
+                     p.resistance.size() == np && (p.rollingStretch.empty() || p.rollingStretch.size() == np) &&
+                     p.rollingState.size() == p.rollingStretch.size() && D.lookahead.steps >= 0 && (D.solution.empty() || (n > 0 && D.solution.size() % (2 * n) == 0)) &&
                      (D.lookahead.steps == 0 || (D.lookahead.x.size() == n && D.lookahead.drift.size() == n));
   bool indices = true;
   for (std::size_t k = 0; k < np && indices; ++k)

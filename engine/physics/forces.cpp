@@ -5,6 +5,7 @@
 #include "engine/core/dofs.h"
 #include "engine/physics/hydro.h"
 #include "kernels/friction.h"
+#include "kernels/rolling.h"
 
 namespace thicket {
 
@@ -26,6 +27,12 @@ void pairWrenches(const PairSet& p, const Box& box, const std::vector<Vec3>& x, 
         c.Fi = p.contactForce[k];  // the pair kernel's (kernels/contact_force.h)
         c.Fj = -c.Fi;
         if (p.state[k] >= contact::kLocked) friction::contactTorques(n, a[i], a[j], p.tangential[k], c.Ti, c.Tj);
+        if (!p.rolling.empty() && p.state[k] >= contact::kLocked) {  // rolling friction: torques alone
+          Vec3 ti, tj;
+          rolling::rollingTorques(n, a[i], a[j], p.rolling[k], ti, tj);
+          c.Ti += ti;
+          c.Tj += tj;
+        }
         // -R^d U_inf with total affine velocities of i and of j's image (docs/physics.md §3.6); an implicit spring
         // (kernels/contact.h) resists the total motion in the same way, with these torques exactly
         const Vec3 uj = unitAffineVelocity(x[j]) + Vec3(p.zOffset[k] * box.lz, 0, 0);

@@ -10,6 +10,8 @@ void installPairList(PairSet& p, PairList list, const std::vector<double>& a) {
   const int m = list.size();
   std::vector<int> state(m, contact::kNone), zoff(m, 0);
   std::vector<Vec3> stretch(m, Vec3::Zero()), normal(m, Vec3::UnitX());
+  const bool rolling = !p.rollingStretch.empty();
+  std::vector<Vec3> rollingStretch(rolling ? m : 0, Vec3::Zero());
   // Both lists are sorted by (first, second): merge to carry the history across the rebuild.
   for (int k = 0, o = 0; k < m && o < p.size();) {
     const auto newKey = std::make_pair(list.first[k], list.second[k]);
@@ -17,6 +19,7 @@ void installPairList(PairSet& p, PairList list, const std::vector<double>& a) {
     if (newKey == oldKey) {
       state[k] = p.state[o];
       stretch[k] = p.stretch[o];
+      if (rolling) rollingStretch[k] = p.rollingStretch[o];
       normal[k] = p.normal[o];
       zoff[k] = p.zOffset[o];
       ++k;
@@ -30,6 +33,7 @@ void installPairList(PairSet& p, PairList list, const std::vector<double>& a) {
   p.list = std::move(list);
   p.state = std::move(state);
   p.stretch = std::move(stretch);
+  p.rollingStretch = std::move(rollingStretch);
   p.normal = std::move(normal);
   p.zOffset = std::move(zoff);
   p.scalars.resize(m);
@@ -72,6 +76,17 @@ Vec3 stretchBeforeLaw(const PairSet& p, int k, int i, int j, const Vec3& oldNorm
   return stretch;
 }
 
+// The rolling stretch before the law: zero for a new contact, else incremented with the rolling velocity over
+// the old geometry (docs/physics.md §3.8).
+Vec3 rollingBeforeLaw(const PairSet& p, int k, int i, int j, const Vec3& oldNormal, bool wasContact,
+                      const std::vector<double>& a, const PairMotion* motion) {
+  if (!wasContact) return Vec3::Zero();
+  Vec3 stretch = p.rollingStretch[k];
+  if (motion && motion->dt != 0.0)
+    stretch += rolling::rollingVelocity(oldNormal, a[i], a[j], (*motion->W)[i], (*motion->W)[j]) * motion->dt;
+  return stretch;
+}
+
 }  // namespace
 
 void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const std::vector<double>& a,
@@ -82,6 +97,9 @@ void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const s
   const bool repel = laws.repulsion.on();
   if (repel) p.repulsion.resize(p.size());
   else p.repulsion.clear();
+  const bool roll = m.friction && laws.rolling.on();
+  for (auto* v : {&p.rollingStretch, &p.rolling}) v->resize(roll ? p.size() : 0, Vec3::Zero());
+  p.rollingState.resize(roll ? p.size() : 0, rolling::kNotRolling);
   parallelFor(0, p.size(), 512, [&](const IndexRange& r) {
     for (int k = r.begin(); k != r.end(); ++k) {
       const int i = p.list.first[k], j = p.list.second[k];
@@ -104,13 +122,25 @@ void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const s
         if (dash.ct == 0.0) p.resistance[k] = lub::squeezeOnly(p.resistance[k]);
         const Vec3 stretch =
             m.friction ? stretchBeforeLaw(p, k, i, j, oldNormal, oldZOffset, wasContact, box, a, motion) : Vec3::Zero();
-        const contact::Force f = contact::evaluateContact(laws, abar, xi, p.normal[k], stretch, p.state[k]);
+        const Vec3 rollingStretch = roll ? rollingBeforeLaw(p, k, i, j, oldNormal, wasContact, a, motion) : Vec3::Zero();
+        const contact::Force f =
+            contact::evaluateContact(laws, abar, xi, p.normal[k], stretch, p.state[k], rollingStretch);
         p.stretch[k] = f.stretch;
         p.tangential[k] = f.tangential;
         p.state[k] = f.state;
         p.normalForce[k] = f.normal;
         p.contactForce[k] = f.onI(p.normal[k]);
+        if (roll) {
+          p.rollingStretch[k] = f.rollingStretch;
+          p.rolling[k] = f.rolling;
+          p.rollingState[k] = f.rollingState;
+        }
       } else {
+        if (roll) {
+          p.rollingStretch[k].setZero();
+          p.rolling[k].setZero();
+          p.rollingState[k] = rolling::kNotRolling;
+        }
         p.state[k] = contact::kNone;
         p.stretch[k].setZero();
         p.tangential[k].setZero();
@@ -143,6 +173,12 @@ void restoreContactForces(PairSet& p, const std::vector<double>& a, const Model&
   }
   p.normalForce.assign(p.size(), 0.0);
   p.contactForce.assign(p.size(), Vec3::Zero());
+  // the stored rolling stretch is the law's output: its force is kr abar times it where the rolling acts
+  const contact::Laws laws = m.contactLaws();
+  p.rolling.assign(p.rollingStretch.size(), Vec3::Zero());
+  for (int k = 0; k < static_cast<int>(p.rolling.size()); ++k)
+    if (p.kind[k] == PairKind::kContact && p.state[k] >= contact::kLocked)
+      p.rolling[k] = laws.rolling.kr * 0.5 * (a[p.list.first[k]] + a[p.list.second[k]]) * p.rollingStretch[k];
   for (int k = 0; k < p.size(); ++k) {
     if (p.kind[k] != PairKind::kContact) continue;
     contact::Force f;

@@ -30,6 +30,10 @@ struct PairSet {
   std::vector<double> normalForce;        // the normal spring's F_n (contacts), zero otherwise
   std::vector<Vec3> contactForce;         // the spring force on i, -F_n n + tangential (kernels/contact_force.h)
   std::vector<double> repulsion;          // the repulsion F_R of pairs in range (kernels/repulsion.h); empty when off
+  // rolling friction (kernels/rolling.h), all empty when off: the rolling stretch (carried across steps and
+  // rebuilds), the rolling force F_r and the rolling state of each pair
+  std::vector<Vec3> rollingStretch, rolling;
+  std::vector<int> rollingState;
 
   int size() const { return list.size(); }
 };

@@ -53,7 +53,8 @@ FinishedRun finishedThicketRun(const std::string& dir, const Scene& scene) {
   std::vector<std::string> names = {"strain", "shear_rate", "viscosity", "contacts_frictionless", "contacts_locked",
                                     "contacts_sliding", "particles_contacting", "particles_non_rattler",
                                     "contacts_frictionless_non_rattler", "contacts_locked_non_rattler",
-                                    "contacts_sliding_non_rattler"};
+                                    "contacts_sliding_non_rattler", "contacts_rolling_locked", "contacts_rolling_sliding",
+                                    "contacts_rolling_locked_non_rattler", "contacts_rolling_sliding_non_rattler"};
   const StoredObservables o = readObservables(rheo, names);
   for (const char* need : {"strain", "shear_rate", "viscosity"})
     if (!o.has(need)) throw InputError(rheo + ": no observable '" + need + "'");
@@ -81,6 +82,12 @@ FinishedRun finishedThicketRun(const std::string& dir, const Scene& scene) {
       c[2].frictionless = at("contacts_frictionless_non_rattler");
       c[2].locked = at("contacts_locked_non_rattler");
       c[2].sliding = at("contacts_sliding_non_rattler");
+      if (o.has("contacts_rolling_locked_non_rattler")) {  // written since rolling friction exists
+        c[0].rollingLocked = c[1].rollingLocked = at("contacts_rolling_locked");
+        c[0].rollingSliding = c[1].rollingSliding = at("contacts_rolling_sliding");
+        c[2].rollingLocked = at("contacts_rolling_locked_non_rattler");
+        c[2].rollingSliding = at("contacts_rolling_sliding_non_rattler");
+      }
       r.counts.push_back(c);
     }
   } else if (r.networks.empty()) {

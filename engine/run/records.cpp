@@ -58,6 +58,10 @@ const std::vector<Stream<ContactCensus>>& censusStreams() {
       {{"contacts_frictionless", "1", "contacts in state 1, all particles"}, CENSUS(c.frictionless)},
       {{"contacts_locked", "1", "contacts in state 2, all particles"}, CENSUS(c.locked)},
       {{"contacts_sliding", "1", "contacts in state 3, all particles"}, CENSUS(c.sliding)},
+      {{"contacts_rolling_locked", "1", "contacts whose rolling spring holds (rolling friction), all particles"},
+       CENSUS(c.rollingLocked)},
+      {{"contacts_rolling_sliding", "1", "contacts rolling at the rolling cap, all particles"}, CENSUS(c.rollingSliding)},
+      {{"Z_RL", "1", "rolling-locked contacts per particle, over the particles analysis.z_average names"}, CENSUS(c.ZRL)},
       {{"Z_all", "1", "Z over all particles"}, CENSUS(average(c, kAll).Z)},
       {{"Z_L_all", "1", "Z_L over all particles"}, CENSUS(average(c, kAll).ZL)},
       {{"Z_NL_all", "1", "Z_NL over all particles"}, CENSUS(average(c, kAll).ZNL)},
@@ -76,6 +80,10 @@ const std::vector<Stream<ContactCensus>>& censusStreams() {
        CENSUS(average(c, kBackbone).frictionless)},
       {{"contacts_locked_non_rattler", "1", "state-2 contacts between non-rattlers"}, CENSUS(average(c, kBackbone).locked)},
       {{"contacts_sliding_non_rattler", "1", "state-3 contacts between non-rattlers"}, CENSUS(average(c, kBackbone).sliding)},
+      {{"contacts_rolling_locked_non_rattler", "1", "rolling-locked contacts between non-rattlers"},
+       CENSUS(average(c, kBackbone).rollingLocked)},
+      {{"contacts_rolling_sliding_non_rattler", "1", "rolling-sliding contacts between non-rattlers"},
+       CENSUS(average(c, kBackbone).rollingSliding)},
   };
   return t;
 }

@@ -93,6 +93,7 @@ ChiWeights chiWeightsOf(const Scene& s) {
     const JammingTable t = path.empty() ? JammingTable::builtIn() : JammingTable::read(path.string());
     w.beta = 1.0 / t.contactNumber(d, s.friction.mu);
   }
+  w.rolling = s.rolling_weight;
   return w;
 }
 
@@ -109,6 +110,8 @@ Model modelOf(const Scene& s) {
   m.frictionLaw.kt = s.kt_ratio * m.kn;
   m.frictionLaw.f0 = 1.0;  // the critical load is the internal force unit
   m.repulsion = s.repulsion;
+  m.rolling = s.rolling;
+  m.krRatio = s.kr_ratio;
   m.einstein = s.einstein;
   m.rotationalYH = s.rotational_stresslet == RotationalStresslet::kYH;
   return m;

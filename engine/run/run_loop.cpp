@@ -198,7 +198,7 @@ class RunLoop {
       const PairSet& p = dyn_.pairs();
       std::vector<int> relabelled;
       const std::vector<int>& state = labels_ == ContactLabels::kLaw ? p.state : (relabelled = lfdemOutputLabels());
-      c = contactCensus(p.list.first, p.list.second, state, dyn_.packing().size(), census_);
+      c = contactCensus(p.list.first, p.list.second, state, dyn_.packing().size(), census_, &p.rollingState);
       if (outputs_->rigidity() && (L_.nextRigidity < 0 || strain >= L_.nextRigidity - eps_)) recordRigidity(strain, state);
     }
     Timers::Scope t(&timers_, Region::kOutput);
