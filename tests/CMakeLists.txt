@@ -77,9 +77,10 @@ thicket_pytest(study_report test_study_report.py)
 thicket_pytest(rigidity_onset test_rigidity_onset.py)
 thicket_pytest(lfdem_labels test_lfdem_labels.py)
 thicket_pytest(rate_control test_rate_control.py)
+thicket_pytest(models_lfdem test_models_lfdem.py)
 
 set_tests_properties(bad_input output_contract stopped_flow contact_labels restart determinism sweep analyze
-  faults regression_s2 repair short_runs fit_rigidity_cli rate_control PROPERTIES LABELS integration)
+  faults regression_s2 repair short_runs fit_rigidity_cli rate_control models_lfdem PROPERTIES LABELS integration)
 add_test(NAME python_tools COMMAND /usr/bin/python3 -m pytest -c ${CMAKE_CURRENT_SOURCE_DIR}/pytest.ini -p no:cacheprovider
   ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(python_tools figures study_report rigidity_onset lfdem_labels h5md_readers PROPERTIES LABELS python)
