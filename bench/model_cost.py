@@ -56,6 +56,7 @@ def main():
     p.add_argument("--out", default=None)
     a = p.parse_args()
     out = a.out or tempfile.mkdtemp(prefix="model_cost_")
+    os.makedirs(out, exist_ok=True)
     times, eta = {}, {}
     for mu in (None, 0.0):
         for name, (extra, both) in VARIANTS.items():

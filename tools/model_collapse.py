@@ -71,7 +71,7 @@ def main():
     a = p.parse_args()
     curves = {}
     for c in a.curves:
-        label, _, d = c.partition("=")
+        label, _, d = c.rpartition("=")
         if not d or not os.path.exists(os.path.join(d, "flow_curve.csv")):
             sys.exit(f"{c}: expected LABEL=DIR with DIR/flow_curve.csv (the --out of tools/flow_curve.py)")
         curves[label] = curve_points(d, a.gamma)
