@@ -10,6 +10,8 @@
 
 #include "engine/config/config.h"
 #include "engine/files/packing_io.h"
+#include "engine/run/run_loop.h"
+#include <sstream>
 
 using namespace thicket;
 
@@ -187,4 +189,24 @@ TEST(Config, DefaultStepFollowsTheSpringsTheDimensionAndTheStiffness) {
   EXPECT_DOUBLE_EQ(sceneFromOverrides({"flow.control=\"rate\"", "flow.rate=1.0"}).disp_max, 2e-3);
   EXPECT_DOUBLE_EQ(sceneFromOverrides({"contact.springs=\"explicit\""}).disp_max, 1e-3);
   EXPECT_DOUBLE_EQ(sceneFromOverrides({"system.dimension=3", "system.phi=0.5", "run.disp_max=4e-3"}).disp_max, 4e-3);
+}
+
+// A checkpoint written before some keys existed resumes: its scene text lacks them, and read with those keys
+// at their defaults it gives the same key; a changed value, or a key this thicket does not know, does not.
+TEST(Config, CheckpointFromBeforeNewKeysStillMatches) {
+  const Scene s = sceneFromOverrides({"system.n=200", "contact.mu=0.5"});
+  const std::string key = checkpointSceneKey(s);
+  EXPECT_TRUE(checkpointSceneMatches(key, s));
+  std::istringstream in(key);
+  std::string line, older;
+  while (std::getline(in, line))  // as a thicket before the rolling-friction keys wrote it
+    if (line.rfind("mu_rolling", 0) != 0 && line.rfind("kr_ratio", 0) != 0 && line.rfind("rolling_cap", 0) != 0)
+      older += line + "\n";
+  ASSERT_NE(older, key);
+  EXPECT_TRUE(checkpointSceneMatches(older, s));
+  EXPECT_FALSE(checkpointSceneMatches(older, sceneFromOverrides({"system.n=200", "contact.mu=0.5", "contact.mu_rolling=0.1"})));
+  EXPECT_FALSE(checkpointSceneMatches(key, sceneFromOverrides({"system.n=200", "contact.mu=0.6"})));
+  std::string unknown = key;
+  unknown.insert(unknown.find("[contact]\n") + 10, "mu_spin = 0.2\n");
+  EXPECT_FALSE(checkpointSceneMatches(unknown, s));
 }

@@ -17,6 +17,7 @@
 #include "engine/run/step_control.h"
 #include "engine/config/config.h"
 #include "engine/run/run.h"
+#include "engine/io/h5_writer.h"
 #include "h5_read.h"
 #include "test_data.h"
 
@@ -317,4 +318,30 @@ TEST(SignalGuard, RestoresTheHandlersItReplaced) {
   sigaction(SIGTERM, nullptr, &after);
   EXPECT_EQ(after.sa_handler, SIG_IGN);
   sigaction(SIGTERM, &before, nullptr);
+}
+
+// A run started by a thicket that streamed fewer observables resumes: the streams it lacks are NaN for the
+// records before the resume, the others keep their values.
+TEST(Run, ResumedStreamGainsTheObservablesItLacked) {
+  const std::string path = (std::filesystem::temp_directory_path() / ("thicket_resume_" + std::to_string(getpid()) + ".h5")).string();
+  const std::vector<SeriesInfo> older = {{"strain", "1", "shear strain"}, {"viscosity", "eta0", "eta_r"}};
+  {
+    ObservableWriter w(path, older, "[run]\n", "test");
+    w.append(0, 0.0, {0.0, 10.0});
+    w.append(5, 0.5, {0.1, 11.0});
+    w.flush();
+  }
+  std::vector<SeriesInfo> newer = older;
+  newer.push_back({"stress_repulsion", "sigma0", "a stream added later"});
+  {
+    auto w = ObservableWriter::resume(path, newer, "[run]\n", "test", 2);
+    w->append(9, 0.9, {0.2, 12.0, 3.0});
+    w->flush();
+  }
+  EXPECT_EQ(fixture::readSeries(path, "/observables/viscosity/value"), (std::vector<double>{10.0, 11.0, 12.0}));
+  const std::vector<double> added = fixture::readSeries(path, "/observables/stress_repulsion/value");
+  ASSERT_EQ(added.size(), 3u);
+  EXPECT_TRUE(std::isnan(added[0]) && std::isnan(added[1]));
+  EXPECT_EQ(added[2], 3.0);
+  std::filesystem::remove(path);
 }

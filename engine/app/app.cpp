@@ -67,7 +67,7 @@ int resumeRun(const std::string& dir, const std::vector<std::string>& sets, cons
   }
   const Checkpoint c = readCheckpoint(dir + "/checkpoint.h5");
   const std::string key = checkpointSceneKey(scene);
-  if (key != c.scene) {
+  if (!checkpointSceneMatches(c.scene, scene)) {
     std::istringstream a(key), b(c.scene);
     std::string la, lb;
     while (std::getline(a, la) && std::getline(b, lb) && la == lb) {}

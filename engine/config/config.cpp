@@ -401,6 +401,22 @@ Scene loadScene(const std::string& path, const std::vector<std::string>& overrid
   return s;
 }
 
+Scene sceneFromText(const std::string& text, const std::string& where) {
+  Scene s;
+  s.source = where;
+  toml::table t;
+  try {
+    t = toml::parse(text, where);
+  } catch (const toml::parse_error& e) {
+    throw InputError(where + ": " + std::string(e.description()));
+  }
+  walk(s, t, "", where);
+  followKeys(s);
+  resolveDefaults(s);
+  validateScene(s);
+  return s;
+}
+
 std::string resolvedToml(const Scene& s, bool withoutResumable) {
   std::string out, section;
   for (const auto& k : keyTable()) {

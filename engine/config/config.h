@@ -10,6 +10,8 @@ namespace thicket {
 
 // Parses the file, applies "key=value" overrides, the preset, and validates. Throws InputError.
 Scene loadScene(const std::string& path, const std::vector<std::string>& overrides);
+// A scene from TOML text (`where` names it in messages), e.g. the resolved scene a checkpoint holds.
+Scene sceneFromText(const std::string& text, const std::string& where);
 // A scene from defaults plus overrides only (tests, sweeps).
 Scene sceneFromOverrides(const std::vector<std::string>& overrides);
 // Range and consistency checks with messages naming the key; called by loadScene.

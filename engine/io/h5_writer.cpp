@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "engine/files/atomic_file.h"
@@ -137,8 +138,17 @@ std::unique_ptr<ObservableWriter> ObservableWriter::resume(const std::string& pa
   };
   readFirst("/observables/" + series[0].name + "/step", H5T_NATIVE_LLONG, steps.data());
   readFirst("/observables/" + series[0].name + "/time", H5T_NATIVE_DOUBLE, times.data());
-  for (std::size_t k = 0; k < series.size(); ++k)
-    readFirst("/observables/" + series[k].name + "/value", H5T_NATIVE_DOUBLE, values[k].data());
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const std::string name = "/observables/" + series[k].name;
+    if (k > 0 && H5Lexists(old, name.c_str(), H5P_DEFAULT) <= 0) {
+      // a stream the thicket that started the run did not write: NaN for the records before the resume
+      std::fill(values[k].begin(), values[k].end(), std::numeric_limits<double>::quiet_NaN());
+      std::fprintf(stderr, "note: %s: '%s' was not streamed by the thicket that started this run: NaN before the resume\n",
+                   path.c_str(), series[k].name.c_str());
+      continue;
+    }
+    readFirst(name + "/value", H5T_NATIVE_DOUBLE, values[k].data());
+  }
   old.close();
   auto w = std::make_unique<ObservableWriter>(path + ".resume", series, scene, version);
   std::vector<double> row(series.size());

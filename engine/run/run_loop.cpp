@@ -388,6 +388,17 @@ class RunLoop {
 
 std::string checkpointSceneKey(const Scene& s) { return resolvedToml(s, true); }
 
+bool checkpointSceneMatches(const std::string& stored, const Scene& s) {
+  const std::string key = checkpointSceneKey(s);
+  if (stored == key) return true;
+  // written before some keys existed: those take their defaults, which keep the physics it was run with
+  try {
+    return checkpointSceneKey(sceneFromText(stored, "the checkpoint's scene")) == key;
+  } catch (const InputError&) {
+    return false;  // a key this thicket does not know, or a value it refuses: another scene
+  }
+}
+
 template <int D>
 int runLoop(const Scene& s, Packing packing, const Model& model, const ChiWeights& weights, const RunOptions& o) {
   RunLoop<D> loop(s, std::move(packing), model, weights, o, o.resume);

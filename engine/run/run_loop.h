@@ -15,5 +15,8 @@ int runLoop(const Scene& scene, Packing packing, const Model& model, const ChiWe
 // The resolved scene without the keys a continued run may change (strain_end, progress and checkpoint
 // intervals): a checkpoint resumes only under the same key.
 std::string checkpointSceneKey(const Scene& scene);
+// Whether a checkpoint's stored key was written under this scene: the same text, or a scene written before
+// some keys existed whose text, read with those keys at their defaults, gives the same key.
+bool checkpointSceneMatches(const std::string& stored, const Scene& scene);
 
 }  // namespace thicket
