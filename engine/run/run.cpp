@@ -1,5 +1,6 @@
 #include "engine/run/run.h"
 
+#include <cstdio>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -149,8 +150,12 @@ int runScene(Scene s, const RunOptions& o) {
   if (!o.resume)  // --overwrite: nothing of the earlier run may pass for part of this one
     for (const char* f : {"rheo.h5", "traj.h5", "rigidity.h5", "checkpoint.h5", "summary.json", "timing.txt"})
       fs::remove(fs::path(o.outDir) / f);
-  return p.dimension == 2 ? runLoop<3>(s, std::move(p), modelOf(s), weights, o)
-                          : runLoop<6>(s, std::move(p), modelOf(s), weights, o);
+  const Model m = modelOf(s);
+  if (m.friction && m.rolling.on() && m.rolling.cap == rolling::Cap::kLfdem && m.frictionLaw.law == friction::Law::kCriticalLoad)
+    std::fprintf(stderr, "note: contact.rolling_cap = \"lfdem\" (the lfdem preset's): under the critical load law the rolling "
+                         "springs are uncapped, as in LF_DEM HEAD, and eta_r depends on the step; \"load\" caps them "
+                         "(docs/models.md)\n");
+  return p.dimension == 2 ? runLoop<3>(s, std::move(p), m, weights, o) : runLoop<6>(s, std::move(p), m, weights, o);
 }
 
 }  // namespace thicket

@@ -58,7 +58,12 @@ std::string engineNotes(const Scene& s, const Model& m, int D, const RunOptions&
                     ? "on; a contact pays for its stretch only while its spring force is at least F0"
                     : "on (Coulomb: every contact)",
                 D == 3 ? "dropped (monolayer: u_y, omega_x, omega_z are exactly zero)" : "solved (3D)");
-  return b;
+  std::string notes = b;
+  if (m.friction && m.rolling.on() && m.rolling.cap == rolling::Cap::kLfdem &&
+      m.frictionLaw.law == friction::Law::kCriticalLoad)
+    notes += "# rolling friction: uncapped (contact.rolling_cap = \"lfdem\" under the critical load law, as LF_DEM HEAD); "
+             "its eta_r depends on the step (docs/models.md)\n";
+  return notes;
 }
 
 
