@@ -121,13 +121,8 @@ std::vector<int> lfdemOutputStates(const std::vector<int>& state, const std::vec
 }
 
 ZCounts deriveCounts(const ZCounts& counts, const CensusOptions& o) {
-  ZCounts c;
-  c.particles = counts.particles;
-  c.frictionless = counts.frictionless;
-  c.locked = counts.locked;
-  c.sliding = counts.sliding;
-  c.rollingLocked = counts.rollingLocked;
-  c.rollingSliding = counts.rollingSliding;
+  ZCounts c = counts;  // the counts as given, every derived value computed again
+  c.Z = c.ZL = c.ZNL = c.ZRL = 0;
   const int particles = c.particles, locked = c.locked, sliding = c.sliding;
   const int contacts = c.frictionless + locked + sliding;
   const int L = locked + (o.slidingIsLocked ? sliding : 0);
