@@ -61,6 +61,11 @@ double lubricationCutoff(double ai, double aj, double maxGap) {
   return maxGap * std::min(ai, aj) / (0.5 * (ai + aj));
 }
 
+// The repulsion of a pair at reduced gap xi: zero beyond LF_DEM's interaction range, the lubrication cutoff.
+double repulsionInRange(const repulsion::Parameters& r, double ai, double aj, double xi, double cutoff) {
+  return xi < cutoff ? repulsion::repulsiveForce(r, ai, aj, xi) : 0.0;
+}
+
 // The stretch of a contact before the law: zero for a new contact, else incremented with the motion over
 // the old geometry (docs/physics.md §3.1, §3.3).
 Vec3 stretchBeforeLaw(const PairSet& p, int k, int i, int j, const Vec3& oldNormal, int oldZOffset, bool wasContact,
@@ -113,8 +118,8 @@ void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const s
       p.rij[k] = d;
       p.normal[k] = d / dist;
       p.gap[k] = xi;
-      // the repulsion acts on every pair within LF_DEM's interaction range, the lubrication cutoff
-      if (repel) p.repulsion[k] = xi < lubricationCutoff(a[i], a[j], m.maxGap) ? repulsion::repulsiveForce(laws.repulsion, a[i], a[j], xi) : 0.0;
+      const double cutoff = lubricationCutoff(a[i], a[j], m.maxGap);
+      if (repel) p.repulsion[k] = repulsionInRange(laws.repulsion, a[i], a[j], xi, cutoff);
       if (xi <= 0.0) {  // contact: the dashpot replaces lubrication (docs/physics.md §3.1, §3.6)
         p.kind[k] = PairKind::kContact;
         p.factors[k] = {0.0, 0.0};
@@ -146,7 +151,7 @@ void updatePairs(PairSet& p, const Box& box, const std::vector<Vec3>& x, const s
         p.tangential[k].setZero();
         p.normalForce[k] = 0.0;
         p.contactForce[k].setZero();
-        if (xi < lubricationCutoff(a[i], a[j], m.maxGap) && m.lubrication != LubricationModel::kNone) {
+        if (xi < cutoff && m.lubrication != LubricationModel::kNone) {
           p.kind[k] = PairKind::kLubrication;
           p.factors[k] = lub::gapFactors(xi, m.delta);
           p.resistance[k] = lub::scaledResistance(p.scalars[k], p.factors[k].fX, p.factors[k].fY);
@@ -168,7 +173,7 @@ void restoreContactForces(PairSet& p, const std::vector<double>& a, const Model&
     p.repulsion.resize(p.size());
     for (int k = 0; k < p.size(); ++k) {
       const double ai = a[p.list.first[k]], aj = a[p.list.second[k]];
-      p.repulsion[k] = p.gap[k] < lubricationCutoff(ai, aj, m.maxGap) ? repulsion::repulsiveForce(m.repulsion, ai, aj, p.gap[k]) : 0.0;
+      p.repulsion[k] = repulsionInRange(m.repulsion, ai, aj, p.gap[k], lubricationCutoff(ai, aj, m.maxGap));
     }
   }
   p.normalForce.assign(p.size(), 0.0);
