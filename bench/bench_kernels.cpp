@@ -4,6 +4,7 @@
 #include "engine/linalg/block_jacobi.h"
 #include "engine/physics/dynamics.h"
 #include "engine/physics/forces.h"
+#include "engine/linalg/dilu_cg.h"
 #include "engine/linalg/pcg.h"
 #include "engine/physics/neighbors.h"
 #include "engine/physics/stress.h"
@@ -88,16 +89,18 @@ void ShearFunctionalOf(benchmark::State& st, bool build) {
 void ShearFunctionalBuild(benchmark::State& st) { st.range(0) == 2 ? ShearFunctionalOf<3>(st, true) : ShearFunctionalOf<6>(st, true); }
 void ShearFunctionalDot(benchmark::State& st) { st.range(0) == 2 ? ShearFunctionalOf<3>(st, false) : ShearFunctionalOf<6>(st, false); }
 
-// Block-Jacobi conjugate gradients (solver.linear = "cg", at the run default tolerance) on the scene's own two
-// right-hand sides.
+// Conjugate gradients (solver.linear = "cg", at the run default tolerance) on the scene's own two right-hand
+// sides, preconditioned by block Jacobi or (dilu) by block DILU through Eisenstat's trick; cold starts.
 template <int D>
 struct CgSolve {
   std::vector<double> b, x;
   SymmetricCsr csr;
   std::unique_ptr<LinearSolver> jacobi = makeBlockJacobi(D);
+  std::unique_ptr<DiluConjugateGradients> dilu = makeDiluConjugateGradients(D);
   PcgScratch scratch;
+  bool useDilu;
 
-  explicit CgSolve(const Dynamics<D>& dyn) {
+  CgSolve(const Dynamics<D>& dyn, bool withDilu) : useDilu(withDilu) {
     const Packing& p = dyn.packing();
     const int n = p.size(), m = D * n;
     WrenchBuffer contact, rate;
@@ -108,8 +111,14 @@ struct CgSolve {
     gatherRightHandSide<D>(dyn.pairs(), rate, n, b.data() + m);
     csr = SymmetricCsr::fromUpper(dyn.layout().pattern, D);
     jacobi->analyze(dyn.layout().pattern);
+    dilu->analyze(csr);
   }
   int run(const std::vector<double>& values) {
+    if (useDilu) {
+      dilu->factorize(values);
+      std::fill(x.begin(), x.end(), 0.0);
+      return dilu->solve(b.data(), x.data(), 2, IterativeSolve{}.tolerance, 5000, false).iterations;
+    }
     jacobi->factorize(values);
     return preconditionedCg(csr, values, *jacobi, b.data(), x.data(), 2, IterativeSolve{}.tolerance, 5000, scratch).iterations;
   }
@@ -128,10 +137,11 @@ void WithDynamics(benchmark::State& st, int what) {
   dyn.factorize();
   std::vector<double> rhs(2 * D * p.size(), 1.0), x;
   std::unique_ptr<CgSolve<D>> cg;
-  if (what == 5) cg = std::make_unique<CgSolve<D>>(dyn);
+  if (what == 5 || what == 6) cg = std::make_unique<CgSolve<D>>(dyn, what == 6);
   for (auto _ : st) {
     switch (what) {
-      case 5: st.counters["iterations"] = cg->run(dyn.matrixValues()); break;
+      case 5:
+      case 6: st.counters["iterations"] = cg->run(dyn.matrixValues()); break;
       case 0: dyn.assemble(); break;
       case 1: makeCholmodSolver(o)->analyze(dyn.layout().pattern); break;
       case 2: dyn.factorize(); break;
@@ -154,6 +164,7 @@ void CholmodAnalyse(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(s
 void CholmodFactorise(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 2) : WithDynamics<6>(st, 2); }
 void CholmodSolve(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 3) : WithDynamics<6>(st, 3); }
 void BlockJacobiCg(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 5) : WithDynamics<6>(st, 5); }
+void DiluCg(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 6) : WithDynamics<6>(st, 6); }
 void WholeStep(benchmark::State& st) { st.range(0) == 2 ? WithDynamics<3>(st, 4) : WithDynamics<6>(st, 4); }
 
 // The S2 factorisation against the fill: pair-list skin (argument 0, in tenths of a; its idle pairs are
@@ -182,5 +193,6 @@ BENCHMARK(CholmodAnalyse) SCENES;
 BENCHMARK(CholmodFactorise) SCENES;
 BENCHMARK(CholmodSolve) SCENES;
 BENCHMARK(BlockJacobiCg) SCENES;
+BENCHMARK(DiluCg) SCENES;
 BENCHMARK(WholeStep) SCENES;
 BENCHMARK(CholmodFactoriseFill)->ArgsProduct({{5, 3, 2, 1, 0}, {0, 1}})->Unit(benchmark::kMillisecond);

@@ -12,7 +12,7 @@ file(READ ${CMAKE_SOURCE_DIR}/data/jamming_contact_numbers.csv THICKET_JAMMING_T
 configure_file(analysis/jamming_table.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/jamming_table.cpp @ONLY)
 
 set(core_SOURCES core/timing.cpp)
-set(linalg_SOURCES linalg/allocator.cpp linalg/block_jacobi.cpp linalg/openmp_inline.cpp linalg/pcg.cpp
+set(linalg_SOURCES linalg/allocator.cpp linalg/block_jacobi.cpp linalg/dilu_cg.cpp linalg/openmp_inline.cpp linalg/pcg.cpp
   linalg/solver_cholmod.cpp linalg/solver_dense.cpp)
 set(physics_SOURCES physics/pair_list_keeper.cpp physics/velocity_solver.cpp physics/dynamics.cpp physics/forces.cpp physics/hydro.cpp physics/neighbors.cpp
   physics/pairs.cpp physics/stress.cpp)

@@ -3,7 +3,8 @@ find_package(GTest REQUIRED)
 add_executable(thicket_tests
   test_lubrication.cpp test_box.cpp test_oracle.cpp test_dynamics.cpp test_lookahead.cpp test_packing.cpp test_spatial_order.cpp test_config.cpp
   test_steady_state.cpp test_run.cpp test_friction.cpp test_repulsion.cpp test_rolling.cpp test_analyzer.cpp test_schedule.cpp
-  test_pebble_game.cpp test_collapse_fit.cpp test_solver.cpp)
+  test_pebble_game.cpp test_collapse_fit.cpp test_solver.cpp
+  test_dilu_cg.cpp)
 target_include_directories(thicket_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(thicket_tests PRIVATE thicket_engine GTest::gtest GTest::gtest_main ${HDF5_C_LIBRARIES})
 target_compile_definitions(thicket_tests PRIVATE

@@ -141,7 +141,7 @@ TEST(Config, EveryChoiceRoundTripsThroughItsEnum) {
   int checked = 0;
   for (const std::string& key : knownKeys())
     for (const std::string& word : keyChoices(key)) {
-      if (word == "auto" && (key == "solver.ordering" || key == "solver.linear")) continue;
+      if (word == "auto" && (key == "solver.ordering" || key == "solver.linear" || key == "solver.preconditioner")) continue;
       const Scene s = sceneFromOverrides({key + "=\"" + word + "\""});
       EXPECT_EQ(choiceText(s, key), word) << key;
       ++checked;
@@ -168,6 +168,17 @@ TEST(Config, CgToleranceFollowsTheDimension) {
   EXPECT_DOUBLE_EQ(sceneFromOverrides({"system.n=8000"}).cg_tolerance, 1e-8);
   EXPECT_DOUBLE_EQ(sceneFromOverrides({"system.dimension=3", "system.phi=0.5", "system.n=500"}).cg_tolerance, 1e-6);
   EXPECT_DOUBLE_EQ(sceneFromOverrides({"system.n=8000", "solver.cg_tolerance=1e-6"}).cg_tolerance, 1e-6);
+}
+
+// The conjugate gradients' preconditioner: block Jacobi in 2D and 3D (block DILU is faster at one thread,
+// slower at two: docs/performance.md, the 3D solve); a preconditioner the user gave stays.
+TEST(Config, PreconditionerResolvesToBlockJacobi) {
+  EXPECT_EQ(sceneFromOverrides({"system.n=8000"}).cg_preconditioner, Preconditioner::kBlockJacobi);
+  EXPECT_EQ(sceneFromOverrides({"system.dimension=3", "system.phi=0.5", "system.n=500"}).cg_preconditioner,
+            Preconditioner::kBlockJacobi);
+  EXPECT_EQ(sceneFromOverrides({"system.dimension=3", "system.phi=0.5", "solver.preconditioner=\"dilu\""}).cg_preconditioner,
+            Preconditioner::kDilu);
+  EXPECT_THROW(sceneFromOverrides({"solver.preconditioner=\"ilu\""}), InputError);
 }
 
 // The step (docs/performance.md, the step): implicit springs with Euler at disp_max 2e-3 in 2D and 1e-3 in 3D

@@ -60,6 +60,12 @@ def test_output_contract(thicket, root, validate):
         check(summary["status"] == "completed", "summary status completed")
         check(summary["steps"] > 0 and summary["wall_seconds"] > 0, "summary steps and wall time")
         check("eta_r" in summary and "eta_r_err" in summary, "summary has eta_r and its error")
+        limits = summary["step_limits"]
+        check(set(limits) == {"particle_speed", "sliding_speed", "shear_rate", "mean_rate_cap", "contact_time_cap",
+                              "spring_step", "dt_max", "landing"}, "summary names every rule that can set a step")
+        check(sum(limits.values()) == summary["steps"], "step_limits count every step once")
+        check(limits["landing"] >= 10 and limits["sliding_speed"] == 0 and limits["dt_max"] == 0,
+              "frictionless, no dt_max: steps land on the 10 records, none set by sliding or run.dt_max")
 
     # A frictional run read while it goes on (SWMR): the records grow; chi = alpha Z_NL + beta Z_L record by record.
     # (phi 0.76: at 0.78 this N = 200 run sits at the shear-jamming edge, and round-off decides whether it jams.)

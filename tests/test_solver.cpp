@@ -413,8 +413,8 @@ TEST(BlockJacobi, RunVelocitiesMatchCholeskyAndAMissedSolveFallsBack) {
   const FlowControl flow{true, 10.0 / (6 * M_PI), 0};
   Dynamics<6> cg(p, m, makeCholmodSolver(), 0.1), capped(p, m, makeCholmodSolver(), 0.1),
       direct(p, m, makeCholmodSolver(), 0.1);
-  cg.setIterativeSolve(IterativeSolve{true, 1e-12, 2000});
-  capped.setIterativeSolve(IterativeSolve{true, 1e-12, 2});
+  cg.setIterativeSolve(IterativeSolve{true, CgPreconditioner::kBlockJacobi, 1e-12, 2000});
+  capped.setIterativeSolve(IterativeSolve{true, CgPreconditioner::kBlockJacobi, 1e-12, 2});
   for (int step = 0; step < 3; ++step) {
     const Evaluation a = cg.evaluate(flow), c = capped.evaluate(flow), b = direct.evaluate(flow);
     ASSERT_TRUE(a.ok && b.ok && c.ok);

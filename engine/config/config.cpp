@@ -25,7 +25,7 @@ using Field = T& (*)(Scene&);
 using Member = std::variant<Field<long>, Field<double>, Field<bool>, Field<std::string>, Field<Mixing>, Field<Control>,
                             Field<friction::Law>, Field<friction::Cap>, Field<rolling::Cap>, Field<KnScaling>, Field<Springs>,
                             Field<LubricationModel>, Field<Preset>, Field<RotationalStresslet>, Field<Integrator>,
-                            Field<ParticleOrder>, Field<SolverMethod>, Field<SolverOrdering>, Field<LinearSolve>,
+                            Field<ParticleOrder>, Field<SolverMethod>, Field<SolverOrdering>, Field<LinearSolve>, Field<Preconditioner>,
                             Field<ZAverage>, Field<ContactLabels>, Field<ScheduleKind>>;
 
 // The range a numeric key must lie in whatever the other keys say (the checks that depend on other keys are
@@ -106,6 +106,7 @@ const std::vector<KeyInfo>& keyTable() {
       {"solver.linear", FIELD(solver_linear), {"auto", "cholesky", "cg"}},
       {"solver.cg_tolerance", FIELD(cg_tolerance), {}, between(0, 1e-4, true, false)},
       {"solver.cg_max_iterations", FIELD(cg_max_iterations), {}, between(1, 100000, false, false)},
+      {"solver.preconditioner", FIELD(cg_preconditioner), {"auto", "block-jacobi", "dilu"}},
       {"analysis.jamming_table", FIELD(jamming_table), {}},
       {"analysis.alpha", FIELD(alpha), {}},
       {"analysis.beta", FIELD(beta), {}},

@@ -43,6 +43,8 @@ void resolveDefaults(Scene& s) {
   if (!given("solver.linear") || s.solver_linear == LinearSolve::kAuto)
     s.solver_linear = twoD && s.n < kConjugateGradientsFrom2D ? LinearSolve::kCholesky : LinearSolve::kCg;
   if (!given("solver.cg_tolerance")) s.cg_tolerance = twoD ? kCgTolerance2D : kCgTolerance3D;
+  if (!given("solver.preconditioner") || s.cg_preconditioner == Preconditioner::kAuto)
+    s.cg_preconditioner = twoD ? kPreconditioner2D : kPreconditioner3D;
 }
 
 }  // namespace thicket

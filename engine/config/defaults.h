@@ -36,6 +36,8 @@ constexpr double kSupernodeRelax2D = 1.5, kSupernodeRelax3D = 1.0;
 // The conjugate gradients' tolerance: 1e-6 is accurate in 3D at fewer iterations than 1e-8; in 2D it biased
 // eta_r against the exact solves, so 2D keeps 1e-8 (docs/performance.md, the solve's tolerance).
 constexpr double kCgTolerance2D = 1e-8, kCgTolerance3D = 1e-6;
+// The preconditioner of those solves (docs/performance.md, the 3D solve).
+constexpr Preconditioner kPreconditioner2D = Preconditioner::kBlockJacobi, kPreconditioner3D = Preconditioner::kBlockJacobi;
 // 2D from this many particles on, block-Jacobi conjugate gradients instead of Cholesky: where the two cross
 // at two threads on sheared packings (docs/performance.md, bench/solver_crossover.py). A run's bits must not
 // depend on its thread count, so the choice follows the runs that use the cores.

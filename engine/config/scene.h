@@ -27,6 +27,7 @@ enum class ParticleOrder { kSpatial, kInput };
 enum class SolverMethod { kSupernodal, kSimplicial, kAuto };
 enum class SolverOrdering { kAuto, kDefault, kAmd, kMetis, kNesdis };
 enum class LinearSolve { kAuto, kCholesky, kCg };
+enum class Preconditioner { kAuto, kBlockJacobi, kDilu };
 enum class ScheduleKind { kStrain, kSteps, kLog };
 
 struct Scene {
@@ -96,6 +97,9 @@ struct Scene {
   // ||b - R x|| / ||b|| of those solves (docs/performance.md, the solve's tolerance)
   double cg_tolerance = 1e-6;  // resolved: 1e-8 in 2D, 1e-6 in 3D (engine/config/defaults.h)
   long cg_max_iterations = 2000;       // past this, that evaluation is solved by Cholesky
+  // of those solves: "block-jacobi" (each particle's diagonal block), "dilu" (block DILU by Eisenstat's trick,
+  // engine/linalg/dilu_cg.h), "auto": resolved (engine/config/defaults.h; docs/performance.md, the 3D solve)
+  Preconditioner cg_preconditioner = Preconditioner::kAuto;
   // [analysis]
   std::string jamming_table;       // Z_J(mu) table for beta = 1/Z_J(mu); "" = the built-in copy of
                                    // data/jamming_contact_numbers.csv

@@ -38,22 +38,29 @@ void VelocitySolver<D>::solve(const std::vector<double>& rhs, std::vector<double
 }
 
 template <int D>
-bool VelocitySolver<D>::solveByBlockJacobiCg(const SparsePattern& p, const std::vector<double>& values,
+bool VelocitySolver<D>::solveByCg(const SparsePattern& p, const std::vector<double>& values,
                                              const std::vector<double>& rhs, std::vector<double>& x) {
   Timers::Scope t(timers_, Region::kIterative);
+  const bool dilu = iterative_.preconditioner == CgPreconditioner::kDilu;
   if (!csrCurrent_) {
     csr_ = SymmetricCsr::fromUpper(p, D);
-    if (!jacobi_) jacobi_ = makeBlockJacobi(D);
-    jacobi_->analyze(p);
+    if (dilu) {
+      if (!dilu_) dilu_ = makeDiluConjugateGradients(D);
+      dilu_->analyze(csr_);
+    } else {
+      if (!preconditioner_) preconditioner_ = makeBlockJacobi(D);
+      preconditioner_->analyze(p);
+    }
     csrCurrent_ = true;
   }
-  if (!jacobi_->factorize(values)) return false;  // a diagonal block not positive definite
+  if (dilu ? !dilu_->factorize(values) : !preconditioner_->factorize(values)) return false;  // a pivot block not positive definite
   // x holds the previous evaluation's solution (kept in the checkpoint): the velocities change by little
   // from one step to the next, so starting from them saves iterations at the same tolerance
   const bool warm = x.size() == rhs.size() && std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
   x.resize(rhs.size());
-  const PcgResult r = preconditionedCg(csr_, values, *jacobi_, rhs.data(), x.data(), 2, iterative_.tolerance,
-                                       iterative_.maxIterations, pcg_, warm);
+  const PcgResult r = dilu ? dilu_->solve(rhs.data(), x.data(), 2, iterative_.tolerance, iterative_.maxIterations, warm)
+                           : preconditionedCg(csr_, values, *preconditioner_, rhs.data(), x.data(), 2, iterative_.tolerance,
+                                              iterative_.maxIterations, pcg_, warm);
   ++counts_.iterativeSolves;
   counts_.iterations += r.iterations;
   return r.converged;
@@ -63,7 +70,7 @@ template <int D>
 bool VelocitySolver<D>::solveColumns(const SparsePattern& p, const std::vector<double>& values,
                                      const std::vector<double>& rhs, std::vector<double>& x) {
   if (iterative_.enabled) {
-    if (solveByBlockJacobiCg(p, values, rhs, x)) return true;
+    if (solveByCg(p, values, rhs, x)) return true;
     ++counts_.fallbacks;  // redo this evaluation's solve by Cholesky
     if (!analysed_) analyse(p);
   }

@@ -7,17 +7,25 @@
 #include <vector>
 
 #include "engine/core/timing.h"
+#include "engine/linalg/dilu_cg.h"
 #include "engine/linalg/pcg.h"
 #include "engine/linalg/solver.h"
 #include "engine/linalg/sparse_pattern.h"
 
 namespace thicket {
 
-// Conjugate gradients preconditioned by the diagonal blocks: no factorisation at all while each solve
-// meets the tolerance within maxIterations; one that does not is redone by a Cholesky factorisation in the
-// same evaluation. Stateless from step to step, so a resumed run continues bit for bit without extra data.
+// Conjugate gradients preconditioned by the diagonal blocks or by block DILU (Eisenstat's trick): no
+// Cholesky factorisation while each solve meets the tolerance within maxIterations; one that does not is
+// redone by a Cholesky factorisation in the same evaluation. The only state carried from step to step is the
+// warm start (kept in the checkpoint), so a resumed run continues bit for bit.
+enum class CgPreconditioner {
+  kBlockJacobi,  // each particle's diagonal block (engine/linalg/block_jacobi.h)
+  kDilu,         // block DILU by Eisenstat's trick (engine/linalg/dilu_cg.h)
+};
+
 struct IterativeSolve {
   bool enabled = false;
+  CgPreconditioner preconditioner = CgPreconditioner::kBlockJacobi;
   double tolerance = 1e-8;  // ||b - R x|| / ||b|| per right-hand side
   int maxIterations = 2000;
 };
@@ -57,7 +65,7 @@ class VelocitySolver {
 
  private:
   void analyse(const SparsePattern& p);
-  bool solveByBlockJacobiCg(const SparsePattern& p, const std::vector<double>& values, const std::vector<double>& rhs,
+  bool solveByCg(const SparsePattern& p, const std::vector<double>& values, const std::vector<double>& rhs,
                             std::vector<double>& x);
 
   std::unique_ptr<LinearSolver> direct_;
@@ -65,7 +73,8 @@ class VelocitySolver {
   bool analysed_ = false;
   long analyses_ = 0;
   IterativeSolve iterative_;
-  std::unique_ptr<LinearSolver> jacobi_;
+  std::unique_ptr<LinearSolver> preconditioner_;
+  std::unique_ptr<DiluConjugateGradients> dilu_;
   SymmetricCsr csr_;
   bool csrCurrent_ = false;
   PcgScratch pcg_;

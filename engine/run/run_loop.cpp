@@ -38,7 +38,7 @@ namespace thicket {
 namespace {
 
 std::string engineNotes(const Scene& s, const Model& m, int D, const RunOptions& o) {
-  char b[1536];
+  char b[1792];
   std::snprintf(b, sizeof b,
                 "\n# --- chosen by the engine (comments; not keys) ---\n"
                 "# unknowns per particle: %d\n# threads: %d (TBB kernels), %d (--solver-threads); CHOLMOD OpenMP limit %s, BLAS %s\n"
@@ -49,8 +49,10 @@ std::string engineNotes(const Scene& s, const Model& m, int D, const RunOptions&
                 "# out-of-plane unknowns: %s\n",
                 D, o.threads, o.solverThreads, std::getenv("OMP_THREAD_LIMIT") ? std::getenv("OMP_THREAD_LIMIT") : "unset",
                 std::getenv("OPENBLAS_NUM_THREADS") ? std::getenv("OPENBLAS_NUM_THREADS") : "unset", openmpRegionsPath().c_str(),
-                s.solver_linear == LinearSolve::kCg ? "block-Jacobi conjugate gradients (solver.linear), Cholesky when a solve misses solver.cg_tolerance"
-                                        : "CHOLMOD Cholesky (solver.method, solver.ordering), symbolic analysis reused while the pair list lasts",
+                s.solver_linear != LinearSolve::kCg ? "CHOLMOD Cholesky (solver.method, solver.ordering), symbolic analysis reused while the pair list lasts"
+                : s.cg_preconditioner == Preconditioner::kDilu
+                    ? "conjugate gradients preconditioned by block DILU, Eisenstat's trick (solver.linear, solver.preconditioner), Cholesky when a solve misses solver.cg_tolerance"
+                    : "block-Jacobi conjugate gradients (solver.linear, solver.preconditioner), Cholesky when a solve misses solver.cg_tolerance",
                 m.kn,
                 choiceText(s, "contact.kn_scaling").c_str(),
                 !m.friction ? "off (mu = 0: no tangential springs, all contacts state 1)"
@@ -67,6 +69,13 @@ std::string engineNotes(const Scene& s, const Model& m, int D, const RunOptions&
 }
 
 
+CgPreconditioner cgPreconditioner(Preconditioner p) {
+  switch (p) {
+    case Preconditioner::kDilu: return CgPreconditioner::kDilu;
+    default: return CgPreconditioner::kBlockJacobi;
+  }
+}
+
 template <int D>
 class RunLoop {
  public:
@@ -79,7 +88,8 @@ class RunLoop {
         stiffness_{model.kn, s.target_overlap},
         steps_(s),
         checkpoints_(o.outDir + "/checkpoint.h5", checkpointSceneKey(s)) {
-    dyn_.setIterativeSolve(IterativeSolve{s.solver_linear == LinearSolve::kCg, s.cg_tolerance, static_cast<int>(s.cg_max_iterations)});
+    dyn_.setIterativeSolve(IterativeSolve{s.solver_linear == LinearSolve::kCg, cgPreconditioner(s.cg_preconditioner),
+                                          s.cg_tolerance, static_cast<int>(s.cg_max_iterations)});
     const std::string resolved = resolvedToml(s) + engineNotes(s, model, D, o);
     writeFileAtomically(o.outDir + "/scene.resolved.toml", resolved);
     if (resume) {
@@ -253,6 +263,7 @@ class RunLoop {
       stop(c.stop, c.reason);
       return false;
     }
+    ++stepLimits_[static_cast<int>(c.limit)];
     if (s_.integrator == Integrator::kPredictorCorrector) {
       dyn_.predict(c.dt, ev.shearRate);
       const Evaluation plus = dyn_.evaluate(flow_, false);  // the corrector reads its shear rate alone
@@ -362,6 +373,9 @@ class RunLoop {
     const SolverCounts& sc = dyn_.solverCounts();  // this process's share (a resumed run counts from the resume)
     r.work = SolverWork{dyn_.rebuilds(), dyn_.analyses(), dyn_.listsBuiltAhead(), sc.factorisations,
                         sc.iterativeSolves, sc.iterations, sc.fallbacks, dyn_.factorNonzeros(), dyn_.model().kn};
+    r.stepLimits.clear();
+    for (int k = 0; k < static_cast<int>(StepLimit::kCount); ++k)
+      r.stepLimits.emplace_back(stepLimitName(static_cast<StepLimit>(k)), stepLimits_[k]);
     writeRunSummary(o_.outDir + "/summary.json", s_, L_.hist, r);
   }
 
@@ -377,6 +391,7 @@ class RunLoop {
   FlowControl flow_;
   StiffnessController stiffness_;
   StepControl steps_;
+  long stepLimits_[static_cast<int>(StepLimit::kCount)] = {};  // this process's steps by the rule that set them
   Checkpoints checkpoints_;
   std::unique_ptr<RunOutputs> outputs_;
   LoopState L_;

@@ -35,6 +35,9 @@ void writeRunSummary(const std::string& path, const Scene& s, const History& h, 
   j.integer("pair_lists_built_ahead", w.listsBuiltAhead);
   j.integer("pcg_fallbacks", w.fallbacks);
   j.number("pcg_iterations_mean", w.iterativeSolves ? static_cast<double>(w.iterations) / w.iterativeSolves : 0.0);
+  JsonObject limits;
+  for (const auto& [name, count] : r.stepLimits) limits.integer(name, count);
+  j.object("step_limits", limits);
   j.writeAtomically(path);
 }
 

@@ -2,6 +2,9 @@
 // the solver's work. Written atomically at the end of every invocation.
 #pragma once
 #include <string>
+#include <utility>
+#include <vector>
+#include <string>
 
 #include "engine/analysis/analyzer.h"
 #include "engine/analysis/flow_watch.h"
@@ -29,6 +32,7 @@ struct RunSummary {
   ChiWeights weights;
   FlowWatch watch;  // the negative-rate count and time, the samples of the run's start
   SolverWork work;
+  std::vector<std::pair<std::string, long>> stepLimits;  // what set this invocation's steps, and how often
 };
 
 void writeRunSummary(const std::string& path, const Scene& s, const History& h, const RunSummary& r);

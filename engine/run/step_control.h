@@ -24,11 +24,18 @@ struct StepInputs {
   double kn = 0;      // the normal stiffness in use (F0/a): the contact time 1/kn
 };
 
+// The rule that set a step (summary.json's step_limits, timing.txt): disp_max over the fastest particle's
+// non-affine speed or over the fastest sliding, disp_max over the shear rate, the implicit springs' caps
+// (the mean rate, the contact time) and linearisation step, run.dt_max, and the landing on a record or the end.
+enum class StepLimit { kParticleSpeed, kSlidingSpeed, kShearRate, kMeanRate, kContactTime, kSpringStep, kDtMax, kLanding, kCount };
+const char* stepLimitName(StepLimit l);
+
 struct StepChoice {
   bool ok = true;
   RunStatus stop = RunStatus::kCompleted;  // when !ok: why the run stops
   std::string reason;
   double dt = 0;
+  StepLimit limit = StepLimit::kParticleSpeed;
 };
 
 class StepControl {
