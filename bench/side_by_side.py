@@ -79,18 +79,25 @@ def eta_r(strain, t, blocks):
 LFDEM_ENV = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", OMP_THREAD_LIMIT="1")  # one thread
 
 
-def write_lfdem_params(params, work, strain, interval):
-    """WORK/params.txt: the peer's parameter file with time_end = STRAIN and the data interval INTERVAL (strain)."""
+# LF_DEM's kn in its stress units ("s") per thicket kn in F0/a per unit sigma/sigma0: 1000 s is 53.05 (6 pi).
+LFDEM_KN_PER_THICKET_KN = 6 * np.pi
+
+
+def write_lfdem_params(params, work, strain, interval, kn=None):
+    """WORK/params.txt: the peer's parameter file with time_end = STRAIN, the data interval INTERVAL (strain)
+    and, given KN (thicket's, per unit stress), LF_DEM's kn at the same stiffness."""
     os.makedirs(work, exist_ok=True)
     with open(params) as f:
         text = re.sub(r"time_end\s*=\s*[^;]*;", f"time_end = {strain}h;", f.read())
+    if kn is not None:
+        text = re.sub(r"(?m)^kn\s*=\s*[^;]*;", f"kn = {LFDEM_KN_PER_THICKET_KN * kn:.6g}s;", text)
     text = re.sub(r"time_interval_output_data\s*=\s*[^;]*;", f"time_interval_output_data = {interval}h;", text)
     with open(os.path.join(work, "params.txt"), "w") as f:
         f.write(text)
 
 
-def run_lfdem(binary, params, packing, strain, blocks, work):
-    write_lfdem_params(params, work, strain, strain / (4 * blocks))
+def run_lfdem(binary, params, packing, strain, blocks, work, kn=None):
+    write_lfdem_params(params, work, strain, strain / (4 * blocks), kn)
     t0 = time.monotonic()
     r = subprocess.run([binary, "-f", "-s", f"{STRESS:g}cl", os.path.abspath(packing), "params.txt"], cwd=work,
                        env=LFDEM_ENV, capture_output=True, text=True)
@@ -102,10 +109,11 @@ def run_lfdem(binary, params, packing, strain, blocks, work):
     return wall, d[-1, 1] - d[0, 1], eta_r(d[:, 1], d[:, 0], blocks)
 
 
-def run_thicket(binary, packing, strain, threads, blocks, work):
+def run_thicket(binary, packing, strain, threads, blocks, work, kn=None):
     scene = os.path.join(work + ".toml")
+    stiffness = f"kn = {kn}\n" if kn is not None else ""
     with open(scene, "w") as f:
-        f.write(f'[system]\nconfiguration = "{os.path.abspath(packing)}"\noverlap_tolerance = 0.2\n[flow]\nstress = {STRESS}\n[contact]\nmu = 1.0\n'
+        f.write(f'[system]\nconfiguration = "{os.path.abspath(packing)}"\noverlap_tolerance = 0.2\n[flow]\nstress = {STRESS}\n[contact]\nmu = 1.0\n{stiffness}'
                 f'relaxation_time = -1.0\n[model]\npreset = "lfdem"\n[run]\nstrain_end = {strain}\ntransient = 0.0\n'
                 f'[output]\nprogress_seconds = 0\nsnapshot_interval = 0\ninterval = {strain / (4 * blocks)}\n[analysis]\nrigidity_interval = 0\n')
     wall = timed_run(binary, scene, work, threads)
@@ -124,6 +132,9 @@ def main():
     ap.add_argument("--strain", default="n500_2d=0.2,s2=0.05,n500_3d=0.01,s3=0.005",
                     help="the shorter run's strain, per scene or per dimension (2d=..., 3d=...); a scene's own wins")
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--kn", type=float, default=None,
+                    help="both codes at this stiffness (thicket's F0/a per unit stress; LF_DEM's kn = 6 pi times it, in "
+                         "its stress units); default: the parameter file's (1000 s, thicket's 53.05)")
     ap.add_argument("--blocks", type=int, default=5, help="equal-strain blocks for eta_r's error bar")
     ap.add_argument("--rounds", type=int, default=1,
                     help="times each scene is measured, the codes taking turns to go first; the table gives the medians")
@@ -155,10 +166,10 @@ def main():
         def work(code, factor):
             return os.path.join(a.out, f"{name}_{code}_x{factor}")
         def lfdem():
-            return [run_lfdem(a.lfdem, a.params, lf_packing, f * strain, a.blocks, work("lfdem", f)) for f in (1, 2)]
+            return [run_lfdem(a.lfdem, a.params, lf_packing, f * strain, a.blocks, work("lfdem", f), a.kn) for f in (1, 2)]
 
         def thicket():
-            return [run_thicket(a.thicket, packing, f * strain, a.threads, a.blocks, work("thicket", f)) for f in (1, 2)]
+            return [run_thicket(a.thicket, packing, f * strain, a.threads, a.blocks, work("thicket", f), a.kn) for f in (1, 2)]
 
         rounds = []
         for k in range(a.rounds):  # the codes take turns going first, so a slow spell of the machine hits both
