@@ -36,3 +36,15 @@ def test_timed_run_returns_the_wall_time(tmp_path):
     fake.write_text("#!/bin/sh\nexit 0\n")
     fake.chmod(fake.stat().st_mode | stat.S_IEXEC)
     assert scene_text.timed_run(str(fake), "scene.toml", str(tmp_path / "out"), 1) >= 0
+
+
+def test_side_by_side_sets_lfdem_stiffness_from_thicket_kn(tmp_path):
+    """--kn K: LF_DEM's kn is 6 pi K in its stress units (1000 s is thicket's 53.05), the rest of the file kept."""
+    import side_by_side
+    params = tmp_path / "p.txt"
+    params.write_text("disp_max = 1e-3;\ntime_end = 0.2h;\nkn = 1000s;\nkt = 0.5kn;\n")
+    side_by_side.write_lfdem_params(str(params), str(tmp_path / "w"), 0.05, 0.01, kn=800.0)
+    text = (tmp_path / "w" / "params.txt").read_text()
+    assert "kn = 15079.6s;" in text and "kt = 0.5kn;" in text and "time_end = 0.05h;" in text
+    side_by_side.write_lfdem_params(str(params), str(tmp_path / "v"), 0.05, 0.01)
+    assert "kn = 1000s;" in (tmp_path / "v" / "params.txt").read_text()
