@@ -1,7 +1,7 @@
 // Block DILU conjugate gradients by Eisenstat's trick (engine/linalg/dilu_cg.h): exact in one iteration where
 // DILU is the matrix itself (a block-tridiagonal chain), the direct solution on a 3D resistance matrix in
 // far fewer iterations than block Jacobi, a warm start, zero right-hand sides, a pivot that is not positive
-// definite, the same bits at one and two threads, and a run's velocities against Cholesky.
+// definite, and the same bits at one and two threads (a run's velocities against Cholesky: test_solver.cpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -165,37 +165,4 @@ TEST(DiluCg, SameBitsAtOneAndTwoThreads) {
     ASSERT_TRUE(r.converged);
   }
   for (int i = 0; i < 2 * n; ++i) ASSERT_EQ(x[0][i], x[1][i]) << "entry " << i;
-}
-
-// In a 3D run: the velocities of DILU conjugate gradients are Cholesky's to the tolerance, without a
-// factorisation; a solve capped below its need is redone by Cholesky in the same evaluation.
-TEST(DiluCg, RunVelocitiesMatchCholeskyAndAMissedSolveFallsBack) {
-  const Packing p = fixture::squeezedPacking(3, 200, 0.56, 0.99);
-  Model m;
-  m.friction = true;
-  m.frictionLaw.mu = 1;
-  const FlowControl flow{true, 10.0 / (6 * M_PI), 0};
-  Dynamics<6> cg(p, m, makeCholmodSolver(), 0.1), capped(p, m, makeCholmodSolver(), 0.1),
-      direct(p, m, makeCholmodSolver(), 0.1);
-  cg.setIterativeSolve(IterativeSolve{true, CgPreconditioner::kDilu, 1e-12, 2000});
-  capped.setIterativeSolve(IterativeSolve{true, CgPreconditioner::kDilu, 1e-12, 1});
-  for (int step = 0; step < 3; ++step) {
-    const Evaluation a = cg.evaluate(flow), c = capped.evaluate(flow), b = direct.evaluate(flow);
-    ASSERT_TRUE(a.ok && b.ok && c.ok);
-    EXPECT_NEAR(a.shearRate, b.shearRate, 1e-9 * std::abs(b.shearRate)) << "step " << step;
-    double worst = 0, scale = 0;
-    for (int i = 0; i < p.size(); ++i) {
-      worst = std::max(worst, (cg.nonAffineVelocity()[i] - direct.nonAffineVelocity()[i]).norm());
-      scale = std::max(scale, direct.nonAffineVelocity()[i].norm());
-    }
-    EXPECT_LT(worst, 1e-8 * scale) << "step " << step;
-    const double dt = 1e-3 / std::max(b.maxSpeed, std::abs(b.shearRate));
-    cg.advance(dt, b.shearRate);
-    capped.advance(dt, b.shearRate);
-    direct.advance(dt, b.shearRate);
-  }
-  EXPECT_EQ(cg.solverCounts().factorisations, 0);
-  EXPECT_EQ(cg.solverCounts().iterativeSolves, 3);
-  EXPECT_EQ(cg.solverCounts().fallbacks, 0);
-  EXPECT_EQ(capped.solverCounts().fallbacks, 3);
 }

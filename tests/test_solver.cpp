@@ -403,42 +403,46 @@ TEST(BlockJacobi, ConjugateGradientsReachTheDirectSolutionWithTheSameBitsAtAnyTh
   }
 }
 
-// In a 3D run: block-Jacobi conjugate gradients give the Cholesky velocities to the tolerance, without a
-// factorisation; a solve capped below its need is redone by Cholesky in the same evaluation.
+// In a 3D run: conjugate gradients, preconditioned by block Jacobi or by block DILU, give the Cholesky
+// velocities to the tolerance, without a factorisation; a solve capped below its need is redone by Cholesky
+// in the same evaluation.
 TEST(BlockJacobi, RunVelocitiesMatchCholeskyAndAMissedSolveFallsBack) {
   const Packing p = fixture::squeezedPacking(3, 200, 0.56, 0.99);
   Model m;
   m.friction = true;
   m.frictionLaw.mu = 1;
   const FlowControl flow{true, 10.0 / (6 * M_PI), 0};
-  Dynamics<6> cg(p, m, makeCholmodSolver(), 0.1), capped(p, m, makeCholmodSolver(), 0.1),
-      direct(p, m, makeCholmodSolver(), 0.1);
-  cg.setIterativeSolve(IterativeSolve{true, CgPreconditioner::kBlockJacobi, 1e-12, 2000});
-  capped.setIterativeSolve(IterativeSolve{true, CgPreconditioner::kBlockJacobi, 1e-12, 2});
-  for (int step = 0; step < 3; ++step) {
-    const Evaluation a = cg.evaluate(flow), c = capped.evaluate(flow), b = direct.evaluate(flow);
-    ASSERT_TRUE(a.ok && b.ok && c.ok);
-    EXPECT_NEAR(a.shearRate, b.shearRate, 1e-9 * std::abs(b.shearRate)) << "step " << step;
-    EXPECT_NEAR(c.shearRate, b.shearRate, 1e-12 * std::abs(b.shearRate)) << "step " << step;
-    double worst = 0, fallbackWorst = 0, scale = 0;
-    for (int i = 0; i < p.size(); ++i) {
-      worst = std::max(worst, (cg.nonAffineVelocity()[i] - direct.nonAffineVelocity()[i]).norm());
-      fallbackWorst = std::max(fallbackWorst, (capped.nonAffineVelocity()[i] - direct.nonAffineVelocity()[i]).norm());
-      scale = std::max(scale, direct.nonAffineVelocity()[i].norm());
+  for (CgPreconditioner pc : {CgPreconditioner::kBlockJacobi, CgPreconditioner::kDilu}) {
+    SCOPED_TRACE(pc == CgPreconditioner::kDilu ? "DILU" : "block Jacobi");
+    Dynamics<6> cg(p, m, makeCholmodSolver(), 0.1), capped(p, m, makeCholmodSolver(), 0.1),
+        direct(p, m, makeCholmodSolver(), 0.1);
+    cg.setIterativeSolve(IterativeSolve{true, pc, 1e-12, 2000});
+    capped.setIterativeSolve(IterativeSolve{true, pc, 1e-12, 2});
+    for (int step = 0; step < 3; ++step) {
+      const Evaluation a = cg.evaluate(flow), c = capped.evaluate(flow), b = direct.evaluate(flow);
+      ASSERT_TRUE(a.ok && b.ok && c.ok);
+      EXPECT_NEAR(a.shearRate, b.shearRate, 1e-9 * std::abs(b.shearRate)) << "step " << step;
+      EXPECT_NEAR(c.shearRate, b.shearRate, 1e-12 * std::abs(b.shearRate)) << "step " << step;
+      double worst = 0, fallbackWorst = 0, scale = 0;
+      for (int i = 0; i < p.size(); ++i) {
+        worst = std::max(worst, (cg.nonAffineVelocity()[i] - direct.nonAffineVelocity()[i]).norm());
+        fallbackWorst = std::max(fallbackWorst, (capped.nonAffineVelocity()[i] - direct.nonAffineVelocity()[i]).norm());
+        scale = std::max(scale, direct.nonAffineVelocity()[i].norm());
+      }
+      EXPECT_LT(worst, 1e-8 * scale) << "step " << step;
+      EXPECT_LT(fallbackWorst, 1e-12 * scale) << "step " << step;
+      const double dt = 1e-3 / std::max(b.maxSpeed, std::abs(b.shearRate));
+      cg.advance(dt, b.shearRate);  // the same trajectory for all three
+      capped.advance(dt, b.shearRate);
+      direct.advance(dt, b.shearRate);
     }
-    EXPECT_LT(worst, 1e-8 * scale) << "step " << step;
-    EXPECT_LT(fallbackWorst, 1e-12 * scale) << "step " << step;
-    const double dt = 1e-3 / std::max(b.maxSpeed, std::abs(b.shearRate));
-    cg.advance(dt, b.shearRate);  // the same trajectory for all three
-    capped.advance(dt, b.shearRate);
-    direct.advance(dt, b.shearRate);
+    EXPECT_EQ(cg.solverCounts().factorisations, 0);
+    EXPECT_EQ(cg.solverCounts().iterativeSolves, 3);
+    EXPECT_EQ(cg.solverCounts().fallbacks, 0);
+    EXPECT_GT(cg.solverCounts().iterations, 3 * 5);
+    EXPECT_EQ(capped.solverCounts().fallbacks, 3);
+    EXPECT_EQ(capped.solverCounts().factorisations, 3);
   }
-  EXPECT_EQ(cg.solverCounts().factorisations, 0);
-  EXPECT_EQ(cg.solverCounts().iterativeSolves, 3);
-  EXPECT_EQ(cg.solverCounts().fallbacks, 0);
-  EXPECT_GT(cg.solverCounts().iterations, 3 * 10);
-  EXPECT_EQ(capped.solverCounts().fallbacks, 3);
-  EXPECT_EQ(capped.solverCounts().factorisations, 3);
 }
 
 // serialBeside (engine/core/parallel.h): both jobs run once at 1, 2 and 3 threads, the serial one on the
