@@ -5,8 +5,8 @@
 #   there:  bench/device_scaling.sh run [OUT] [THREADS...]           -> OUT/scaling.csv and a table
 # e.g. with the device tool: carry [".device_bundle"], command "bench/device_scaling.sh run $OUT".
 # Runs, at each thread count (default 1 2 4 8 16, capped at the cores there): S2 steady with the defaults
-# (explicit springs, 0.01 strain), S2 steady with implicit springs at disp_max 4e-3 (0.03 strain), S3 steady
-# with the defaults (conjugate gradients, 0.005 strain); first, where the bundle has thicket_bench, the
+# (Cholesky, 0.01 strain), S3 steady with the defaults (block-Jacobi conjugate gradients, 0.005 strain) and
+# with solver.preconditioner = "dilu" (serial sweeps); first, where the bundle has thicket_bench, the
 # core-to-core round trip, small dgemms from two threads at once, and the S2 kernels alone at 1, 2 and the
 # most threads (OUT/micro.txt). About three minutes on 16 cores.
 set -euo pipefail
@@ -81,10 +81,9 @@ PY
 }
 for t in "${threads[@]}"; do
   ((t <= cores)) || continue
-  run_case s2-explicit bench/scenes/s2_steady.toml "$t" --set run.strain_end=0.01
-  run_case s2-implicit bench/scenes/s2_steady.toml "$t" --set 'contact.springs="implicit"' --set run.disp_max=4e-3 \
-    --set run.strain_end=0.03
+  run_case s2 bench/scenes/s2_steady.toml "$t" --set run.strain_end=0.01
   run_case s3 bench/scenes/s3_steady.toml "$t" --set run.strain_end=0.005
+  run_case s3-dilu bench/scenes/s3_steady.toml "$t" --set 'solver.preconditioner="dilu"' --set run.strain_end=0.005
 done
 /usr/bin/env python3 - "$csv" <<'PY'
 import csv, sys
