@@ -1,7 +1,8 @@
 // R_FU x = b for the two velocity columns of an evaluation (contact forces, unit rate), by one of two
 // strategies (docs/physics.md §4.3): a Cholesky factor made at every evaluation on a symbolic analysis kept
-// while the pattern lasts, or block-Jacobi conjugate gradients (solver.linear = "cg") with that factorisation
-// as the fallback of a solve that misses its tolerance. Owns the solvers and their per-pattern state.
+// while the pattern lasts, or conjugate gradients (solver.linear = "cg"; block Jacobi or block DILU,
+// solver.preconditioner) with that factorisation as the fallback of a solve that misses its tolerance. Owns
+// the solvers and their per-pattern state.
 #pragma once
 #include <memory>
 #include <vector>
