@@ -356,7 +356,7 @@ class Dilu final : public DiluConjugateGradients {
         norms[k] = std::sqrt(s);
       }
     };
-    double bound[Cols], norm[Cols], target[Cols], rr[Cols], rz[Cols], pq[Cols];
+    double bound[Cols], norm[Cols] = {}, target[Cols], rr[Cols], rz[Cols], pq[Cols];
     bool done[Cols];
     PcgResult result;
     for (int k = 0; k < Cols; ++k) {
@@ -432,7 +432,10 @@ class Dilu final : public DiluConjugateGradients {
           alpha[k] = 0;
           continue;
         }
-        if (!(pq[k] > 0)) return finish(false);  // not positive definite along p: the caller falls back
+        if (!(pq[k] > 0)) {  // not positive definite along p: the caller falls back
+          confirm();
+          return finish(false);
+        }
         alpha[k] = rz[k] / pq[k];
       }
       double next[Cols];
