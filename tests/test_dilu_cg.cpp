@@ -32,7 +32,6 @@ Chain chain(int blocks) {
   c.pattern.colptr.push_back(0);
   for (int j = 0; j < blocks; ++j)
     for (int k = 0; k < B; ++k) {
-      const int col = B * j + k;
       if (j > 0)
         for (int r = 0; r < B; ++r) {  // the coupling to the previous block: rows of block j - 1
           c.pattern.rowidx.push_back(B * (j - 1) + r);
