@@ -2,6 +2,7 @@
 #pragma once
 #include <algorithm>
 
+#include "engine/physics/dynamics.h"
 #include "engine/physics/neighbors.h"
 #include "engine/packing/packing_generator.h"
 #include "engine/physics/pairs.h"
@@ -33,6 +34,18 @@ inline PairSet pairSetFor(const Packing& p, const Model& m, double skin = 0.3) {
   installPairList(s, buildPairList(p.box, p.position, p.radius, c), p.radius);
   updatePairs(s, p.box, p.position, p.radius, m);
   return s;
+}
+
+// The resistance matrix of a squeezed 3D packing of n spheres at phi = 0.55 (6 x 6 blocks, pairs near contact):
+// its upper-triangle pattern and values, for the solver tests.
+struct Resistance {
+  SparsePattern pattern;
+  std::vector<double> values;
+};
+inline Resistance squeezedResistance3D(int n) {
+  Dynamics<6> dyn(squeezedPacking(3, n, 0.55, 0.985), Model{}, makeCholmodSolver(), 0.3);
+  dyn.assemble();
+  return {dyn.layout().pattern, dyn.matrixValues()};
 }
 
 inline int countKind(const PairSet& s, PairKind k) {

@@ -78,17 +78,16 @@ TEST(DiluCg, ChainIsSolvedInOneIteration) {
 // A 3D resistance matrix (6 x 6 blocks, pairs near contact): the direct solution to the tolerance, in at most
 // half block Jacobi's iterations; from that solution no iteration; from a guess near it fewer than cold.
 TEST(DiluCg, ResistanceMatrixSolvedInFewerIterationsThanBlockJacobi) {
-  Dynamics<6> dyn(fixture::squeezedPacking(3, 150, 0.55, 0.985), Model{}, makeCholmodSolver(), 0.3);
-  dyn.assemble();
-  const SparsePattern& pattern = dyn.layout().pattern;
+  const fixture::Resistance m = fixture::squeezedResistance3D(150);
+  const SparsePattern& pattern = m.pattern;
   const SymmetricCsr csr = SymmetricCsr::fromUpper(pattern, 6);
   const int n = pattern.n;
   std::vector<double> b(2 * n);
   for (int i = 0; i < 2 * n; ++i) b[i] = std::cos(0.21 * i) + (i < n ? 0.3 : -0.1);
-  const std::vector<double> direct = directSolve(pattern, dyn.matrixValues(), b, 2);
+  const std::vector<double> direct = directSolve(pattern, m.values, b, 2);
   auto dilu = makeDiluConjugateGradients(6);
   dilu->analyze(csr);
-  ASSERT_TRUE(dilu->factorize(dyn.matrixValues()));
+  ASSERT_TRUE(dilu->factorize(m.values));
   std::vector<double> x(2 * n);
   const PcgResult r = dilu->solve(b.data(), x.data(), 2, 1e-10, 2000, false);
   ASSERT_TRUE(r.converged);
@@ -96,10 +95,10 @@ TEST(DiluCg, ResistanceMatrixSolvedInFewerIterationsThanBlockJacobi) {
   for (int i = 0; i < 2 * n; ++i) EXPECT_NEAR(x[i], direct[i], 1e-7 * (1 + std::abs(direct[i]))) << i;
   auto jacobi = makeBlockJacobi(6);
   jacobi->analyze(pattern);
-  ASSERT_TRUE(jacobi->factorize(dyn.matrixValues()));
+  ASSERT_TRUE(jacobi->factorize(m.values));
   std::vector<double> xj(2 * n);
   PcgScratch scratch;
-  const PcgResult rj = preconditionedCg(csr, dyn.matrixValues(), *jacobi, b.data(), xj.data(), 2, 1e-10, 2000, scratch);
+  const PcgResult rj = preconditionedCg(csr, m.values, *jacobi, b.data(), xj.data(), 2, 1e-10, 2000, scratch);
   ASSERT_TRUE(rj.converged);
   EXPECT_GT(rj.iterations, 10);
   EXPECT_LE(2 * r.iterations, rj.iterations) << "DILU " << r.iterations << ", block Jacobi " << rj.iterations;
@@ -147,9 +146,8 @@ TEST(DiluCg, PivotNotPositiveDefiniteIsRefused) {
 }
 
 TEST(DiluCg, SameBitsAtOneAndTwoThreads) {
-  Dynamics<6> dyn(fixture::squeezedPacking(3, 400, 0.55, 0.985), Model{}, makeCholmodSolver(), 0.3);
-  dyn.assemble();
-  const SparsePattern& pattern = dyn.layout().pattern;
+  const fixture::Resistance m = fixture::squeezedResistance3D(400);
+  const SparsePattern& pattern = m.pattern;
   const SymmetricCsr csr = SymmetricCsr::fromUpper(pattern, 6);
   const int n = pattern.n;
   std::vector<double> b(2 * n), x[2];
@@ -158,7 +156,7 @@ TEST(DiluCg, SameBitsAtOneAndTwoThreads) {
     const ThreadLimit limit(threads);
     auto dilu = makeDiluConjugateGradients(6);
     dilu->analyze(csr);
-    ASSERT_TRUE(dilu->factorize(dyn.matrixValues()));
+    ASSERT_TRUE(dilu->factorize(m.values));
     x[threads - 1].assign(2 * n, 0.0);
     const PcgResult r = dilu->solve(b.data(), x[threads - 1].data(), 2, 1e-10, 2000, false);
     ASSERT_TRUE(r.converged);

@@ -345,9 +345,8 @@ class Opaque final : public LinearSolver {
 // The block-local path (z = M^-1 r inside the update pass) and the general one (a whole solve, then r.z)
 // give the same bits, on a 3D resistance matrix with its 6 x 6 blocks; CHOLMOD offers no row solve.
 TEST(BlockJacobi, FusedPreconditionerGivesTheSameBitsAsTheGeneralPath) {
-  Dynamics<6> dyn(fixture::squeezedPacking(3, 120, 0.55, 0.985), Model{}, makeCholmodSolver(), 0.3);
-  dyn.assemble();
-  const SparsePattern& pattern = dyn.layout().pattern;
+  const fixture::Resistance m = fixture::squeezedResistance3D(120);
+  const SparsePattern& pattern = m.pattern;
   const SymmetricCsr csr = SymmetricCsr::fromUpper(pattern, 6);
   const int n = pattern.n;
   std::vector<double> b(2 * n);
@@ -362,10 +361,10 @@ TEST(BlockJacobi, FusedPreconditionerGivesTheSameBitsAsTheGeneralPath) {
   LinearSolver* which[2] = {fused.get(), &general};
   for (int k = 0; k < 2; ++k) {
     which[k]->analyze(pattern);
-    ASSERT_TRUE(which[k]->factorize(dyn.matrixValues()));
+    ASSERT_TRUE(which[k]->factorize(m.values));
     PcgScratch scratch;
     x[k].resize(2 * n);
-    const PcgResult r = preconditionedCg(csr, dyn.matrixValues(), *which[k], b.data(), x[k].data(), 2, 1e-10, 2000, scratch);
+    const PcgResult r = preconditionedCg(csr, m.values, *which[k], b.data(), x[k].data(), 2, 1e-10, 2000, scratch);
     ASSERT_TRUE(r.converged);
     EXPECT_GT(r.iterations, 10);
     iterations[k] = r.iterations;
@@ -412,12 +411,12 @@ TEST(BlockJacobi, RunVelocitiesMatchCholeskyAndAMissedSolveFallsBack) {
   m.friction = true;
   m.frictionLaw.mu = 1;
   const FlowControl flow{true, 10.0 / (6 * M_PI), 0};
-  for (CgPreconditioner pc : {CgPreconditioner::kBlockJacobi, CgPreconditioner::kDilu}) {
-    SCOPED_TRACE(pc == CgPreconditioner::kDilu ? "DILU" : "block Jacobi");
+  for (bool dilu : {false, true}) {
+    SCOPED_TRACE(dilu ? "DILU" : "block Jacobi");
     Dynamics<6> cg(p, m, makeCholmodSolver(), 0.1), capped(p, m, makeCholmodSolver(), 0.1),
         direct(p, m, makeCholmodSolver(), 0.1);
-    cg.setIterativeSolve(IterativeSolve{true, pc, 1e-12, 2000});
-    capped.setIterativeSolve(IterativeSolve{true, pc, 1e-12, 2});
+    cg.setIterativeSolve(IterativeSolve{true, dilu, 1e-12, 2000});
+    capped.setIterativeSolve(IterativeSolve{true, dilu, 1e-12, 2});
     for (int step = 0; step < 3; ++step) {
       const Evaluation a = cg.evaluate(flow), c = capped.evaluate(flow), b = direct.evaluate(flow);
       ASSERT_TRUE(a.ok && b.ok && c.ok);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "engine/core/parallel.h"
+#include "engine/linalg/cpu_features.h"
 
 namespace thicket {
 namespace {
@@ -206,12 +207,6 @@ __attribute__((target("avx2"))) void directionAvx2(const Sweeps<B, Cols>& s, con
                                                    double* p) {
   s.direction(beta, z, p);
 }
-bool hasAvx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
-#else
-bool hasAvx2() { return false; }
 #endif
 
 template <int B>
@@ -344,7 +339,8 @@ class Dilu final : public DiluConjugateGradients {
           for (int r = 0; r < B; ++r) out[k] += u[i * W + k * P + r] * v[i * W + k * P + r];
     };
     // the true residual ||b - A x|| of x (column-major), per column
-    std::vector<double> trueResidual(n * Cols);
+    std::vector<double>& trueResidual = product_;
+    trueResidual.resize(n * Cols);
     auto residualNorms = [&](const double* xs, double* norms) {
       symmetricMultiply(a, full_, xs, trueResidual.data(), Cols);
       for (int k = 0; k < Cols; ++k) {
@@ -468,7 +464,8 @@ class Dilu final : public DiluConjugateGradients {
   std::vector<int> diag_;
   std::vector<int> lowerStart_, lowerCol_, lowerSource_, upperStart_, upperCol_, upperSource_;  // see Sweeps
   std::vector<double> full_, lower_, upper_, pivotInverse_, pivot_, kDiag_;
-  std::vector<double> xt_, r_, z_, p_, q_, t_, y_;  // the transformed iteration's vectors, in padded blocks
+  std::vector<double> xt_, r_, z_, p_, q_, t_, y_;
+  std::vector<double> product_;  // A x for the true residual  // the transformed iteration's vectors, in padded blocks
 };
 
 }  // namespace

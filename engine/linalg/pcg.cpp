@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "engine/core/parallel.h"
+#include "engine/linalg/cpu_features.h"
 
 namespace thicket {
 namespace {
@@ -132,10 +133,6 @@ template <int B>
 __attribute__((target("avx2"))) void multiplyRowsAvx2(const SymmetricCsr& a, const double* v, const double* x,
                                                       double* y, int ncols, int lo, int hi) {
   multiplyRowsBody<B>(a, v, x, y, ncols, lo, hi);
-}
-bool hasAvx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
 }
 #endif
 

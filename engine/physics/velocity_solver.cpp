@@ -39,27 +39,27 @@ void VelocitySolver<D>::solve(const std::vector<double>& rhs, std::vector<double
 
 template <int D>
 bool VelocitySolver<D>::solveByCg(const SparsePattern& p, const std::vector<double>& values,
-                                             const std::vector<double>& rhs, std::vector<double>& x) {
+                                  const std::vector<double>& rhs, std::vector<double>& x) {
   Timers::Scope t(timers_, Region::kIterative);
-  const bool dilu = iterative_.preconditioner == CgPreconditioner::kDilu;
+  const bool dilu = iterative_.dilu;
   if (!csrCurrent_) {
     csr_ = SymmetricCsr::fromUpper(p, D);
     if (dilu) {
       if (!dilu_) dilu_ = makeDiluConjugateGradients(D);
       dilu_->analyze(csr_);
     } else {
-      if (!preconditioner_) preconditioner_ = makeBlockJacobi(D);
-      preconditioner_->analyze(p);
+      if (!jacobi_) jacobi_ = makeBlockJacobi(D);
+      jacobi_->analyze(p);
     }
     csrCurrent_ = true;
   }
-  if (dilu ? !dilu_->factorize(values) : !preconditioner_->factorize(values)) return false;  // a pivot block not positive definite
+  if (dilu ? !dilu_->factorize(values) : !jacobi_->factorize(values)) return false;  // a pivot block not positive definite
   // x holds the previous evaluation's solution (kept in the checkpoint): the velocities change by little
   // from one step to the next, so starting from them saves iterations at the same tolerance
   const bool warm = x.size() == rhs.size() && std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
   x.resize(rhs.size());
   const PcgResult r = dilu ? dilu_->solve(rhs.data(), x.data(), 2, iterative_.tolerance, iterative_.maxIterations, warm)
-                           : preconditionedCg(csr_, values, *preconditioner_, rhs.data(), x.data(), 2, iterative_.tolerance,
+                           : preconditionedCg(csr_, values, *jacobi_, rhs.data(), x.data(), 2, iterative_.tolerance,
                                               iterative_.maxIterations, pcg_, warm);
   ++counts_.iterativeSolves;
   counts_.iterations += r.iterations;

@@ -19,14 +19,9 @@ namespace thicket {
 // Cholesky factorisation while each solve meets the tolerance within maxIterations; one that does not is
 // redone by a Cholesky factorisation in the same evaluation. The only state carried from step to step is the
 // warm start (kept in the checkpoint), so a resumed run continues bit for bit.
-enum class CgPreconditioner {
-  kBlockJacobi,  // each particle's diagonal block (engine/linalg/block_jacobi.h)
-  kDilu,         // block DILU by Eisenstat's trick (engine/linalg/dilu_cg.h)
-};
-
 struct IterativeSolve {
   bool enabled = false;
-  CgPreconditioner preconditioner = CgPreconditioner::kBlockJacobi;
+  bool dilu = false;  // preconditioned by block DILU (engine/linalg/dilu_cg.h), else by block Jacobi
   double tolerance = 1e-8;  // ||b - R x|| / ||b|| per right-hand side
   int maxIterations = 2000;
 };
@@ -67,14 +62,14 @@ class VelocitySolver {
  private:
   void analyse(const SparsePattern& p);
   bool solveByCg(const SparsePattern& p, const std::vector<double>& values, const std::vector<double>& rhs,
-                            std::vector<double>& x);
+                 std::vector<double>& x);
 
   std::unique_ptr<LinearSolver> direct_;
   Timers* timers_;
   bool analysed_ = false;
   long analyses_ = 0;
   IterativeSolve iterative_;
-  std::unique_ptr<LinearSolver> preconditioner_;
+  std::unique_ptr<LinearSolver> jacobi_;
   std::unique_ptr<DiluConjugateGradients> dilu_;
   SymmetricCsr csr_;
   bool csrCurrent_ = false;

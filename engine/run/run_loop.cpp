@@ -69,13 +69,6 @@ std::string engineNotes(const Scene& s, const Model& m, int D, const RunOptions&
 }
 
 
-CgPreconditioner cgPreconditioner(Preconditioner p) {
-  switch (p) {
-    case Preconditioner::kDilu: return CgPreconditioner::kDilu;
-    default: return CgPreconditioner::kBlockJacobi;
-  }
-}
-
 template <int D>
 class RunLoop {
  public:
@@ -88,7 +81,7 @@ class RunLoop {
         stiffness_{model.kn, s.target_overlap},
         steps_(s),
         checkpoints_(o.outDir + "/checkpoint.h5", checkpointSceneKey(s)) {
-    dyn_.setIterativeSolve(IterativeSolve{s.solver_linear == LinearSolve::kCg, cgPreconditioner(s.cg_preconditioner),
+    dyn_.setIterativeSolve(IterativeSolve{s.solver_linear == LinearSolve::kCg, s.cg_preconditioner == Preconditioner::kDilu,
                                           s.cg_tolerance, static_cast<int>(s.cg_max_iterations)});
     const std::string resolved = resolvedToml(s) + engineNotes(s, model, D, o);
     writeFileAtomically(o.outDir + "/scene.resolved.toml", resolved);
